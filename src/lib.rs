@@ -12,6 +12,7 @@ pub mod charts;
 pub mod contact;
 pub mod damping;
 pub mod frequency_domain;
+pub mod grid;
 pub mod json;
 pub mod params;
 pub mod pipeline;
@@ -21,6 +22,7 @@ pub mod simulation;
 pub mod sweep;
 pub mod spectrum;
 pub mod track;
+pub mod warnings;
 pub mod wheel;
 
 #[cfg(target_arch = "wasm32")]

@@ -94,31 +94,32 @@ pub struct ContactParams {
     pub rail_head_radius_m: f64,
 }
 
-/// Numerical grid of the time-domain simulation (model.md §4, §6).
+/// Numerical grid of the time-domain simulation (docs/theory.md §6.1). The four grid fields are
+/// `null` by default: the grid is then chosen from the physics ([`crate::grid::SimulationGrid`]); a
+/// value overrides the automatic choice and is checked against the range it must cover.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct SimulationParams {
-    /// Time steps per sleeper bay; Δt = L / (v · steps). model.md §6: 128 is converged.
-    pub steps_per_bay: usize,
+    /// Time steps per sleeper bay; Δt = L / (v · steps). `null`: the smallest multiple of the load
+    /// positions that samples at ≥ 3 × the top band's upper edge (≈ 16.9 kHz; [`crate::grid`]).
+    pub steps_per_bay: Option<usize>,
     /// Load positions per bay at which the moving IRF is tabulated; the loop interpolates between
-    /// them trigonometrically. 32: the force harmonics up to f_pp ≈ 8 v/L then agree with a direct
-    /// finite-element time integration within 0.05 dB (`tests/simulation_fe.rs`); model.md §4's 16
-    /// miss harmonics 5–8 by up to 2.3 dB.
-    pub irf_positions_per_bay: usize,
-    /// Length of the moving impulse response (s). model.md §4 uses 0.1; 0.05 s (with a 10 Hz
-    /// transform step) changes third-octave force levels by ≤ 0.01 dB for Table 1, soft pads and
-    /// both damping laws (`tests/convergence.rs` doubles it) at a quarter of the cost.
-    pub irf_length_s: f64,
-    /// Simulated rolling after the run-in (s); rounded up to whole bays. Issue 4 reference: 1.0.
+    /// them trigonometrically. `null`: 32 (the force harmonics up to f_pp ≈ 8 v/L then agree with a
+    /// direct finite-element time integration within 0.05 dB, `tests/simulation_fe.rs`).
+    pub irf_positions_per_bay: Option<usize>,
+    /// Length of the moving impulse response (s). `null`: 0.05 s, doubled while the built kernel's
+    /// tail has not decayed ([`crate::track::moving::MovingIrfTable::tail_fraction`]).
+    pub irf_length_s: Option<f64>,
+    /// Simulated rolling after the run-in (s); rounded up to whole bays. Default 1.0.
     pub duration_s: f64,
-    /// Bays discarded at the start (model.md §6: ~10 wash the start out; 35 by default).
+    /// Bays discarded at the start (35 by default; `tests/simulation.rs` shows the result does not
+    /// depend on it to 1e-4 P).
     pub run_in_bays: usize,
-    /// Welch segment length (samples). model.md §9: 4096 (~4.3 Hz at 128 steps per bay).
+    /// Welch segment length (samples): 4096 (≈ 4.1 Hz at the automatic sampling rate).
     pub welch_segment: usize,
     /// Frequency step of the inverse transform that builds the IRFs (Hz): its period 1/Δf must be at
-    /// least twice the IRF length (validated: ≤ 1/(2·irf_length_s)). model.md §4 uses 2.5 Hz with
-    /// 0.1 s; `tests/moving_irf.rs` shows halving the step changes the kernel by < 0.05 dB.
-    pub irf_frequency_step_hz: f64,
+    /// least twice the IRF length (≤ 1/(2·irf_length_s)). `null`: exactly 1/(2·irf_length_s).
+    pub irf_frequency_step_hz: Option<f64>,
 }
 
 /// The complete parameter set.
@@ -190,10 +191,10 @@ impl Default for ContactParams {
 impl Default for SimulationParams {
     fn default() -> Self {
         Self {
-            steps_per_bay: 128,
-            irf_positions_per_bay: 32,
-            irf_length_s: 0.05,
-            irf_frequency_step_hz: 10.0,
+            steps_per_bay: None,
+            irf_positions_per_bay: None,
+            irf_length_s: None,
+            irf_frequency_step_hz: None,
             duration_s: 1.0,
             run_in_bays: 35,
             welch_segment: 4096,
@@ -227,6 +228,8 @@ pub enum ParamError {
     UnknownField { field: String },
     /// A value of the wrong kind, or unreadable input.
     Invalid { field: String, message: String },
+    /// A value that is valid alone but conflicts with other fields (`others`), explained in `message`.
+    Conflict { field: String, others: Vec<String>, message: String },
 }
 
 impl fmt::Display for ParamError {
@@ -234,15 +237,43 @@ impl fmt::Display for ParamError {
         match self {
             ParamError::OutOfRange { field, unit, allowed, value } => {
                 let unit = if unit.is_empty() { String::new() } else { format!(" {unit}") };
-                write!(f, "{field} = {value}{unit} is out of range: allowed {allowed}{unit}")
+                write!(f, "{field} = {}{unit} is out of range: allowed {allowed}{unit}", sig(*value))
             }
             ParamError::UnknownField { field } => write!(f, "{field}: no such parameter"),
             ParamError::Invalid { field, message } => write!(f, "{field}: {message}"),
+            ParamError::Conflict { message, .. } => write!(f, "{message}"),
         }
     }
 }
 
 impl std::error::Error for ParamError {}
+
+/// Slowest and fastest train speed accepted (m/s): 10 and 400 km/h.
+pub const MIN_SPEED_M_S: f64 = 10.0 / 3.6;
+pub const MAX_SPEED_M_S: f64 = 400.0 / 3.6;
+/// Largest accepted fraction of the track's critical speed ([`Params::critical_speed_m_s`]).
+pub const MAX_CRITICAL_SPEED_FRACTION: f64 = 0.7;
+
+/// A value with 6 significant digits, as a person reads it (no 300-digit expansions).
+pub fn sig(v: f64) -> String {
+    if !v.is_finite() {
+        return format!("{v}");
+    }
+    if v == 0.0 {
+        return "0".into();
+    }
+    let a = v.abs();
+    if (1e-4..1e6).contains(&a) {
+        let digits = (5 - a.log10().floor() as i32).max(0) as usize;
+        let t = format!("{v:.digits$}");
+        if t.contains('.') { t.trim_end_matches('0').trim_end_matches('.').to_string() } else { t }
+    } else {
+        let t = format!("{v:.5e}");
+        let (m, e) = t.split_once('e').unwrap_or((&t, "0"));
+        let m = if m.contains('.') { m.trim_end_matches('0').trim_end_matches('.') } else { m };
+        format!("{m}e{e}")
+    }
+}
 
 /// A range bound as a person writes it: 0, 0.05, 4096, 1e12, 1e-6.
 fn bound(v: f64) -> String {
@@ -277,76 +308,115 @@ impl Params {
     /// # Errors
     /// The first field out of range, named with its dotted key, unit and allowed range.
     pub fn validate(&self) -> Result<(), ParamError> {
+        self.validate_fields()?;
+        self.validate_cross_fields()?;
+        crate::grid::SimulationGrid::for_params(self)?;
+        Ok(())
+    }
+
+    /// Each field against its own range. The bounds are physical (docs/theory.md §8.1): what rails,
+    /// pads, sleepers, ballast, wheels and trains can be, with a margin; a steel rail with E = 1.5 Pa
+    /// or a 1e-300 m⁴ section is not a track this model describes.
+    fn validate_fields(&self) -> Result<(), ParamError> {
         let r = &self.rail;
-        check("rail.youngs_modulus_pa", "Pa", r.youngs_modulus_pa, 0.0, true, 1e13)?;
-        check("rail.loss_factor", "", r.loss_factor, 1e-6, false, 1.0)?;
-        check("rail.moment_of_inertia_m4", "m^4", r.moment_of_inertia_m4, 0.0, true, 1e-2)?;
-        check("rail.mass_per_length_kg_m", "kg/m", r.mass_per_length_kg_m, 0.0, true, 1e4)?;
-        check("rail.foot_width_m", "m", r.foot_width_m, 0.0, true, 2.0)?;
+        check("rail.youngs_modulus_pa", "Pa", r.youngs_modulus_pa, 5e10, false, 5e11)?;
+        check("rail.loss_factor", "", r.loss_factor, 5e-3, false, 0.5)?;
+        check("rail.moment_of_inertia_m4", "m^4", r.moment_of_inertia_m4, 1e-6, false, 1e-4)?;
+        check("rail.mass_per_length_kg_m", "kg/m", r.mass_per_length_kg_m, 10.0, false, 200.0)?;
+        check("rail.foot_width_m", "m", r.foot_width_m, 0.05, false, 0.3)?;
         let s = &self.support;
-        check("support.spacing_m", "m", s.spacing_m, 0.05, false, 5.0)?;
-        check("support.pad_stiffness_n_m", "N/m", s.pad_stiffness_n_m, 0.0, true, 1e12)?;
-        check("support.pad_loss_factor", "", s.pad_loss_factor, 1e-6, false, 2.0)?;
-        check("support.sleeper_mass_kg", "kg", s.sleeper_mass_kg, 0.0, true, 1e4)?;
-        check("support.ballast_stiffness_n_m", "N/m", s.ballast_stiffness_n_m, 0.0, true, 1e12)?;
-        check("support.ballast_loss_factor", "", s.ballast_loss_factor, 1e-6, false, 4.0)?;
+        check("support.spacing_m", "m", s.spacing_m, 0.3, false, 1.0)?;
+        check("support.pad_stiffness_n_m", "N/m", s.pad_stiffness_n_m, 1e7, false, 1e10)?;
+        check("support.pad_loss_factor", "", s.pad_loss_factor, 0.05, false, 2.0)?;
+        check("support.sleeper_mass_kg", "kg", s.sleeper_mass_kg, 10.0, false, 1000.0)?;
+        check("support.ballast_stiffness_n_m", "N/m", s.ballast_stiffness_n_m, 5e6, false, 5e9)?;
+        check("support.ballast_loss_factor", "", s.ballast_loss_factor, 0.2, false, 4.0)?;
         let w = &self.wheel;
-        check("wheel.mass_kg", "kg", w.mass_kg, 0.0, true, 1e5)?;
-        check("wheel.preload_n", "N", w.preload_n, 0.0, true, 1e7)?;
-        check("wheel.radius_m", "m", w.radius_m, 0.05, false, 5.0)?;
+        check("wheel.mass_kg", "kg", w.mass_kg, 50.0, false, 5000.0)?;
+        check("wheel.preload_n", "N", w.preload_n, 1e3, false, 3e5)?;
+        check("wheel.radius_m", "m", w.radius_m, 0.2, false, 0.7)?;
         let d = &self.damping;
-        check("damping.rail_reference_hz", "Hz", d.rail_reference_hz, 0.0, true, 1e6)?;
-        check("damping.pad_reference_hz", "Hz", d.pad_reference_hz, 0.0, true, 1e6)?;
-        check("damping.ballast_reference_hz", "Hz", d.ballast_reference_hz, 0.0, true, 1e6)?;
+        check("damping.rail_reference_hz", "Hz", d.rail_reference_hz, 1.0, false, 1e5)?;
+        check("damping.pad_reference_hz", "Hz", d.pad_reference_hz, 1.0, false, 1e5)?;
+        check("damping.ballast_reference_hz", "Hz", d.ballast_reference_hz, 1.0, false, 1e5)?;
         let c = &self.contact;
-        check("contact.youngs_modulus_pa", "Pa", c.youngs_modulus_pa, 0.0, true, 1e13)?;
+        check("contact.youngs_modulus_pa", "Pa", c.youngs_modulus_pa, 5e10, false, 5e11)?;
         check("contact.poisson_ratio", "", c.poisson_ratio, 0.0, false, 0.499)?;
-        check("contact.rail_head_radius_m", "m", c.rail_head_radius_m, 0.01, false, 100.0)?;
+        check("contact.rail_head_radius_m", "m", c.rail_head_radius_m, 0.05, false, 5.0)?;
         let m = &self.simulation;
-        check("simulation.steps_per_bay", "", m.steps_per_bay as f64, 8.0, false, 4096.0)?;
-        check(
-            "simulation.irf_positions_per_bay",
-            "",
-            m.irf_positions_per_bay as f64,
-            1.0,
-            false,
-            m.steps_per_bay as f64,
-        )?;
-        if m.steps_per_bay % m.irf_positions_per_bay != 0 {
-            return Err(ParamError::Invalid {
-                field: "simulation.irf_positions_per_bay".into(),
-                message: format!(
-                    "must divide simulation.steps_per_bay = {} (got {})",
-                    m.steps_per_bay, m.irf_positions_per_bay
-                ),
-            });
+        if let Some(s) = m.steps_per_bay {
+            check("simulation.steps_per_bay", "", s as f64, 8.0, false, 65536.0)?;
         }
-        check("simulation.irf_length_s", "s", m.irf_length_s, 0.005, false, 2.0)?;
-        check(
-            "simulation.irf_frequency_step_hz",
-            "Hz",
-            m.irf_frequency_step_hz,
-            0.1,
-            false,
-            0.5 / m.irf_length_s,
-        )?;
+        if let Some(q) = m.irf_positions_per_bay {
+            check("simulation.irf_positions_per_bay", "", q as f64, 4.0, false, 256.0)?;
+        }
+        if let Some(t) = m.irf_length_s {
+            check("simulation.irf_length_s", "s", t, 0.01, false, 0.5)?;
+        }
+        if let Some(df) = m.irf_frequency_step_hz {
+            check("simulation.irf_frequency_step_hz", "Hz", df, 0.5, false, 50.0)?;
+        }
         check("simulation.duration_s", "s", m.duration_s, 0.01, false, 20.0)?;
-        check("simulation.run_in_bays", "", m.run_in_bays as f64, 0.0, false, 10000.0)?;
+        check("simulation.run_in_bays", "", m.run_in_bays as f64, 0.0, false, 1000.0)?;
         if !(m.welch_segment.is_power_of_two() && (64..=1 << 20).contains(&m.welch_segment)) {
             return Err(ParamError::Invalid {
                 field: "simulation.welch_segment".into(),
                 message: format!("must be a power of two from 64 to 1048576 (got {})", m.welch_segment),
             });
         }
-        check("speed_m_s", "m/s", self.speed_m_s, 0.0, true, 200.0)?;
+        check("speed_m_s", "m/s", self.speed_m_s, MIN_SPEED_M_S, false, MAX_SPEED_M_S)?;
         let a = &self.radiation;
-        check("radiation.air_density_kg_m3", "kg/m^3", a.air_density_kg_m3, 0.0, true, 100.0)?;
-        check("radiation.sound_speed_m_s", "m/s", a.sound_speed_m_s, 1.0, false, 10000.0)?;
-        check("radiation.train_length_m", "m", a.train_length_m, 1.0, false, 10000.0)?;
+        check("radiation.air_density_kg_m3", "kg/m^3", a.air_density_kg_m3, 0.5, false, 2.0)?;
+        check("radiation.sound_speed_m_s", "m/s", a.sound_speed_m_s, 300.0, false, 400.0)?;
+        check("radiation.train_length_m", "m", a.train_length_m, 1.0, false, 2000.0)?;
         self.roughness
             .validate()
             .map_err(|e| ParamError::Invalid { field: "roughness".into(), message: e.to_string() })?;
         Ok(())
+    }
+
+    /// Checks that involve several fields: the speed against the track's critical speed.
+    fn validate_cross_fields(&self) -> Result<(), ParamError> {
+        let v_cr = self.critical_speed_m_s();
+        if self.speed_m_s > MAX_CRITICAL_SPEED_FRACTION * v_cr {
+            return Err(ParamError::Conflict {
+                field: "speed_m_s".into(),
+                others: vec![
+                    "rail.youngs_modulus_pa".into(),
+                    "rail.moment_of_inertia_m4".into(),
+                    "rail.mass_per_length_kg_m".into(),
+                    "support.pad_stiffness_n_m".into(),
+                    "support.ballast_stiffness_n_m".into(),
+                    "support.spacing_m".into(),
+                ],
+                message: format!(
+                    "speed_m_s = {} m/s is above {} of this track's critical speed {} m/s (from the rail's EI and mass \
+                     and the static support stiffness per metre); stiffen the supports or lower the speed",
+                    sig(self.speed_m_s),
+                    MAX_CRITICAL_SPEED_FRACTION,
+                    sig(v_cr)
+                ),
+            });
+        }
+        Ok(())
+    }
+
+    /// Critical speed of the rail on the equivalent continuous foundation (m/s):
+    /// `v_cr = (4 k EI / m_r²)^{1/4}`, `k = K_p K_b/((K_p + K_b) L)` the static support stiffness per
+    /// metre (docs/theory.md §8.1).
+    pub fn critical_speed_m_s(&self) -> f64 {
+        let s = &self.support;
+        let k = s.pad_stiffness_n_m * s.ballast_stiffness_n_m / ((s.pad_stiffness_n_m + s.ballast_stiffness_n_m) * s.spacing_m);
+        let ei = self.rail.youngs_modulus_pa * self.rail.moment_of_inertia_m4;
+        (4.0 * k * ei / self.rail.mass_per_length_kg_m.powi(2)).powf(0.25)
+    }
+
+    /// The numerical grid of a validated parameter set ([`crate::grid::SimulationGrid`]).
+    ///
+    /// # Panics
+    /// Never for parameters that passed [`Params::validate`].
+    pub fn grid(&self) -> crate::grid::SimulationGrid {
+        crate::grid::SimulationGrid::for_params(self).expect("validated parameters have a grid")
     }
 
     /// Parse parameters from JSON; missing keys take their defaults, unknown keys are errors.
@@ -406,9 +476,9 @@ impl Params {
         Ok(p)
     }
 
-    /// Time step Δt (s) such that one bay is exactly `steps_per_bay` steps: Δt = L / (v · steps).
+    /// Time step Δt (s) of the grid: one bay is a whole number of steps.
     pub fn time_step_s(&self) -> f64 {
-        self.support.spacing_m / (self.speed_m_s * self.simulation.steps_per_bay as f64)
+        self.grid().time_step_s
     }
 }
 

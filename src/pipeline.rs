@@ -17,6 +17,7 @@ use crate::spectrum::{a_weighted_total_db, band_mean_squares, level_db, third_oc
 use crate::track::log_grid;
 use crate::track::report::TrackTables;
 use crate::track::Track;
+use crate::warnings::{self, Warning};
 use serde::{Deserialize, Serialize};
 
 /// Wall-clock time of each stage (s).
@@ -115,15 +116,46 @@ pub struct SimulationReport {
     pub time_step_s: f64,
     pub recorded_steps: usize,
     pub sleeper_passing_hz: f64,
+    /// The grid the run used (automatic or overridden; the IRF length after its decay check).
+    pub grid: GridReport,
+    /// Caveats on this result (contact loss, peak force, numerical limits): `{code, message}`.
+    #[serde(default)]
+    pub warnings: Vec<Warning>,
     pub excerpt: TimeExcerpt,
     pub timings_s: SimulationTimings,
 }
 
+/// The grid of a run as reported (`grid` in the JSON).
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
+pub struct GridReport {
+    pub time_step_s: f64,
+    pub sampling_rate_hz: f64,
+    pub steps_per_bay: usize,
+    pub irf_positions_per_bay: usize,
+    pub irf_length_s: f64,
+    pub irf_lags: usize,
+    /// Transform step actually used, `1/(NΔt)` (Hz).
+    pub irf_frequency_step_hz: f64,
+    /// Relative change that the IRF's last quarter makes ([`crate::track::moving::MovingIrfTable::tail_fraction`]).
+    pub irf_tail_fraction: f64,
+    /// Time step of the frequency-domain model's stationary kernel (s): Δt or a fraction of it.
+    pub frequency_domain_time_step_s: f64,
+    /// Upper frequency of the ESD1 table (Hz).
+    pub esd1_max_frequency_hz: f64,
+    pub run_in_steps: usize,
+    pub recorded_steps: usize,
+}
+
+
+/// Upper frequency of the ESD1 table (Hz): just above the top band's upper edge (5.62 kHz), the same
+/// for every time grid, so ESD1 depends on the track alone (docs/theory.md §9.2). Above it (the
+/// Welch grid reaches f_s/2 ≥ 8.4 kHz) ESD1 is extrapolated log–log; no band level uses that part.
+pub const ESD1_MAX_FREQUENCY_HZ: f64 = 6_000.0;
 
 /// Bay-averaged ESD1 (8 load positions) on a log grid of 480 points from 10 Hz to `fmax_hz` (1.6 %
-/// steps) refined around the pinned–pinned peaks n² f_pp, and its values on `frequency_hz` by linear
-/// interpolation of log ESD1 in log f (constant below 10 Hz); `tests/pipeline.rs` checks the
-/// interpolation against direct evaluation (≤ 0.1 dB).
+/// steps) refined around the pinned–pinned peaks n² f_pp, and its values at any frequency by linear
+/// interpolation of log ESD1 in log f (constant below 10 Hz, log–log extrapolation above the grid);
+/// `tests/pipeline.rs` checks the interpolation against direct evaluation (≤ 0.1 dB).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Esd1Table {
     pub track: Track,
@@ -144,21 +176,28 @@ impl Esd1Table {
             }
         }
         f.sort_by(f64::total_cmp);
-        f.dedup();
+        // Points within rounding of each other (a refinement range ending at fmax) would make the
+        // interpolation divide 0/0: keep one of each cluster.
+        f.dedup_by(|b, a| (*b - *a).abs() <= 1e-9 * a.abs());
         let v = f.iter().map(|&f| track.esd1_mean(f, 8)).collect();
         Esd1Table { track: track.clone(), frequency_hz: f, esd1_m3_per_n2: v }
     }
 
-    /// ESD1 at `f` (Hz) by log–log interpolation.
+    /// The upper frequency of the table (Hz).
+    pub fn max_frequency_hz(&self) -> f64 {
+        *self.frequency_hz.last().unwrap_or(&0.0)
+    }
+
+    /// ESD1 at `f` (Hz) by log–log interpolation (extrapolation beyond the last point).
     pub fn at(&self, f: f64) -> f64 {
         let g = &self.frequency_hz;
         let v = &self.esd1_m3_per_n2;
-        if f <= g[0] {
+        if f <= g[0] || g.len() < 2 {
             return v[0];
         }
         let i = g.partition_point(|&x| x <= f).min(g.len() - 1).max(1);
         let t = (f.ln() - g[i - 1].ln()) / (g[i].ln() - g[i - 1].ln());
-        (v[i - 1].ln() * (1.0 - t) + v[i].ln() * t.min(1.0)).exp()
+        (v[i - 1].ln() * (1.0 - t) + v[i].ln() * t).exp()
     }
 }
 
@@ -181,21 +220,24 @@ fn lwa(levels: &[f64], bands: &[ThirdOctaveBand]) -> f64 {
 /// track. `progress(stage, fraction)` may cancel by returning false.
 ///
 /// # Errors
-/// [`SimulationError`].
+/// [`SimulationError`]: invalid parameters, cancellation, numerical trouble, or a result that is
+/// physically implausible ([`SimulationError::Implausible`]).
 pub fn simulate(
     params: &Params,
     tables: &mut TrackTables,
     esd1: &mut Option<Esd1Table>,
     progress: &mut dyn FnMut(&str, f64) -> bool,
 ) -> Result<SimulationReport, SimulationError> {
+    params.validate().map_err(|e| SimulationError::Setup(e.to_string()))?;
     let t0 = crate::wall_clock_s();
     let mut timings = SimulationTimings::default();
     let (table, stationary) = tables.ensure(params, progress)?;
     timings.track_tables = crate::wall_clock_s() - t0;
 
     let t = crate::wall_clock_s();
-    let (run_in, recorded) = step_counts(params);
-    let rough = roughness_profile(params, run_in + recorded)?;
+    let dt = table.key.time_step_s;
+    let (run_in, recorded) = step_counts(params, table.key.steps_per_bay);
+    let rough = roughness_profile(params, dt, run_in + recorded)?;
     let modes = wheel_modes(params);
     timings.roughness = crate::wall_clock_s() - t;
 
@@ -206,25 +248,161 @@ pub fn simulate(
     timings.time_stepping = crate::wall_clock_s() - t;
 
     let t = crate::wall_clock_s();
-    let fs = 1.0 / h.time_step_s;
     let track = Track::new(params);
-    let covers = |e: &Esd1Table| e.track == track && e.frequency_hz.last().is_some_and(|&f| f >= 0.5 * fs * (1.0 - 1e-9));
-    if !esd1.as_ref().is_some_and(covers) {
+    let fmax = ESD1_MAX_FREQUENCY_HZ;
+    let fits = |e: &Esd1Table| e.track == track && e.max_frequency_hz() == fmax;
+    if !esd1.as_ref().is_some_and(fits) {
         if !progress("ESD1", 0.0) {
             return Err(SimulationError::Cancelled);
         }
-        *esd1 = Some(Esd1Table::build(&track, 0.5 * fs));
+        *esd1 = Some(Esd1Table::build(&track, fmax));
     }
     let esd = esd1.as_ref().unwrap();
     timings.esd1 = crate::wall_clock_s() - t;
 
     let t = crate::wall_clock_s();
-    let report = assemble(params, &h, &hs, stationary, esd, table.noncausal_energy_fraction, recorded, timings)?;
-    let mut report = report;
+    let mut report = assemble(params, &h, &hs, table, stationary, esd, run_in, recorded, timings)?;
     report.timings_s.spectra = crate::wall_clock_s() - t;
     report.timings_s.total = crate::wall_clock_s() - t0;
+    report.warnings = plausibility(params, &report, table)?;
     progress("done", 1.0);
     Ok(report)
+}
+
+/// Share of the steps with contact loss above which a warning is given (any loss at all).
+pub const CONTACT_LOSS_WARNING_FRACTION: f64 = 0.0;
+/// Peak force over the preload above which a warning is given.
+pub const PEAK_FORCE_WARNING_RATIO: f64 = 3.0;
+/// The mean contact force must equal the preload within this fraction (the wheel's mean acceleration
+/// vanishes over a steady run); beyond it the run is numerically broken.
+pub const MEAN_FORCE_TOLERANCE: f64 = 0.02;
+/// A-weighted sound power per wheel above which a result is refused as implausible (dB(A) re 1 pW):
+/// far above any measured rolling noise (about 100–120 dB(A) per wheel at 300 km/h).
+pub const MAX_PLAUSIBLE_LWA_DB: f64 = 150.0;
+/// Excess of the time-domain L_WA over both the frequency-domain model and the smooth rail above which
+/// a result is refused (dB): parametric excitation adds a few dB, not tens.
+pub const MAX_PLAUSIBLE_EXCESS_DB: f64 = 20.0;
+/// Excess above which a warning is given (dB).
+pub const EXCESS_WARNING_DB: f64 = 6.0;
+
+/// Checks a finished run against what a passive system can do; returns the warnings, or an error for
+/// a result that cannot be physics (docs/theory.md §10).
+fn plausibility(params: &Params, r: &SimulationReport, table: &crate::track::moving::MovingIrfTable) -> Result<Vec<Warning>, SimulationError> {
+    use crate::params::sig;
+    let p = params.wheel.preload_n;
+    let implausible = |what: String| {
+        Err(SimulationError::Implausible(format!(
+            "{what}; this is numerical trouble, not a result (parameters: speed {} km/h, pads {} MN/m, \
+             spacing {} m, grid {} steps per bay)",
+            sig(params.speed_m_s * 3.6),
+            sig(params.support.pad_stiffness_n_m / 1e6),
+            sig(params.support.spacing_m),
+            r.grid.steps_per_bay
+        )))
+    };
+    let all_finite = r.force_psd_n2_per_hz.iter().chain(&r.force_psd_smooth_n2_per_hz).all(|x| x.is_finite())
+        && [r.lwa_time_db, r.lwa_freq_db, r.lwa_local_db, r.lwa_smooth_db].iter().all(|x| x.is_finite());
+    if !all_finite {
+        return implausible("the spectra contain non-finite values".into());
+    }
+    if (r.mean_force_n / p - 1.0).abs() > MEAN_FORCE_TOLERANCE {
+        return implausible(format!(
+            "the mean contact force {} N differs from the preload {} N by more than {} %",
+            sig(r.mean_force_n),
+            sig(p),
+            100.0 * MEAN_FORCE_TOLERANCE
+        ));
+    }
+    if r.lwa_time_db > MAX_PLAUSIBLE_LWA_DB || r.lwa_smooth_db > MAX_PLAUSIBLE_LWA_DB {
+        return implausible(format!(
+            "L_WA = {} dB(A) per wheel (smooth rail {} dB(A)) is above {MAX_PLAUSIBLE_LWA_DB} dB(A)",
+            sig(r.lwa_time_db),
+            sig(r.lwa_smooth_db)
+        ));
+    }
+    let reference = r.lwa_freq_db.max(r.lwa_local_db).max(r.lwa_smooth_db);
+    let excess = r.lwa_time_db - reference;
+    if excess > MAX_PLAUSIBLE_EXCESS_DB {
+        return implausible(format!(
+            "the time-domain L_WA exceeds the frequency-domain model and the smooth rail by {} dB",
+            sig(excess)
+        ));
+    }
+    let mut w = Vec::new();
+    if r.contact_loss_fraction > CONTACT_LOSS_WARNING_FRACTION {
+        w.push(Warning::new(
+            warnings::CONTACT_LOSS,
+            format!(
+                "the wheel lost contact in {} % of the steps: the roughness is large for this load, and the \
+                 linear frequency-domain model does not apply there",
+                sig(100.0 * r.contact_loss_fraction)
+            ),
+        ));
+    }
+    if r.max_force_n > PEAK_FORCE_WARNING_RATIO * p {
+        w.push(Warning::new(
+            warnings::PEAK_FORCE,
+            format!(
+                "the contact force peaks at {} kN, {} times the static load {} kN",
+                sig(r.max_force_n / 1e3),
+                sig(r.max_force_n / p),
+                sig(p / 1e3)
+            ),
+        ));
+    }
+    if excess > EXCESS_WARNING_DB {
+        w.push(Warning::new(
+            warnings::LARGE_TIME_DOMAIN_EXCESS,
+            format!("the time-domain L_WA exceeds the frequency-domain model by {} dB(A), more than parametric excitation usually adds", sig(excess)),
+        ));
+    }
+    w.extend(grid_warnings(params, table));
+    Ok(w)
+}
+
+/// Warnings about the numerical grid and the operating point, shared by the track and simulation
+/// reports.
+pub fn grid_warnings(params: &Params, table: &crate::track::moving::MovingIrfTable) -> Vec<Warning> {
+    use crate::params::sig;
+    let mut w = Vec::new();
+    let tail = table.tail_fraction(crate::track::report::DECAY_CHECK_CONTACT_COMPLIANCE_M_PER_N);
+    if tail > crate::track::report::MAX_TAIL_FRACTION {
+        w.push(Warning::new(
+            warnings::IRF_NOT_DECAYED,
+            format!(
+                "the rail's moving impulse response has not decayed within {} s (its last quarter still carries {} % \
+                 of the static compliance): low-frequency results are approximate",
+                sig(table.key.lags as f64 * table.key.time_step_s),
+                sig(100.0 * tail)
+            ),
+        ));
+    }
+    if !params.wheel.rigid {
+        let omega = crate::wheel::rotation_rad_s(params.speed_m_s, params.wheel.radius_m);
+        let (_, quasi) = crate::simulation::split_wheel_modes(&wheel_modes(params), omega, table.key.time_step_s);
+        if !quasi.is_empty() {
+            w.push(Warning::new(
+                warnings::WHEEL_MODES_QUASI_STATIC,
+                format!(
+                    "{} wheel mode(s) above {} Hz (0.4 × the sampling rate) act as static compliance in the time domain",
+                    quasi.len(),
+                    sig(crate::simulation::MAX_DYNAMIC_MODE_FRACTION_OF_FS / table.key.time_step_s)
+                ),
+            ));
+        }
+    }
+    let v_cr = params.critical_speed_m_s();
+    if params.speed_m_s > 0.5 * v_cr {
+        w.push(Warning::new(
+            warnings::NEAR_CRITICAL_SPEED,
+            format!(
+                "the speed is {} % of the track's critical speed {} km/h: the moving response differs strongly from the stationary one",
+                sig(100.0 * params.speed_m_s / v_cr),
+                sig(v_cr * 3.6)
+            ),
+        ));
+    }
+    w
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -232,12 +410,14 @@ fn assemble(
     params: &Params,
     h: &History,
     hs: &History,
+    table: &crate::track::moving::MovingIrfTable,
     stationary: &crate::track::moving::MovingIrfTable,
     esd: &Esd1Table,
-    noncausal: f64,
+    run_in: usize,
     recorded: usize,
     timings: SimulationTimings,
 ) -> Result<SimulationReport, SimulationError> {
+    let noncausal = table.noncausal_energy_fraction;
     let err = |e: crate::spectrum::SpectrumError| SimulationError::Setup(e.to_string());
     let fs = 1.0 / h.time_step_s;
     let seg = params.simulation.welch_segment.min(recorded.next_power_of_two() / 2).max(64);
@@ -249,8 +429,13 @@ fn assemble(
     let w2: Vec<f64> = freqs.iter().map(|f| (2.0 * std::f64::consts::PI * f).powi(2)).collect();
     let rail_v: Vec<f64> = pr.psd.iter().zip(&w2).map(|(p, w)| p * w).collect();
     let wheel_v: Vec<f64> = pw.psd.iter().zip(&w2).map(|(p, w)| p * w).collect();
-    // The Welch grid is an FFT grid of `seg` points: one FFT per load position gives α_r there.
-    let local = stationary.receptance_on_fft_grid(seg);
+    // The Welch grid is an FFT grid of `seg` points: one FFT per load position gives α_r there. The
+    // stationary kernel samples M times finer (M ≥ 1): an M·seg-point FFT has the same frequencies.
+    let over = (h.time_step_s / stationary.key.time_step_s).round() as usize;
+    let mut local = stationary.receptance_on_fft_grid(seg * over);
+    for row in &mut local {
+        row.truncate(seg / 2 + 1);
+    }
     let fd = frequency_domain(params, &local[..], &freqs)?;
     let esd_grid: Vec<f64> = freqs.iter().map(|&f| esd.at(f)).collect();
     let rad = &params.radiation;
@@ -314,6 +499,21 @@ fn assemble(
         time_step_s: h.time_step_s,
         recorded_steps: recorded,
         sleeper_passing_hz: params.speed_m_s / params.support.spacing_m,
+        grid: GridReport {
+            time_step_s: h.time_step_s,
+            sampling_rate_hz: fs,
+            steps_per_bay: table.key.steps_per_bay,
+            irf_positions_per_bay: table.key.positions_per_bay,
+            irf_length_s: table.key.lags as f64 * table.key.time_step_s,
+            irf_lags: table.key.lags,
+            irf_frequency_step_hz: table.key.effective_frequency_step_hz(),
+            irf_tail_fraction: table.tail_fraction(crate::track::report::DECAY_CHECK_CONTACT_COMPLIANCE_M_PER_N),
+            frequency_domain_time_step_s: stationary.key.time_step_s,
+            esd1_max_frequency_hz: esd.max_frequency_hz(),
+            run_in_steps: run_in,
+            recorded_steps: recorded,
+        },
+        warnings: Vec::new(),
         excerpt: TimeExcerpt {
             time_s: (0..excerpt_len).map(|k| k as f64 / fs).collect(),
             force_n: h.force_n[..excerpt_len].to_vec(),

@@ -69,6 +69,8 @@ pub enum SimulationError {
     ContactLostForWholeRun,
     /// The inputs could not be set up (message says which).
     Setup(String),
+    /// The run finished but its result cannot be physics (message says what and why).
+    Implausible(String),
 }
 
 impl std::fmt::Display for SimulationError {
@@ -81,6 +83,7 @@ impl std::fmt::Display for SimulationError {
             SimulationError::NotFinite { step } => write!(f, "numerical trouble: a non-finite value at step {step}"),
             SimulationError::ContactLostForWholeRun => write!(f, "the wheel lost contact for the whole run"),
             SimulationError::Setup(m) => write!(f, "{m}"),
+            SimulationError::Implausible(m) => write!(f, "implausible result: {m}"),
         }
     }
 }
@@ -200,13 +203,16 @@ pub fn run(
     // wheel deflected by P, wheel mass at rest where these close the contact.
     let static_rail = history(&force, 0) + kernel.lag0[0] * p_n;
     let delta0 = hertz.compression(p_n);
-    let mut elastic = if modes.is_empty() {
+    let omega = rotation_rad_s(params.speed_m_s, params.wheel.radius_m);
+    let (dynamic, quasi_static) = split_wheel_modes(modes, omega, dt);
+    // Modes too high for the time step act as their static compliance, instantaneously.
+    let residual: f64 = quasi_static.iter().map(|m| 1.0 / (m.modal_mass_kg * m.omega() * m.omega())).sum();
+    let mut elastic = if dynamic.is_empty() {
         None
     } else {
-        let omega = rotation_rad_s(params.speed_m_s, params.wheel.radius_m);
-        Some(ElasticWheelStepper::new(modes, omega, dt, p_n).map_err(|e| SimulationError::Setup(e.to_string()))?)
+        Some(ElasticWheelStepper::new(&dynamic, omega, dt, p_n).map_err(|e| SimulationError::Setup(e.to_string()))?)
     };
-    let u_w0 = elastic.as_ref().map_or(0.0, |e| e.displacement());
+    let u_w0 = elastic.as_ref().map_or(0.0, |e| e.displacement()) + residual * p_n;
     let y_m0 = delta0 + u_w0 + static_rail - roughness_m[0];
     let mut mass = RigidWheelStepper::new(params.wheel.mass_kg, p_n, dt, y_m0)
         .map_err(|e| SimulationError::Setup(e.to_string()))?;
@@ -232,6 +238,7 @@ pub fn run(
         // Every displacement = free part + compliance × current force (δ = y_m − u_w − y_r + r).
         let y_free = mass.history();
         let (u_free, alpha_w) = elastic.as_ref().map_or((0.0, 0.0), |e| (e.history(), e.instantaneous_compliance()));
+        let alpha_w = alpha_w + residual;
         let r_free = history(&force, pos);
         let alpha_r = kernel.lag0[pos];
         let delta_free = y_free - u_free - r_free + roughness_m[k];
@@ -241,7 +248,7 @@ pub fn run(
             .map_err(|e| SimulationError::NoConvergence { step: k, message: e.to_string() })?;
         let f = sol.force_n;
         let y_m = mass.advance(f);
-        let u_w = elastic.as_mut().map_or(0.0, |e| e.advance(f));
+        let u_w = elastic.as_mut().map_or(0.0, |e| e.advance(f)) + residual * f;
         let y_r = r_free + alpha_r * f;
         if !(f.is_finite() && y_m.is_finite() && y_r.is_finite() && u_w.is_finite()) {
             return Err(SimulationError::NotFinite { step: k });
@@ -266,9 +273,29 @@ pub fn run(
     Ok(out)
 }
 
-/// Steps of run-in and of the recorded part for a parameter set (whole bays).
-pub fn step_counts(params: &Params) -> (usize, usize) {
-    let s = params.simulation.steps_per_bay;
+/// Highest modal frequency, as a fraction of the sampling rate, that the loop steps dynamically.
+///
+/// The modal recursion is exact for a force that is linear over each step, but a lightly damped mode
+/// above the Nyquist frequency aliases to a negative frequency, where the sampled receptance has the
+/// wrong sign of dissipation: coupled through the stiff contact spring, the loop then gains energy
+/// every step (the 100 km/h blow-up of an elastic wheel on a coarse grid). Modes whose frequency seen
+/// by the contact, `f_r + nΩ/2π`, lies above `0.4 f_s` (well inside the Nyquist limit) are therefore
+/// represented by their static compliance `1/(m_r ω_r²)` (docs/theory.md §5.3). The automatic grid
+/// samples at ≥ 16.9 kHz, so every mode of the default table (≤ 4.7 kHz) is stepped dynamically.
+pub const MAX_DYNAMIC_MODE_FRACTION_OF_FS: f64 = 0.4;
+
+/// The modes the loop steps dynamically and those it treats as static compliance (see
+/// [`MAX_DYNAMIC_MODE_FRACTION_OF_FS`]), for rotation `rotation_rad_s` and time step `dt_s`.
+pub fn split_wheel_modes(modes: &[WheelMode], rotation_rad_s: f64, dt_s: f64) -> (Vec<WheelMode>, Vec<WheelMode>) {
+    let limit = MAX_DYNAMIC_MODE_FRACTION_OF_FS / dt_s;
+    modes.iter().cloned().partition(|m| {
+        m.frequency_hz + m.nodal_diameters as f64 * rotation_rad_s / (2.0 * std::f64::consts::PI) <= limit
+    })
+}
+
+/// Steps of run-in and of the recorded part for a parameter set (whole bays of `steps_per_bay`).
+pub fn step_counts(params: &Params, steps_per_bay: usize) -> (usize, usize) {
+    let s = steps_per_bay;
     let bays = (params.simulation.duration_s * params.speed_m_s / params.support.spacing_m).ceil() as usize;
     (params.simulation.run_in_bays * s, bays.max(1) * s)
 }
@@ -299,16 +326,16 @@ pub fn roughness_psd(params: &Params) -> Result<Option<crate::roughness::Roughne
         .map_err(|e| SimulationError::Setup(e.to_string()))
 }
 
-/// The roughness under the wheel at every step (m): synthesized from the spectrum with the seed, or
-/// zero for a smooth rail.
+/// The roughness under the wheel at every step of `time_step_s` (m): synthesized from the spectrum
+/// with the seed, or zero for a smooth rail.
 ///
 /// # Errors
 /// A message if the spectrum cannot be synthesized.
-pub fn roughness_profile(params: &Params, steps: usize) -> Result<Vec<f64>, SimulationError> {
+pub fn roughness_profile(params: &Params, time_step_s: f64, steps: usize) -> Result<Vec<f64>, SimulationError> {
     let Some(psd) = roughness_psd(params)? else {
         return Ok(vec![0.0; steps]);
     };
-    let dx = params.speed_m_s * params.time_step_s();
+    let dx = params.speed_m_s * time_step_s;
     let profile = psd.synthesize(dx, steps, params.roughness.seed).map_err(|e| SimulationError::Setup(e.to_string()))?;
     Ok((0..steps).map(|j| profile.at(j)).collect())
 }

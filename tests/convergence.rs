@@ -11,10 +11,10 @@ use rollnoise::track::moving::{MovingIrfKey, MovingIrfTable};
 /// same time (4096 samples at 128 steps per bay) whatever the step.
 fn force_bands(p: &Params) -> Vec<(f64, f64)> {
     let table = MovingIrfTable::build(&MovingIrfKey::for_params(p), &mut |_| true).unwrap();
-    let (run_in, recorded) = step_counts(p);
-    let rough = roughness_profile(p, run_in + recorded).unwrap();
+    let (run_in, recorded) = step_counts(p, p.grid().steps_per_bay);
+    let rough = roughness_profile(p, p.time_step_s(), run_in + recorded).unwrap();
     let h = run(p, &table, &wheel_modes(p), &rough, run_in, recorded, &mut |_| true).unwrap();
-    let seg = 4096 * p.simulation.steps_per_bay / 128;
+    let seg = 4096 * p.grid().steps_per_bay / 128;
     let psd = welch_psd(&h.force_n, 1.0 / h.time_step_s, seg).unwrap();
     let bands = third_octave_bands(100.0, 5000.0).unwrap();
     let ms = band_mean_squares(&psd.frequencies_hz, &psd.psd, &bands).unwrap();
@@ -35,7 +35,7 @@ fn worst(a: &[(f64, f64)], b: &[(f64, f64)], fmax: f64) -> (f64, f64) {
 fn halving_the_time_step_changes_force_levels_less_than_half_a_db_below_3_khz() {
     let p = Params::default();
     let mut fine = p.clone();
-    fine.simulation.steps_per_bay = 256;
+    fine.simulation.steps_per_bay = Some(256);
     let (a, b) = (force_bands(&p), force_bands(&fine));
     let (f, d) = worst(&a, &b, 3000.0);
     eprintln!("Δt halving: worst {d:.3} dB at {f} Hz\n128: {a:?}\n256: {b:?}");
@@ -48,8 +48,8 @@ fn halving_the_time_step_changes_force_levels_less_than_half_a_db_below_3_khz() 
 fn doubling_the_irf_length_changes_force_levels_less_than_a_fifth_of_a_db() {
     let p = Params::default();
     let mut long = p.clone();
-    long.simulation.irf_length_s = 2.0 * p.simulation.irf_length_s;
-    long.simulation.irf_frequency_step_hz = 0.5 * p.simulation.irf_frequency_step_hz;
+    long.simulation.irf_length_s = Some(2.0 * p.grid().irf_length_s);
+    long.simulation.irf_frequency_step_hz = Some(0.5 * p.grid().irf_frequency_step_hz);
     let (a, b) = (force_bands(&p), force_bands(&long));
     let (f, d) = worst(&a, &b, 5000.0);
     eprintln!("IRF doubling: worst {d:.3} dB at {f} Hz");

@@ -52,7 +52,7 @@ fn moving_kernel_tends_to_stationary_as_speed_vanishes() {
         let mut p = Params::default();
         p.damping.model = DampingModel::Viscous;
         p.speed_m_s = speed;
-        p.simulation.steps_per_bay = steps;
+        p.simulation.steps_per_bay = Some(steps);
         p.validate().unwrap();
         let key = MovingIrfKey::for_params(&p);
         let mut still = key.clone();
@@ -83,7 +83,7 @@ fn irf_length_and_frequency_step_are_converged() {
     let mut fine = MovingIrfKey::for_params(&p);
     fine.frequency_step_hz *= 0.5;
     let fine = build(&fine);
-    let mid = p.simulation.irf_positions_per_bay / 2;
+    let mid = p.grid().irf_positions_per_bay / 2;
     for f in rollnoise::track::log_grid(100.0, 5000.0, 40) {
         for q in [0, mid] {
             let b = db(base.receptance(q, f).norm());
@@ -105,7 +105,7 @@ fn forward_speed_splits_the_pinned_pinned_peak() {
     let table = build(&MovingIrfKey::for_params(&p));
     let fpp = track.locate_pinned_pinned_hz();
     let half_split = p.speed_m_s / (2.0 * p.support.spacing_m);
-    let q = p.simulation.irf_positions_per_bay / 2;
+    let q = p.grid().irf_positions_per_bay / 2;
     let peak_in = |lo: f64, hi: f64| {
         let grid = rollnoise::track::log_grid(lo, hi, 200);
         let (i, _) = grid

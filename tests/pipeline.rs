@@ -107,8 +107,8 @@ fn uniform_track_and_small_roughness_make_the_models_coincide() {
     p.support.pad_stiffness_n_m *= scale;
     p.support.ballast_stiffness_n_m *= scale;
     p.support.sleeper_mass_kg *= scale;
-    p.simulation.steps_per_bay = 16;
-    p.simulation.irf_positions_per_bay = 8;
+    p.simulation.steps_per_bay = Some(16);
+    p.simulation.irf_positions_per_bay = Some(8);
     p.simulation.run_in_bays = 280;
     p.simulation.welch_segment = 4096;
     p.roughness.offset_db = -20.0;

@@ -37,11 +37,11 @@ fn rigid() -> Params {
 fn mean_force_equals_preload_over_whole_bays() {
     let p = rigid();
     let t = table(&p);
-    let (run_in, recorded) = step_counts(&p);
+    let (run_in, recorded) = step_counts(&p, p.grid().steps_per_bay);
     let h = smooth_run(&p, &t, run_in, recorded);
     let mean = h.force_n.iter().sum::<f64>() / h.force_n.len() as f64;
     assert!((mean / p.wheel.preload_n - 1.0).abs() < 1e-3, "mean {mean}");
-    let rough = rollnoise::simulation::roughness_profile(&p, run_in + recorded).unwrap();
+    let rough = rollnoise::simulation::roughness_profile(&p, p.time_step_s(), run_in + recorded).unwrap();
     let h = run(&p, &t, &[], &rough, run_in, recorded, &mut |_| true).unwrap();
     let mean = h.force_n.iter().sum::<f64>() / h.force_n.len() as f64;
     assert!((mean / p.wheel.preload_n - 1.0).abs() < 1e-3, "rough mean {mean}");
@@ -64,7 +64,7 @@ fn smooth_rail_on_uniform_track_gives_constant_force() {
 fn smooth_rail_response_is_bay_periodic_after_run_in() {
     let p = rigid();
     let t = table(&p);
-    let s = p.simulation.steps_per_bay;
+    let s = p.grid().steps_per_bay;
     let h = smooth_run(&p, &t, 35 * s, 20 * s);
     let amp = h.force_n.iter().map(|f| (f - p.wheel.preload_n).abs()).fold(0.0, f64::max);
     assert!(amp > 100.0, "parametric excitation must vary the force: {amp} N");
@@ -96,7 +96,7 @@ fn smooth_rail_response_is_bay_periodic_after_run_in() {
 fn tiny_sinusoidal_roughness_matches_linear_receptance_formula() {
     let p = rigid();
     let t = uniform(table(&p));
-    let s = p.simulation.steps_per_bay;
+    let s = p.grid().steps_per_bay;
     let dt = t.key.time_step_s;
     let recorded = 64 * s;
     let run_in = 35 * s;
@@ -135,9 +135,9 @@ fn tiny_sinusoidal_roughness_matches_linear_receptance_formula() {
 fn results_do_not_depend_on_run_in() {
     let p = rigid();
     let t = table(&p);
-    let s = p.simulation.steps_per_bay;
+    let s = p.grid().steps_per_bay;
     let recorded = 30 * s;
-    let base = rollnoise::simulation::roughness_profile(&p, 35 * s + recorded).unwrap();
+    let base = rollnoise::simulation::roughness_profile(&p, p.time_step_s(), 35 * s + recorded).unwrap();
     let mut longer = vec![0.0; 25 * s];
     longer.extend_from_slice(&base);
     let a = run(&p, &t, &[], &base, 35 * s, recorded, &mut |_| true).unwrap();
@@ -153,7 +153,7 @@ fn results_do_not_depend_on_run_in() {
 fn loss_of_contact_is_reported() {
     let p = rigid();
     let t = table(&p);
-    let s = p.simulation.steps_per_bay;
+    let s = p.grid().steps_per_bay;
     let rough: Vec<f64> = (0..12 * s).map(|k| if k < 2 * s { 0.0 } else { -1.0 }).collect();
     let e = run(&p, &t, &[], &rough, 2 * s, 10 * s, &mut |_| true).unwrap_err();
     assert!(e.to_string().contains("lost contact"), "{e}");

@@ -570,10 +570,10 @@ fn table_at_every_step() -> &'static MovingIrfTable {
     static T: OnceLock<MovingIrfTable> = OnceLock::new();
     T.get_or_init(|| {
         let mut p = viscous_params();
-        p.simulation.irf_positions_per_bay = p.simulation.steps_per_bay;
+        p.simulation.irf_positions_per_bay = Some(p.grid().steps_per_bay);
         let t = Instant::now();
         let table = MovingIrfTable::build(&MovingIrfKey::for_params(&p), &mut |_| true).unwrap();
-        eprintln!("rollnoise table, {} positions/bay: {:.1} s", p.simulation.steps_per_bay, t.elapsed().as_secs_f64());
+        eprintln!("rollnoise table, {} positions/bay: {:.1} s", p.grid().steps_per_bay, t.elapsed().as_secs_f64());
         table
     })
 }
@@ -582,7 +582,7 @@ fn table_at_every_step() -> &'static MovingIrfTable {
 /// 32 elements per bay, 500 sub-steps; converged to 2e-6, see
 /// [`loop_with_exact_lag0_weight_matches_fe_time_integration`]).
 fn exact_lag0(p: &Params) -> Vec<f64> {
-    let s = p.simulation.steps_per_bay;
+    let s = p.grid().steps_per_bay;
     let l = p.support.spacing_m;
     let xs: Vec<f64> = (0..s).map(|q| q as f64 * l / s as f64).collect();
     fe_lag0(p, p.time_step_s(), &xs, 8, 32, 500)
@@ -590,7 +590,7 @@ fn exact_lag0(p: &Params) -> Vec<f64> {
 
 /// rollnoise's loop on a smooth rail (rigid wheel, viscous damping), as in the module docs.
 fn rollnoise_run(p: &Params, table: &MovingIrfTable) -> rollnoise::simulation::History {
-    let s = p.simulation.steps_per_bay;
+    let s = p.grid().steps_per_bay;
     assert_eq!(table.key.steps_per_bay, s);
     assert!((table.key.time_step_s - p.support.spacing_m / (p.speed_m_s * s as f64)).abs() < 1e-15);
     let rough = vec![0.0; (RUN_IN_BAYS + RECORDED_BAYS) * s];
@@ -719,8 +719,8 @@ fn fe_reference_is_converged_in_time_step_mesh_and_length() {
 #[test]
 fn loop_with_exact_lag0_weight_matches_fe_time_integration() {
     let mut p = viscous_params();
-    p.simulation.irf_positions_per_bay = p.simulation.steps_per_bay;
-    let s = p.simulation.steps_per_bay;
+    p.simulation.irf_positions_per_bay = Some(p.grid().steps_per_bay);
+    let s = p.grid().steps_per_bay;
     let l = p.support.spacing_m;
     let w0 = exact_lag0(&p);
     let finer = fe_lag0(&p, p.time_step_s(), &[0.0, 0.5 * l], 16, 64, 2000);
@@ -752,7 +752,7 @@ fn loop_with_exact_lag0_weight_matches_fe_time_integration() {
 #[test]
 fn loop_with_kernel_as_built_matches_fe_time_integration() {
     let mut p = viscous_params();
-    p.simulation.irf_positions_per_bay = p.simulation.steps_per_bay;
+    p.simulation.irf_positions_per_bay = Some(p.grid().steps_per_bay);
     let table = table_at_every_step();
     let w0 = exact_lag0(&p);
     let dev: Vec<f64> = table.weights.iter().zip(&w0).map(|(w, e)| 100.0 * (w[0] / e - 1.0)).collect();
@@ -762,7 +762,7 @@ fn loop_with_kernel_as_built_matches_fe_time_integration() {
         dev[dev.len() / 2]
     );
     let h = rollnoise_run(&p, table);
-    let rn = harmonics(&h.force_n, p.simulation.steps_per_bay, N_HARM);
+    let rn = harmonics(&h.force_n, p.grid().steps_per_bay, N_HARM);
     let rows = compare_table("rollnoise (128 positions/bay, kernel as built) vs FE (512 steps/bay)", &rn, &fe_harmonics(512));
     let dm = compare_mean_deflection(&h);
     assert!(dm.abs() < 1e-3, "mean rail deflection differs by {dm}");
@@ -791,8 +791,8 @@ fn default_loop_matches_fe_time_integration() {
     let t = Instant::now();
     let table = MovingIrfTable::build(&MovingIrfKey::for_params(&p), &mut |_| true).unwrap();
     let h = rollnoise_run(&p, &table);
-    eprintln!("rollnoise, default {} positions/bay: table + loop {:.1} s", p.simulation.irf_positions_per_bay, t.elapsed().as_secs_f64());
-    let rn = harmonics(&h.force_n, p.simulation.steps_per_bay, N_HARM);
+    eprintln!("rollnoise, default {} positions/bay: table + loop {:.1} s", p.grid().irf_positions_per_bay, t.elapsed().as_secs_f64());
+    let rn = harmonics(&h.force_n, p.grid().steps_per_bay, N_HARM);
     let fe = fe_harmonics(512);
     let rows = compare_table("rollnoise (default grid) vs FE (512 steps/bay)", &rn, &fe);
     let top = fe.iter().map(|z| db(*z)).fold(f64::NEG_INFINITY, f64::max);

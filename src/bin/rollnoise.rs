@@ -364,7 +364,7 @@ fn bench(p: &Params, repeat: usize) -> Result<String, String> {
     let key = MovingIrfKey::for_params(p);
     let (irf_s, table) = timed(repeat, || MovingIrfTable::build(&key, &mut |_| true).map_err(|_| "cancelled".to_string()))?;
     let (sim_s, report) = timed(repeat, || simulate(p, &mut TrackTables::default(), &mut None, &mut |_, _| true).map_err(|e| e.to_string()))?;
-    let steps = report.recorded_steps + p.simulation.run_in_bays * p.simulation.steps_per_bay;
+    let steps = report.grid.recorded_steps + report.grid.run_in_steps;
     let mut tables = TrackTables::default();
     let mut esd1 = None;
     simulate(p, &mut tables, &mut esd1, &mut |_, _| true).map_err(|e| e.to_string())?;

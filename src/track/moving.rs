@@ -94,17 +94,21 @@ pub fn sinc(x: f64) -> f64 {
 }
 
 impl MovingIrfKey {
-    /// Key for the simulation grid of a parameter set: Δt = L/(v·steps), lags = ⌈irf_length/Δt⌉.
+    /// Key for the simulation grid of a parameter set ([`crate::grid::SimulationGrid`]).
     pub fn for_params(params: &crate::params::Params) -> MovingIrfKey {
-        let dt = params.time_step_s();
+        Self::for_grid(params, &params.grid())
+    }
+
+    /// Key for a given grid of a parameter set: Δt, S and Q of the grid, lags = ⌈T/Δt⌉.
+    pub fn for_grid(params: &crate::params::Params, grid: &crate::grid::SimulationGrid) -> MovingIrfKey {
         MovingIrfKey {
             track: Track::new(params),
             speed_m_s: params.speed_m_s,
-            steps_per_bay: params.simulation.steps_per_bay,
-            positions_per_bay: params.simulation.irf_positions_per_bay,
-            lags: (params.simulation.irf_length_s / dt).ceil() as usize,
-            frequency_step_hz: params.simulation.irf_frequency_step_hz,
-            time_step_s: dt,
+            steps_per_bay: grid.steps_per_bay,
+            positions_per_bay: grid.irf_positions_per_bay,
+            lags: grid.irf_lags,
+            frequency_step_hz: grid.irf_frequency_step_hz,
+            time_step_s: grid.time_step_s,
         }
     }
 
@@ -388,6 +392,44 @@ impl MovingIrfTable {
     pub fn mean_receptance(&self, frequency_hz: f64) -> C {
         let n = self.weights.len();
         (0..n).map(|q| self.receptance(q, frequency_hz)).sum::<C>() / n as f64
+    }
+
+    /// How far the kernel has not decayed by its last lag: the relative change of the contact's
+    /// series compliance (rail plus Hertz spring) that dropping the IRF's last quarter would make, as
+    /// an RMS over each third-octave band from 20 Hz to 5 kHz (8 frequencies a band), the largest over
+    /// bands and tabulated positions (docs/theory.md §6.1):
+    /// `max √(⟨|Σ_{m ≥ 3M/4} w(m) e^{−i2πf mΔt}|²⟩ / ⟨|Σ_m w(m) e^{−i2πf mΔt} + c_H|²⟩)`, with
+    /// `c_H = contact_compliance_m_per_n`. The contact force responds to that sum. For a tail that
+    /// decays within a quarter of the IRF this bounds the error of ending the IRF where it ends; a
+    /// much slower decay is underestimated (docs/theory.md §6.1 says when that happens).
+    pub fn tail_fraction(&self, contact_compliance_m_per_n: f64) -> f64 {
+        let dt = self.key.time_step_s;
+        let mut worst = 0.0f64;
+        for band in -17..=7 {
+            let centre = 1000.0 * 10f64.powf(band as f64 / 10.0);
+            let freqs: Vec<f64> = (0..8).map(|i| centre * 10f64.powf((i as f64 + 0.5) / 80.0 - 0.05)).collect();
+            for w in &self.weights {
+                let start = 3 * w.len() / 4;
+                let (mut num, mut den) = (0.0, 0.0);
+                for &f in &freqs {
+                    let step = C::from_polar(1.0, -2.0 * PI * f * dt);
+                    let (mut head, mut tail) = (C::new(0.0, 0.0), C::new(0.0, 0.0));
+                    let mut ph = C::new(1.0, 0.0);
+                    for (m, &x) in w.iter().enumerate() {
+                        if m < start {
+                            head += x * ph;
+                        } else {
+                            tail += x * ph;
+                        }
+                        ph *= step;
+                    }
+                    num += tail.norm_sqr();
+                    den += (head + tail + contact_compliance_m_per_n).norm_sqr();
+                }
+                worst = worst.max((num / den.max(1e-300)).sqrt());
+            }
+        }
+        worst
     }
 
     /// Memory held by the weights (bytes).

@@ -108,14 +108,35 @@ impl Track {
 
 
 /// The moving and the stationary (v = 0) causal kernels of one track on one time grid. A run that
-/// changes only roughness or wheel parameters finds both here and does not rebuild them.
+/// changes only roughness or wheel parameters finds both here and does not rebuild them. Each table
+/// is stored with the key it was asked for (the automatic grid may have lengthened the moving IRF
+/// after its decay check), so a cached table is returned exactly when a fresh build would give it.
 #[derive(Clone, Debug, Default)]
 pub struct TrackTables {
     pub moving: Option<MovingIrfTable>,
     pub stationary: Option<MovingIrfTable>,
+    /// The key each cached table was requested with.
+    requested: Option<(MovingIrfKey, bool)>,
     /// How many tables have been built (for reports and tests of the cache).
     pub builds: usize,
 }
+
+/// Largest [`MovingIrfTable::tail_fraction`] accepted by the automatic grid: dropping the IRF's last
+/// quarter may change the band-RMS series compliance by at most 5 % (docs/theory.md §6.1). Table 1
+/// at 0.05 s: 2.6 % (and doubling the length changes its band force levels by ≤ 0.01 dB,
+/// `tests/convergence.rs`); 10 MN/m pads: 6.8 % at 0.05 s, 0.4 % at 0.1 s.
+pub const MAX_TAIL_FRACTION: f64 = 5e-2;
+
+/// The Hertz compliance used in the decay check (m/N): that of the stiffest contact the accepted
+/// inputs allow (4 GN/m: 300 kN on the stiffest steel and smallest radii), so that the check is
+/// conservative for every wheel and depends on the track alone (a wheel change never changes the
+/// grid, hence never rebuilds the track tables).
+pub const DECAY_CHECK_CONTACT_COMPLIANCE_M_PER_N: f64 = 2.5e-10;
+
+/// Oversampling of the frequency-domain model's stationary kernel relative to the time grid, so that
+/// its receptance is free of the time grid's aliasing at every band (docs/theory.md §7.1): the
+/// smallest integer M with `M f_s ≥ FD_MIN_SAMPLING_RATE_HZ`.
+pub const FD_MIN_SAMPLING_RATE_HZ: f64 = 16_000.0;
 
 impl TrackTables {
     /// The tables for `params`, reusing the cached ones when their keys match.
@@ -127,19 +148,37 @@ impl TrackTables {
         params: &Params,
         progress: &mut dyn FnMut(&str, f64) -> bool,
     ) -> Result<(&MovingIrfTable, &MovingIrfTable), Cancelled> {
-        let key = MovingIrfKey::for_params(params);
-        if self.moving.as_ref().map(|t| &t.key) != Some(&key) {
+        let grid = params.grid();
+        let key = MovingIrfKey::for_grid(params, &grid);
+        let wanted = Some((key.clone(), grid.irf_length_auto));
+        if self.requested != wanted || self.moving.is_none() || self.stationary.is_none() {
             self.moving = None;
-            self.moving = Some(MovingIrfTable::build(&key, &mut |x| progress("moving impulse response", x))?);
-            self.builds += 1;
-        }
-        let mut skey = key;
-        skey.speed_m_s = 0.0;
-        if self.stationary.as_ref().map(|t| &t.key) != Some(&skey) {
             self.stationary = None;
-            self.stationary =
-                Some(MovingIrfTable::build(&skey, &mut |x| progress("causal stationary receptance", x))?);
+            self.requested = None;
+            let mut g = grid.clone();
+            let mut table = MovingIrfTable::build(&key, &mut |x| progress("moving impulse response", x))?;
             self.builds += 1;
+            // The automatic grid lengthens the IRF while its tail has not decayed.
+            while grid.irf_length_auto
+                && table.tail_fraction(DECAY_CHECK_CONTACT_COMPLIANCE_M_PER_N) > MAX_TAIL_FRACTION
+                && 2.0 * g.irf_length_s <= crate::grid::IRF_LENGTH_MAX_S * (1.0 + 1e-9)
+            {
+                g = g.with_longer_irf(params);
+                let longer = MovingIrfKey::for_grid(params, &g);
+                table = MovingIrfTable::build(&longer, &mut |x| progress("moving impulse response (longer)", x))?;
+                self.builds += 1;
+            }
+            let mut skey = table.key.clone();
+            let over = (FD_MIN_SAMPLING_RATE_HZ * skey.time_step_s).ceil().max(1.0) as usize;
+            skey.speed_m_s = 0.0;
+            skey.steps_per_bay *= over;
+            skey.time_step_s /= over as f64;
+            skey.lags = (g.irf_length_s / skey.time_step_s).ceil() as usize;
+            let stationary = MovingIrfTable::build(&skey, &mut |x| progress("causal stationary receptance", x))?;
+            self.builds += 1;
+            self.moving = Some(table);
+            self.stationary = Some(stationary);
+            self.requested = wanted;
         }
         Ok((self.moving.as_ref().unwrap(), self.stationary.as_ref().unwrap()))
     }
