@@ -12,6 +12,7 @@ pub mod charts;
 pub mod contact;
 pub mod damping;
 pub mod frequency_domain;
+pub mod input;
 pub mod json;
 pub mod params;
 pub mod pipeline;

@@ -7,7 +7,9 @@
 //! Field names are part of the command-line and JSON contract (`rail.youngs_modulus_pa`, …): add, never
 //! rename.
 
+use crate::input::{cut, cut_quoted, describe, display_number, parse_path, path_string, JsonText, Seg, Target};
 use serde::{Deserialize, Serialize};
+use serde_json::Value;
 use std::fmt;
 
 /// Rail: uniform Euler beam (paper §2.1, Table 1).
@@ -225,8 +227,47 @@ pub enum ParamError {
     OutOfRange { field: String, unit: &'static str, allowed: String, value: f64 },
     /// A key that names no parameter.
     UnknownField { field: String },
-    /// A value of the wrong kind, or unreadable input.
+    /// A value of the wrong kind, or unreadable input. An empty `field` is the whole input.
     Invalid { field: String, message: String },
+    /// A text that is not JSON.
+    Syntax { message: String },
+    /// One of the above at a place in a JSON text: line and column from 1, in characters.
+    At { line: usize, column: usize, error: Box<ParamError> },
+}
+
+impl ParamError {
+    /// Line and column in the JSON text, where the error has them.
+    pub fn position(&self) -> Option<(usize, usize)> {
+        match self {
+            ParamError::At { line, column, .. } => Some((*line, *column)),
+            _ => None,
+        }
+    }
+
+    /// The error without its position (for text that the user did not write, e.g. the page's).
+    pub fn without_position(self) -> ParamError {
+        match self {
+            ParamError::At { error, .. } => error.without_position(),
+            e => e,
+        }
+    }
+
+    /// The dotted key the error is about (empty for the whole input or a syntax error).
+    pub fn field(&self) -> &str {
+        match self {
+            ParamError::OutOfRange { field, .. } | ParamError::UnknownField { field } | ParamError::Invalid { field, .. } => field,
+            ParamError::Syntax { .. } => "",
+            ParamError::At { error, .. } => error.field(),
+        }
+    }
+
+    /// `self` at the place of `path` in `doc`, if `doc` has that path.
+    fn located(self, doc: &JsonText, path: &[Seg], target: Target) -> ParamError {
+        match doc.locate(path, target) {
+            Some((line, column)) => ParamError::At { line, column, error: Box::new(self) },
+            None => self,
+        }
+    }
 }
 
 impl fmt::Display for ParamError {
@@ -234,10 +275,23 @@ impl fmt::Display for ParamError {
         match self {
             ParamError::OutOfRange { field, unit, allowed, value } => {
                 let unit = if unit.is_empty() { String::new() } else { format!(" {unit}") };
-                write!(f, "{field} = {value}{unit} is out of range: allowed {allowed}{unit}")
+                let value = display_number(*value);
+                write!(f, "{} = {value}{unit} is out of range: allowed {allowed}{unit}", cut(field))
             }
-            ParamError::UnknownField { field } => write!(f, "{field}: no such parameter"),
-            ParamError::Invalid { field, message } => write!(f, "{field}: {message}"),
+            ParamError::UnknownField { field } => write!(f, "{}: no such parameter", cut(field)),
+            ParamError::Invalid { field, message } => {
+                let message = cut_quoted(message);
+                // One prefix only: a message that already names its field ("roughness spectrum: …",
+                // "roughness.offset_db = …") is not prefixed again.
+                let named = message.strip_prefix(field.as_str()).is_some_and(|rest| rest.is_empty() || rest.starts_with([' ', ':', '.', '[']));
+                if field.is_empty() || named {
+                    write!(f, "{message}")
+                } else {
+                    write!(f, "{}: {message}", cut(field))
+                }
+            }
+            ParamError::Syntax { message } => write!(f, "not valid JSON: {}", cut_quoted(message)),
+            ParamError::At { line, column, error } => write!(f, "line {line}, column {column}: {error}"),
         }
     }
 }
@@ -349,56 +403,56 @@ impl Params {
         Ok(())
     }
 
-    /// Parse parameters from JSON; missing keys take their defaults, unknown keys are errors.
+    /// Parse parameters from a JSON object; missing keys take their defaults.
+    ///
+    /// Strict: the text is one JSON object (a leading UTF-8 byte-order mark is skipped), no object
+    /// has a key twice, groups are objects and every value is of its parameter's kind.
     ///
     /// # Errors
-    /// Malformed JSON, unknown keys or wrong types ([`ParamError::Invalid`]); out-of-range values.
+    /// Malformed JSON ([`ParamError::Syntax`]), a duplicate key or a value of the wrong kind
+    /// ([`ParamError::Invalid`]), an unknown key, or a value out of range; each names its dotted key
+    /// and sits in [`ParamError::At`] with the line and column in `text` where the text has it.
     pub fn from_json(text: &str) -> Result<Params, ParamError> {
-        let p: Params = serde_json::from_str(text)
-            .map_err(|e| ParamError::Invalid { field: "params".into(), message: e.to_string() })?;
-        p.validate()?;
-        Ok(p)
+        read_params(text, false)
     }
 
-    /// Apply `dotted.key=value` overrides (values are JSON literals, or bare words as strings) and
-    /// validate the result.
+    /// As [`Params::from_json`], or a saved run: an object with a `params` key (the output of
+    /// `rollnoise simulate`, the page's export), whose `params` are read.
     ///
     /// # Errors
-    /// An unknown key, a value of the wrong type, or a value out of range.
+    /// As [`Params::from_json`]; positions are those of the whole text.
+    pub fn from_json_file(text: &str) -> Result<Params, ParamError> {
+        read_params(text, true)
+    }
+
+    /// Apply `dotted.key=value` overrides (see [`parse_override`]) and validate the result.
+    ///
+    /// # Errors
+    /// A malformed item, an unknown key, a value of the wrong kind, or a value out of range.
     pub fn with_overrides(&self, overrides: &[String]) -> Result<Params, ParamError> {
+        let schema = defaults_tree();
         let mut tree = serde_json::to_value(self).expect("parameters serialise");
         for item in overrides {
-            let (key, raw) = item.split_once('=').ok_or_else(|| ParamError::Invalid {
-                field: item.clone(),
-                message: "expected dotted.key=value".into(),
-            })?;
-            let key = key.trim();
-            let value: serde_json::Value = serde_json::from_str(raw.trim())
-                .unwrap_or_else(|_| serde_json::Value::String(raw.trim().to_string()));
-            let mut node = &mut tree;
-            let parts: Vec<&str> = key.split('.').collect();
-            for (i, part) in parts.iter().enumerate() {
-                let obj = node
-                    .as_object_mut()
-                    .ok_or_else(|| ParamError::UnknownField { field: key.to_string() })?;
-                let child = obj
-                    .get_mut(*part)
-                    .ok_or_else(|| ParamError::UnknownField { field: key.to_string() })?;
-                if i + 1 == parts.len() {
-                    if child.is_object() {
-                        return Err(ParamError::Invalid {
-                            field: key.to_string(),
-                            message: "is a group of parameters, not a value".into(),
-                        });
-                    }
-                    *child = value.clone();
-                }
-                node = child;
+            let (key, value) = parse_override(item)?;
+            let unknown = || ParamError::UnknownField { field: key.clone() };
+            let mut kind = &schema;
+            for part in key.split('.') {
+                kind = kind.as_object().and_then(|o| o.get(part)).ok_or_else(unknown)?;
             }
-            // Deserialise after every override so that a type error names its key.
-            serde_json::from_value::<Params>(tree.clone()).map_err(|e| ParamError::Invalid {
-                field: key.to_string(),
-                message: e.to_string(),
+            if kind.is_object() {
+                return Err(ParamError::Invalid { field: key, message: "is a group of parameters, not a value".into() });
+            }
+            check_kind(kind, &value, &key)?;
+            let mut node = &mut tree;
+            for part in key.split('.') {
+                node = node.get_mut(part).ok_or_else(unknown)?;
+            }
+            *node = value;
+            // Deserialise after every override so that an error names its key.
+            serde_path_to_error::deserialize::<_, Params>(&tree).map_err(|err| {
+                let path = segments(err.path());
+                let field = if path.is_empty() { key.clone() } else { path_string(&path) };
+                ParamError::Invalid { field, message: err.inner().to_string() }
             })?;
         }
         let p: Params = serde_json::from_value(tree).expect("checked above");
@@ -410,6 +464,137 @@ impl Params {
     pub fn time_step_s(&self) -> f64 {
         self.support.spacing_m / (self.speed_m_s * self.simulation.steps_per_bay as f64)
     }
+}
+
+/// One `dotted.key=value` of `--set`: the key and the value, a JSON literal (`5e8`, `true`,
+/// `[1, 2]`) or else the text itself as a string (so `damping.model=viscous` needs no quotes).
+///
+/// # Errors
+/// No `=` or an empty key; a number beyond ±1.8e308.
+pub fn parse_override(item: &str) -> Result<(String, Value), ParamError> {
+    let (key, raw) = item
+        .split_once('=')
+        .filter(|(k, _)| !k.trim().is_empty())
+        .ok_or_else(|| ParamError::Invalid { field: String::new(), message: format!("'{}': expected dotted.key=value", cut(item)) })?;
+    let (key, raw) = (key.trim().to_string(), raw.trim());
+    let value = match serde_json::from_str::<Value>(raw) {
+        Ok(v) => v,
+        Err(_) if crate::input::is_json_number(raw) => {
+            return Err(ParamError::Invalid { field: key, message: format!("{} is beyond the largest number (about 1.8e308)", cut(raw)) })
+        }
+        Err(_) => Value::String(raw.to_string()),
+    };
+    Ok((key, value))
+}
+
+/// The default parameters as a JSON tree: the shape and kinds that input must have.
+fn defaults_tree() -> Value {
+    serde_json::to_value(Params::default()).expect("parameters serialise")
+}
+
+/// The key path of a serde_path_to_error path.
+fn segments(path: &serde_path_to_error::Path) -> Vec<Seg> {
+    use serde_path_to_error::Segment;
+    path.iter()
+        .filter_map(|s| match s {
+            Segment::Seq { index } => Some(Seg::Index(*index)),
+            Segment::Map { key } => Some(Seg::Key(key.clone())),
+            _ => None,
+        })
+        .collect()
+}
+
+/// Parameters from a JSON text (`saved_run`: or the `params` of a saved run), every error at its
+/// place in the text.
+fn read_params(text: &str, saved_run: bool) -> Result<Params, ParamError> {
+    let (doc, value) = JsonText::parse(text)?;
+    let (root, prefix) = match value.get("params") {
+        Some(p) if saved_run => (p, vec![Seg::Key("params".into())]),
+        _ => (&value, vec![]),
+    };
+    let at = |e: ParamError, path: &[Seg], target: Target| {
+        let full: Vec<Seg> = prefix.iter().chain(path).cloned().collect();
+        e.located(&doc, &full, target)
+    };
+    if !root.is_object() {
+        let what = if prefix.is_empty() { "the parameters" } else { "params" };
+        let e = ParamError::Invalid {
+            field: String::new(),
+            message: format!("{what} must be a JSON object {{ \"key\": value, … }}, not {}", describe(root)),
+        };
+        return Err(if prefix.is_empty() {
+            let (line, column) = doc.start();
+            ParamError::At { line, column, error: Box::new(e) }
+        } else {
+            at(e, &[], Target::Value)
+        });
+    }
+    check_shape(&defaults_tree(), root, &mut Vec::new()).map_err(|(path, e, target)| at(e, &path, target))?;
+    let p: Params = serde_path_to_error::deserialize(root).map_err(|err| {
+        let path = segments(err.path());
+        at(ParamError::Invalid { field: path_string(&path), message: err.inner().to_string() }, &path, Target::Value)
+    })?;
+    p.validate().map_err(|e| {
+        // A message that names a deeper key than its field ("roughness.offset_db = …") points there.
+        let mut key = e.field().to_string();
+        if let ParamError::Invalid { field, message } = &e {
+            if let Some(k) = message.split([' ', ':']).next().filter(|k| k.starts_with(&format!("{field}."))) {
+                key = k.to_string();
+            }
+        }
+        at(e, &parse_path(&key), Target::Value)
+    })?;
+    Ok(p)
+}
+
+/// Check `value` against the defaults' tree `schema`: groups are objects with known keys, leaves
+/// of their kind. The error comes with its path and what to point at.
+fn check_shape(schema: &Value, value: &Value, path: &mut Vec<Seg>) -> Result<(), (Vec<Seg>, ParamError, Target)> {
+    if let (Value::Object(s), Value::Object(v)) = (schema, value) {
+        for (k, x) in v {
+            path.push(Seg::Key(k.clone()));
+            match s.get(k) {
+                Some(sub) => check_shape(sub, x, path)?,
+                None => return Err((path.clone(), ParamError::UnknownField { field: path_string(path) }, Target::Key)),
+            }
+            path.pop();
+        }
+        return Ok(());
+    }
+    check_kind(schema, value, &path_string(path)).map_err(|e| (path.clone(), e, Target::Value))
+}
+
+/// Whether `value` is of the kind of the default `schema` (a group, a boolean, a whole number, a
+/// number, a choice or a list); a default of `null` (automatic) leaves the check to serde.
+fn check_kind(schema: &Value, value: &Value, field: &str) -> Result<(), ParamError> {
+    let expected = match schema {
+        Value::Null => return Ok(()),
+        Value::Object(_) if value.is_object() => return Ok(()),
+        Value::Object(_) => "a group of parameters { \"key\": value, … }".to_string(),
+        Value::Bool(_) if value.is_boolean() => return Ok(()),
+        Value::Bool(_) => "true or false".into(),
+        Value::Number(n) if n.is_u64() && value.is_u64() => return Ok(()),
+        Value::Number(n) if n.is_u64() => "a whole number ≥ 0".into(),
+        Value::Number(_) if value.is_number() => return Ok(()),
+        Value::Number(_) => "a number".into(),
+        Value::String(_) if value.is_string() => return Ok(()),
+        Value::String(_) => choices(field).unwrap_or_else(|| "a string".into()),
+        Value::Array(_) if value.is_array() => return Ok(()),
+        Value::Array(_) => "a list [ … ]".into(),
+    };
+    Err(ParamError::Invalid { field: field.to_string(), message: format!("expected {expected}, got {}", describe(value)) })
+}
+
+/// The choices of a string parameter as serde lists them (`` `hysteretic` or `viscous` ``).
+fn choices(field: &str) -> Option<String> {
+    let mut tree = defaults_tree();
+    let mut node = &mut tree;
+    for part in field.split('.') {
+        node = node.get_mut(part)?;
+    }
+    *node = Value::String("\u{1}".into());
+    let e = serde_json::from_value::<Params>(tree).err()?.to_string();
+    e.split_once(", expected ").map(|(_, rest)| rest.to_string())
 }
 
 #[cfg(test)]
@@ -461,6 +646,88 @@ mod tests {
         assert_eq!(q.support.pad_stiffness_n_m, 1e8);
         assert_eq!(q.rail, RailParams::default());
         assert!(Params::from_json(r#"{"nonsense": 1}"#).is_err());
+    }
+
+    #[test]
+    fn file_errors_name_the_key_and_the_users_line() {
+        let text = "{\n  \"rail\": {\n    \"loss_factor\": 0.02\n  },\n  \"damping\": {\n    \"rail_reference_hz\": \"1000\"\n  }\n}\n";
+        let e = Params::from_json(text).unwrap_err();
+        assert_eq!(e.position(), Some((6, 26)), "{e}");
+        assert_eq!(e.field(), "damping.rail_reference_hz");
+        assert_eq!(e.to_string(), "line 6, column 26: damping.rail_reference_hz: expected a number, got the string \"1000\"");
+
+        let e = Params::from_json(r#"{"damping": {"model": 0}}"#).unwrap_err().to_string();
+        assert_eq!(e, "line 1, column 23: damping.model: expected `hysteretic` or `viscous`, got the number 0");
+        let e = Params::from_json("{\"damping\":\n {\"model\": \"elastic\"}}").unwrap_err().to_string();
+        assert!(e.starts_with("line 2, column 12: damping.model: unknown variant `elastic`"), "{e}");
+        let e = Params::from_json("{\"rail\": {\"colour\": 3}}").unwrap_err();
+        assert!(matches!(&e, ParamError::At { error, .. } if matches!(**error, ParamError::UnknownField { .. })), "{e}");
+        assert_eq!(e.to_string(), "line 1, column 11: rail.colour: no such parameter");
+        let e = Params::from_json("{\n\"speed_m_s\": 1e300}").unwrap_err().to_string();
+        assert_eq!(e, "line 2, column 14: speed_m_s = 1e300 m/s is out of range: allowed > 0 … 200 m/s");
+        let e = Params::from_json(r#"{"simulation": {"welch_segment": 4096.0}}"#).unwrap_err().to_string();
+        assert!(e.contains("simulation.welch_segment: expected a whole number ≥ 0, got the number 4096.0"), "{e}");
+    }
+
+    #[test]
+    fn json_shape_is_strict() {
+        assert_eq!(Params::from_json("\u{feff}{\"speed_m_s\": 50}").unwrap().speed_m_s, 50.0);
+        let e = Params::from_json("  [1, 2, 3]").unwrap_err().to_string();
+        assert_eq!(e, "line 1, column 3: the parameters must be a JSON object { \"key\": value, … }, not an array [ … ]");
+        let e = Params::from_json(r#"{"rail": [2.1e11, 0.02, 18.5e-6, 60, 0.15]}"#).unwrap_err().to_string();
+        assert!(e.contains("rail: expected a group of parameters"), "{e}");
+        let e = Params::from_json("{\"rail\": {\"loss_factor\": 0.02,\n \"loss_factor\": 0.03}}").unwrap_err().to_string();
+        assert!(e.starts_with("line 2, column 2: rail.loss_factor: given twice"), "{e}");
+        let e = Params::from_json("{\"speed_m_s\": 50, \"speed_m_s\": 50}").unwrap_err().to_string();
+        assert!(e.contains("speed_m_s: given twice"), "{e}");
+        let e = Params::from_json("{\"speed_m_s\": 50,}").unwrap_err().to_string();
+        assert!(e.starts_with("line 1, column 18: not valid JSON"), "{e}");
+        assert!(Params::from_json("").unwrap_err().to_string().contains("empty"));
+        // Only a file may be a saved run; its positions are the whole text's.
+        let run = "{\"lwa_time_db\": 90,\n \"params\": {\"wheel\": {\"rigid\": \"yes\"}}}";
+        let e = Params::from_json_file(run).unwrap_err().to_string();
+        assert_eq!(e, "line 2, column 32: wheel.rigid: expected true or false, got the string \"yes\"");
+        assert!(Params::from_json_file("{\"params\": {\"speed_m_s\": 50}, \"x\": [1]}").unwrap().speed_m_s == 50.0);
+        assert!(Params::from_json_file("{\"params\": 3}").unwrap_err().to_string().contains("params must be a JSON object"));
+        assert!(Params::from_json("{\"params\": {}}").is_err());
+        // The page's text is not the user's: no position.
+        let e = Params::from_json("{\"speed_m_s\": -5}").unwrap_err().without_position().to_string();
+        assert_eq!(e, "speed_m_s = -5 m/s is out of range: allowed > 0 … 200 m/s");
+    }
+
+    #[test]
+    fn echoed_values_are_short_and_prefixed_once() {
+        let e = Params::default().with_overrides(&["speed_m_s=1e300".into()]).unwrap_err().to_string();
+        assert_eq!(e, "speed_m_s = 1e300 m/s is out of range: allowed > 0 … 200 m/s");
+        let big = format!("{{\"speed_m_s\": \"{}\"}}", "a".repeat(1_000_000));
+        let e = Params::from_json(&big).unwrap_err().to_string();
+        assert!(e.len() < 200 && e.contains("aaa…"), "{}", &e[..200.min(e.len())]);
+        let item = format!("damping.model={}", "b".repeat(100_000));
+        let e = Params::default().with_overrides(&[item]).unwrap_err().to_string();
+        assert!(e.len() < 300, "{}", &e[..300]);
+        let custom = ["roughness.spectrum=custom".to_string(), "roughness.custom_wavelengths_mm=[7]".into(), "roughness.custom_levels_db=[1]".into()];
+        let e = Params::default().with_overrides(&custom).unwrap_err().to_string();
+        assert_eq!(e, "roughness spectrum: 7 mm is not a third-octave wavelength band centre");
+        let e = Params::default().with_overrides(&["roughness.offset_db=1e300".into()]).unwrap_err().to_string();
+        assert_eq!(e, "roughness.offset_db = 1e300 dB is out of range: allowed −60 … 60");
+    }
+
+    #[test]
+    fn override_values_are_json_or_words() {
+        let p = Params::default();
+        let e = p.with_overrides(&["rail.loss_factor=0x10".into()]).unwrap_err().to_string();
+        assert_eq!(e, "rail.loss_factor: expected a number, got the string \"0x10\"");
+        let e = p.with_overrides(&["rail.loss_factor=1e400".into()]).unwrap_err().to_string();
+        assert!(e.contains("beyond the largest number"), "{e}");
+        let e = p.with_overrides(&["damping.model=0".into()]).unwrap_err().to_string();
+        assert_eq!(e, "damping.model: expected `hysteretic` or `viscous`, got the number 0");
+        let e = p.with_overrides(&["wheel.rigid=yes".into()]).unwrap_err().to_string();
+        assert_eq!(e, "wheel.rigid: expected true or false, got the string \"yes\"");
+        let e = p.with_overrides(&["roughness.custom_levels_db=[1, \"x\"]".into()]).unwrap_err().to_string();
+        assert!(e.starts_with("roughness.custom_levels_db[1]: invalid type"), "{e}");
+        assert!(p.with_overrides(&["nothing".into()]).unwrap_err().to_string().contains("expected dotted.key=value"));
+        assert_eq!(p.with_overrides(&[" speed_m_s = 50 ".into()]).unwrap().speed_m_s, 50.0);
+        assert_eq!(parse_override("k=[1, 2]").unwrap(), ("k".to_string(), serde_json::json!([1, 2])));
     }
 
     #[test]

@@ -51,6 +51,7 @@ impl fmt::Display for RoughnessError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             RoughnessError::InvalidArgument { name, unit, value, allowed } => {
+                let value = crate::input::display_number(*value);
                 write!(f, "{name} = {value} {unit} is out of range: allowed {allowed}")
             }
             RoughnessError::InvalidSpectrum { message } => write!(f, "roughness spectrum: {message}"),
@@ -104,7 +105,7 @@ pub fn wavenumber_band_index(wavelength_mm: f64) -> Result<i32, RoughnessError> 
     let n = x.round();
     if (x - n).abs() > 0.1 {
         return Err(RoughnessError::InvalidSpectrum {
-            message: format!("{wavelength_mm} mm is not a third-octave wavelength band centre"),
+            message: format!("{} mm is not a third-octave wavelength band centre", crate::input::display_number(wavelength_mm)),
         });
     }
     Ok(n as i32)
@@ -323,7 +324,7 @@ impl RoughnessBands {
             let n = wavenumber_band_index(w)?;
             if !(FIRST_BAND..=LAST_BAND).contains(&n) {
                 return Err(RoughnessError::InvalidSpectrum {
-                    message: format!("band {w} mm is outside 2000 mm … 0.8 mm"),
+                    message: format!("band {} mm is outside 2000 mm … 0.8 mm", crate::input::display_number(w)),
                 });
             }
             if !l.is_finite() {

@@ -40,30 +40,38 @@ impl SweepPoint {
     }
 }
 
-/// Parse `key=lo:hi:n[:log]` (`log_flag` forces log steps).
+/// Parse `key=lo:hi:n[:log|:lin]` (`log_flag` asks for log steps; with `:lin` that is a conflict).
+/// lo and hi are numbers written as in JSON (as `--set` values are).
 ///
 /// # Errors
-/// A message naming what is malformed: missing parts, non-numbers, n < 2 or > 64, lo ≥ hi, or
-/// log steps with lo ≤ 0.
+/// A message naming what is malformed: missing parts, non-numbers, n < 2 or > 64, lo ≥ hi, log
+/// steps with lo ≤ 0, or `:lin` with `log_flag`.
 pub fn parse_range(spec: &str, log_flag: bool) -> Result<SweepRange, String> {
-    let (key, range) = spec.split_once('=').ok_or_else(|| format!("--set-range {spec}: expected key=lo:hi:n"))?;
+    let shown = crate::input::cut(spec);
+    let (key, range) = spec.split_once('=').ok_or_else(|| format!("--set-range {shown}: expected key=lo:hi:n"))?;
     let parts: Vec<&str> = range.split(':').collect();
     if !(3..=4).contains(&parts.len()) || (parts.len() == 4 && parts[3] != "log" && parts[3] != "lin") {
-        return Err(format!("--set-range {spec}: expected key=lo:hi:n or key=lo:hi:n:log"));
+        return Err(format!("--set-range {shown}: expected key=lo:hi:n or key=lo:hi:n:log"));
     }
-    let num = |s: &str, what: &str| s.trim().parse::<f64>().map_err(|_| format!("--set-range {spec}: {what} '{s}' is not a number"));
+    let num = |s: &str, what: &str| crate::input::parse_number(s).map_err(|e| format!("--set-range {shown}: {what}: {e}"));
     let lo = num(parts[0], "lo")?;
     let hi = num(parts[1], "hi")?;
-    let n: usize = parts[2].trim().parse().map_err(|_| format!("--set-range {spec}: n '{}' is not a count", parts[2]))?;
+    let n: usize = parts[2]
+        .trim()
+        .parse()
+        .map_err(|_| format!("--set-range {shown}: n '{}' is not a count", crate::input::cut(parts[2])))?;
+    if log_flag && parts.get(3) == Some(&"lin") {
+        return Err(format!("--set-range {shown}: ':lin' conflicts with --log; give one of them"));
+    }
     let log = log_flag || parts.get(3) == Some(&"log");
     if !(2..=64).contains(&n) {
-        return Err(format!("--set-range {spec}: n = {n}, allowed 2 … 64"));
+        return Err(format!("--set-range {shown}: n = {n}, allowed 2 … 64"));
     }
-    if !(lo.is_finite() && hi.is_finite() && lo < hi) {
-        return Err(format!("--set-range {spec}: need finite lo < hi"));
+    if lo >= hi {
+        return Err(format!("--set-range {shown}: need lo < hi"));
     }
     if log && lo <= 0.0 {
-        return Err(format!("--set-range {spec}: log steps need lo > 0"));
+        return Err(format!("--set-range {shown}: log steps need lo > 0"));
     }
     let values = (0..n)
         .map(|i| {
@@ -90,5 +98,10 @@ mod tests {
         assert!(parse_range("x=0:1:3:log", false).is_err());
         assert!(parse_range("x=a:1:3", false).is_err());
         assert!(parse_range("x=0:1:1", false).is_err());
+        assert!(parse_range("x=0x10:1:3", false).is_err());
+        assert!(parse_range("x=inf:1:3", false).is_err());
+        assert!(parse_range("x=-1:1:3", false).is_ok());
+        let e = parse_range("x=1:2:3:lin", true).unwrap_err();
+        assert!(e.contains(":lin") && e.contains("--log"), "{e}");
     }
 }

@@ -27,12 +27,12 @@ fn to_js<T: serde::Serialize>(value: &T) -> Result<JsValue, JsError> {
 
 fn params_from_js(params: JsValue) -> Result<Params, JsError> {
     // Through JSON text, so that unknown keys are rejected exactly as on the command line
-    // (serde-wasm-bindgen would ignore them).
+    // (serde-wasm-bindgen would ignore them). Positions in that text mean nothing to the page's user.
     let text = js_sys::JSON::stringify(&params)
         .map_err(|_| JsError::new("params: not serialisable"))?
         .as_string()
         .unwrap_or_default();
-    Params::from_json(&text).map_err(|e| JsError::new(&e.to_string()))
+    Params::from_json(&text).map_err(|e| JsError::new(&e.without_position().to_string()))
 }
 
 /// The default parameters (Table 1) as a plain object.

@@ -6,7 +6,8 @@
 
 use clap::{Args, Parser, Subcommand};
 use rollnoise::charts::{chart_from_json, to_csv, to_svg, simulation as sim_charts, track as track_charts, wheel as wheel_charts};
-use rollnoise::params::Params;
+use rollnoise::input::{cut, display_number, is_json_number, JsonText};
+use rollnoise::params::{parse_override, Params};
 use rollnoise::pipeline::simulate;
 use rollnoise::sweep::{parse_range, SweepPoint};
 use rollnoise::track::log_grid;
@@ -27,7 +28,8 @@ struct ParamArgs {
     /// JSON file with parameters (missing keys take their defaults), or a saved run (its `params`).
     #[arg(long, value_name = "FILE.json")]
     params: Option<String>,
-    /// Override one parameter, e.g. --set support.pad_stiffness_n_m=5e8 (repeatable).
+    /// Override one parameter, e.g. --set support.pad_stiffness_n_m=5e8 (repeatable; over --params;
+    /// a key set twice, or also by a flag, must have the same value).
     #[arg(long = "set", value_name = "dotted.key=value")]
     set: Vec<String>,
 }
@@ -35,13 +37,13 @@ struct ParamArgs {
 #[derive(Args, Clone)]
 struct GridArgs {
     /// Lowest frequency (Hz).
-    #[arg(long, default_value_t = 20.0)]
+    #[arg(long, default_value_t = 20.0, value_parser = number, allow_negative_numbers = true)]
     fmin: f64,
     /// Highest frequency (Hz).
-    #[arg(long, default_value_t = 5000.0)]
+    #[arg(long, default_value_t = 5000.0, value_parser = number, allow_negative_numbers = true)]
     fmax: f64,
     /// Number of log-spaced frequencies.
-    #[arg(long, default_value_t = 300)]
+    #[arg(long, default_value_t = 300, allow_negative_numbers = true)]
     points: usize,
 }
 
@@ -51,37 +53,49 @@ struct SimArgs {
     #[arg(long)]
     smooth: bool,
     /// Offset of the ISO 3095 / TSI limit roughness (dB), e.g. 3 or -10.
-    #[arg(long, value_name = "DB", allow_negative_numbers = true)]
+    #[arg(long, value_name = "DB", value_parser = number, allow_negative_numbers = true)]
     roughness_offset_db: Option<f64>,
     /// Simulated rolling after the run-in (s).
-    #[arg(long, value_name = "S")]
+    #[arg(long, value_name = "S", value_parser = number, allow_negative_numbers = true)]
     duration_s: Option<f64>,
     /// Seed of the random roughness phases.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     seed: Option<u64>,
     /// Rigid wheel mass only (no elastic radial modes).
     #[arg(long)]
     rigid_wheel: bool,
 }
 
+/// A number on the command line, written as in JSON (as `--set` values are): 20, -1, 0.5, 2.1e11.
+fn number(s: &str) -> Result<f64, String> {
+    if !is_json_number(s.trim()) {
+        return Err("expected a number such as 20, -1, 0.5 or 2.1e11".into());
+    }
+    s.trim().parse::<f64>().ok().filter(|x| x.is_finite()).ok_or_else(|| "beyond the largest number (about 1.8e308)".into())
+}
+
+/// One parameter set on the command line: the option that set it (for messages) and its
+/// `key=value`.
+type Setting = (String, String);
+
 impl SimArgs {
     /// The flags as `--set` overrides, applied after the user's own.
-    fn overrides(&self) -> Vec<String> {
-        let mut o = Vec::new();
+    fn overrides(&self) -> Vec<Setting> {
+        let mut o: Vec<Setting> = Vec::new();
         if self.smooth {
-            o.push("roughness.spectrum=smooth".into());
+            o.push(("--smooth".into(), "roughness.spectrum=smooth".into()));
         }
         if let Some(x) = self.roughness_offset_db {
-            o.push(format!("roughness.offset_db={x}"));
+            o.push((format!("--roughness-offset-db {}", display_number(x)), format!("roughness.offset_db={x}")));
         }
         if let Some(x) = self.duration_s {
-            o.push(format!("simulation.duration_s={x}"));
+            o.push((format!("--duration-s {}", display_number(x)), format!("simulation.duration_s={x}")));
         }
         if let Some(x) = self.seed {
-            o.push(format!("roughness.seed={x}"));
+            o.push((format!("--seed {x}"), format!("roughness.seed={x}")));
         }
         if self.rigid_wheel {
-            o.push("wheel.rigid=true".into());
+            o.push(("--rigid-wheel".into(), "wheel.rigid=true".into()));
         }
         o
     }
@@ -108,7 +122,8 @@ enum Command {
         params: ParamArgs,
         #[command(flatten)]
         sim: SimArgs,
-        /// A previous `simulate` output to compare with: adds `compare` (ΔL_WA of each model).
+        /// A previous `simulate` output (saved as it was printed) to compare with: adds `compare`
+        /// (ΔL_WA of each model).
         #[arg(long, value_name = "OTHER.json")]
         compare: Option<String>,
         /// Also write every simulation and wheel chart's data as CSV into this directory.
@@ -132,7 +147,7 @@ enum Command {
         #[arg(long, default_value = "json", value_parser = ["json", "csv"])]
         format: String,
         /// Worker threads (default: the machine's cores).
-        #[arg(long)]
+        #[arg(long, allow_negative_numbers = true)]
         threads: Option<usize>,
     },
     /// Write charts as SVG files.
@@ -145,7 +160,7 @@ enum Command {
         #[command(flatten)]
         params: ParamArgs,
         /// Repetitions of each timed stage (the minimum is reported).
-        #[arg(long, default_value_t = 3)]
+        #[arg(long, default_value_t = 3, allow_negative_numbers = true)]
         repeat: usize,
     },
 }
@@ -174,37 +189,72 @@ enum PlotWhat {
     },
 }
 
-fn read_json(path: &str, what: &str) -> Result<Value, String> {
-    let text = std::fs::read_to_string(path).map_err(|e| format!("{what} {path}: {e}"))?;
-    serde_json::from_str(&text).map_err(|e| format!("{what} {path}: {e}"))
+/// A text file (UTF-8; a leading byte-order mark is skipped by the JSON reader).
+fn read_text(path: &str, what: &str) -> Result<String, String> {
+    let bytes = std::fs::read(path).map_err(|e| format!("{what} {path}: {e}"))?;
+    String::from_utf8(bytes).map_err(|e| {
+        format!("{what} {path}: not UTF-8 text (byte {} is not valid UTF-8; save the file as UTF-8)", e.utf8_error().valid_up_to())
+    })
 }
 
-fn load(args: &ParamArgs) -> Result<Params, String> {
+/// Whether two `--set` values mean the same (numbers by value: 1 and 1.0 agree).
+fn same_value(a: &Value, b: &Value) -> bool {
+    match (a.as_f64(), b.as_f64()) {
+        (Some(x), Some(y)) => x == y,
+        _ => a == b,
+    }
+}
+
+/// Refuse a key that two settings give different values (`--smooth` and
+/// `--set roughness.spectrum=custom`, or `--set k=1 --set k=2`), naming both.
+fn check_conflicts(settings: &[Setting]) -> Result<(), String> {
+    let parsed: Vec<(&str, String, Value)> = settings
+        .iter()
+        .map(|(source, item)| parse_override(item).map(|(k, v)| (source.as_str(), k, v)).map_err(|e| e.to_string()))
+        .collect::<Result<_, _>>()?;
+    for (i, (source, key, value)) in parsed.iter().enumerate() {
+        if let Some((first, ..)) = parsed[..i].iter().find(|(_, k, v)| k == key && !same_value(v, value)) {
+            return Err(format!("{first} conflicts with {source}: both set {}; give it once", cut(key)));
+        }
+    }
+    Ok(())
+}
+
+/// The user's `--set` items as settings.
+fn user_settings(args: &ParamArgs) -> Vec<Setting> {
+    args.set.iter().map(|s| (format!("--set {}", cut(s)), s.clone())).collect()
+}
+
+/// The parameters: defaults or `--params`, then `--set`, then the flags' settings.
+fn load_with(args: &ParamArgs, flags: &[Setting]) -> Result<Params, String> {
+    let mut settings = user_settings(args);
+    settings.extend(flags.iter().cloned());
+    check_conflicts(&settings)?;
     let base = match &args.params {
         Some(path) => {
-            let mut v = read_json(path, "--params")?;
-            if let Some(inner) = v.get("params") {
-                v = inner.clone();
-            }
-            Params::from_json(&v.to_string()).map_err(|e| format!("--params {path}: {e}"))?
+            let text = read_text(path, "--params")?;
+            Params::from_json_file(&text).map_err(|e| format!("--params {path}: {e}"))?
         }
         None => Params::default(),
     };
-    base.with_overrides(&args.set).map_err(|e| e.to_string())
+    let items: Vec<String> = settings.into_iter().map(|(_, item)| item).collect();
+    base.with_overrides(&items).map_err(|e| e.to_string())
+}
+
+fn load(args: &ParamArgs) -> Result<Params, String> {
+    load_with(args, &[])
 }
 
 fn load_sim(args: &ParamArgs, sim: &SimArgs) -> Result<Params, String> {
-    let mut a = args.clone();
-    a.set.extend(sim.overrides());
-    load(&a)
+    load_with(args, &sim.overrides())
 }
 
 fn grid(g: &GridArgs) -> Result<Vec<f64>, String> {
     if !(g.fmin.is_finite() && g.fmin > 0.0) {
-        return Err(format!("--fmin = {} Hz: allowed > 0 Hz", g.fmin));
+        return Err(format!("--fmin = {} Hz: allowed > 0 Hz", display_number(g.fmin)));
     }
     if !(g.fmax.is_finite() && g.fmax > g.fmin && g.fmax <= 1e5) {
-        return Err(format!("--fmax = {} Hz: allowed {} … 1e5 Hz", g.fmax, g.fmin));
+        return Err(format!("--fmax = {} Hz: allowed {} … 1e5 Hz", display_number(g.fmax), display_number(g.fmin)));
     }
     if !(2..=100_000).contains(&g.points) {
         return Err(format!("--points = {}: allowed 2 … 100000", g.points));
@@ -247,6 +297,25 @@ fn simulate_json(p: &Params) -> Result<Value, String> {
 
 const COMPARED: [&str; 6] = ["lwa_time_db", "lwa_freq_db", "lwa_local_db", "lwa_smooth_db", "mean_force_n", "max_force_n"];
 
+/// A saved `simulate` output for `--compare`: an object with `params` and the compared levels
+/// (numbers, or `null` for −∞ dB).
+fn read_run(path: &str) -> Result<Value, String> {
+    let text = read_text(path, "--compare")?;
+    let (_, v) = JsonText::parse(&text).map_err(|e| format!("--compare {path}: {e}"))?;
+    let not_a_run = |why: String| format!("--compare {path}: not a saved `rollnoise simulate` output ({why})");
+    if !v.is_object() {
+        return Err(not_a_run("not a JSON object".into()));
+    }
+    let lacks: Vec<&str> = std::iter::once("params")
+        .filter(|k| v.get(k).is_none())
+        .chain(COMPARED.into_iter().filter(|k| !v.get(k).is_some_and(|x| x.is_number() || x.is_null())))
+        .collect();
+    if !lacks.is_empty() {
+        return Err(not_a_run(format!("no {}", lacks.join(", "))));
+    }
+    Ok(v)
+}
+
 fn compare(this: &Value, other: &Value) -> Value {
     let mut out = serde_json::Map::new();
     for k in COMPARED {
@@ -260,7 +329,13 @@ fn compare(this: &Value, other: &Value) -> Value {
 
 fn sweep(params: &ParamArgs, sim: &SimArgs, spec: &str, log: bool, threads: Option<usize>) -> Result<Vec<SweepPoint>, String> {
     let range = parse_range(spec, log)?;
-    let base = load_sim(params, sim)?;
+    let flags = sim.overrides();
+    for (source, item) in user_settings(params).iter().chain(&flags) {
+        if parse_override(item).is_ok_and(|(k, _)| k == range.key) {
+            return Err(format!("--set-range {} conflicts with {source}: the sweep sets {}", cut(spec), cut(&range.key)));
+        }
+    }
+    let base = load_with(params, &flags)?;
     let runs: Vec<Params> = range
         .values
         .iter()
@@ -283,7 +358,7 @@ fn sweep(params: &ParamArgs, sim: &SimArgs, spec: &str, log: bool, threads: Opti
                     }
                     let r = simulate(&runs[i], &mut tables, &mut esd1, &mut |_, _| true)
                         .map(|r| SweepPoint::from_report(range.values[i], &r))
-                        .map_err(|e| format!("{} = {}: {e}", range.key, range.values[i]));
+                        .map_err(|e| format!("{} = {}: {e}", range.key, display_number(range.values[i])));
                     results.lock().unwrap()[i] = Some(r);
                 }
             });
@@ -303,10 +378,10 @@ fn run(cli: Cli) -> Result<String, String> {
             Ok(v.to_string())
         }
         Command::Simulate { params, sim, compare: other, csv } => {
+            let o = other.as_deref().map(read_run).transpose()?;
             let p = load_sim(&params, &sim)?;
             let mut v = simulate_json(&p)?;
-            if let Some(path) = other {
-                let o = read_json(&path, "--compare")?;
+            if let Some(o) = o {
                 v["compare"] = compare(&v, &o);
             }
             if let Some(dir) = csv {
