@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# `npm test`: set-up, native tests, wasm tests in headless Chromium, the wasm build, and the page's
+# `npm test`: set-up, native tests, the page's unit tests (node), wasm tests in headless Chromium, the wasm build, and the page's
 # end-to-end test in headless Chromium. Stops at the first failure.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -16,6 +16,7 @@ step() {
 
 step "setup" bash scripts/setup.sh
 step "native tests (cargo test)" cargo test
+step "page unit tests (node)" node --test tests/unit/
 step "wasm tests (headless Chromium)" bash scripts/test-wasm.sh
 step "wasm build" bash scripts/build-wasm.sh
 step "page end-to-end (headless Chromium)" node --test tests/e2e/

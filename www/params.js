@@ -137,6 +137,21 @@ export function setPath(obj, key, value) {
   parts.reduce((o, k) => o[k], obj)[last] = value;
 }
 export const clean = (x, digits = 12) => Number(Number(x).toPrecision(digits));
+
+/** JSON's number syntax, as the command line reads `--set` values and numeric flags. */
+const JSON_NUMBER = /^-?(0|[1-9][0-9]*)(\.[0-9]+)?([eE][+-]?[0-9]+)?$/;
+
+/**
+ * A number written as the command line takes it: 20, -1, 0.5, 2.1e11 (surrounding spaces allowed).
+ * NaN for anything else: empty text, hex (0x10), Infinity, NaN, .5, 1,5, trailing junk, or a number
+ * beyond ±1.8e308. (JavaScript's Number() would take "", "0x10", " 0b11 " and "Infinity".)
+ */
+export function parseNumber(text) {
+  const t = String(text).trim();
+  if (!JSON_NUMBER.test(t)) return NaN;
+  const x = Number(t);
+  return Number.isFinite(x) ? x : NaN;
+}
 export const inputId = (key) => `f-${key.replaceAll(".", "-")}`;
 
 /** Every leaf of a parameter object as [dotted key, value] (arrays are leaves). */
@@ -160,7 +175,7 @@ export function parseSpectrum(text) {
   const levels = [];
   const lines = text.split("\n").map((l) => l.trim()).filter((l) => l && !l.startsWith("#"));
   for (const [i, line] of lines.entries()) {
-    const parts = line.split(/[\s,;]+/).map(Number);
+    const parts = line.split(/[\s,;]+/).map(parseNumber);
     if (parts.length !== 2 || !parts.every(Number.isFinite)) {
       return { error: `line ${i + 1} "${line}": expected a wavelength in mm and a level in dB` };
     }
@@ -242,6 +257,9 @@ export function merged(partial, defaults) {
   return { params };
 }
 
+/** Text echoed in a message: at most 80 characters. */
+const short = (s) => ([...s].length > 80 ? `${[...s].slice(0, 79).join("")}…` : s);
+
 /**
  * Parameters from a query string, on top of the defaults. Returns {params} or {error}; the result
  * still has to pass wasm `validate`.
@@ -249,16 +267,19 @@ export function merged(partial, defaults) {
 export function fromQuery(search, defaults) {
   const params = structuredClone(defaults);
   const d = new Map(leaves(defaults));
+  const seen = new Set();
   for (const [key, raw] of new URLSearchParams(search)) {
-    if (!d.has(key)) return { error: `${key}: no such parameter` };
+    if (!d.has(key)) return { error: `${short(key)}: no such parameter` };
+    if (seen.has(key)) return { error: `${key} is given twice in the link: give it once` };
+    seen.add(key);
     const def = d.get(key);
     let value;
-    if (Array.isArray(def)) value = raw.trim() === "" ? [] : raw.split(",").map(Number);
-    else if (typeof def === "number") value = raw.trim() === "" ? NaN : Number(raw);
+    if (Array.isArray(def)) value = raw.trim() === "" ? [] : raw.split(",").map(parseNumber);
+    else if (typeof def === "number") value = parseNumber(raw);
     else if (typeof def === "boolean") value = raw === "true" ? true : raw === "false" ? false : null;
     else value = raw;
     const bad = value === null || (typeof value === "number" && !Number.isFinite(value)) || (Array.isArray(value) && !value.every(Number.isFinite));
-    if (bad) return { error: `${key} = "${raw}" in the link: not a ${typeof def === "boolean" ? "true/false" : "number"}` };
+    if (bad) return { error: `${key} = "${short(raw)}" in the link: not a ${typeof def === "boolean" ? "true/false" : Array.isArray(def) ? "list of numbers (20,-1,0.5,2.1e11)" : "number (write it as 20, -1, 0.5 or 2.1e11)"}` };
     setPath(params, key, value);
   }
   return { params };
