@@ -1,4 +1,4 @@
-//! The numerical grid of a run, chosen from the physics (docs/theory.md §6.1): the time step from the
+//! The numerical grid of a run, chosen from the physics (docs/theory.md §8): the time step from the
 //! analysed frequency range, a whole number of steps per sleeper bay, and the rail kernel's load
 //! positions, length and transform step. Explicit `simulation.*` values override the automatic
 //! choice and are checked against the range they must cover.

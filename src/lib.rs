@@ -10,8 +10,10 @@
 
 pub mod charts;
 pub mod contact;
+pub mod cost;
 pub mod damping;
 pub mod frequency_domain;
+pub mod fuzz;
 pub mod grid;
 pub mod input;
 pub mod json;

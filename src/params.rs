@@ -96,7 +96,7 @@ pub struct ContactParams {
     pub rail_head_radius_m: f64,
 }
 
-/// Numerical grid of the time-domain simulation (docs/theory.md §6.1). The four grid fields are
+/// Numerical grid of the time-domain simulation (docs/theory.md §8). The four grid fields are
 /// `null` by default: the grid is then chosen from the physics ([`crate::grid::SimulationGrid`]); a
 /// value overrides the automatic choice and is checked against the range it must cover.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -318,10 +318,11 @@ pub fn sig(v: f64) -> String {
 
 /// A range bound as a person writes it: 0, 0.05, 4096, 1e12, 1e-6.
 fn bound(v: f64) -> String {
-    if v == 0.0 || (1e-3..1e4).contains(&v.abs()) {
-        format!("{v}")
+    let r: f64 = crate::input::display_number(v).parse().unwrap_or(v);
+    if r == 0.0 || (1e-3..1e4).contains(&r.abs()) {
+        format!("{r}")
     } else {
-        format!("{v:e}")
+        format!("{r:e}")
     }
 }
 
@@ -355,7 +356,7 @@ impl Params {
         Ok(())
     }
 
-    /// Each field against its own range. The bounds are physical (docs/theory.md §8.1): what rails,
+    /// Each field against its own range. The bounds are physical (docs/theory.md §9): what rails,
     /// pads, sleepers, ballast, wheels and trains can be, with a margin; a steel rail with E = 1.5 Pa
     /// or a 1e-300 m⁴ section is not a track this model describes.
     fn validate_fields(&self) -> Result<(), ParamError> {
@@ -444,7 +445,7 @@ impl Params {
 
     /// Critical speed of the rail on the equivalent continuous foundation (m/s):
     /// `v_cr = (4 k EI / m_r²)^{1/4}`, `k = K_p K_b/((K_p + K_b) L)` the static support stiffness per
-    /// metre (docs/theory.md §8.1).
+    /// metre (docs/theory.md §9).
     pub fn critical_speed_m_s(&self) -> f64 {
         let s = &self.support;
         let k = s.pad_stiffness_n_m * s.ballast_stiffness_n_m / ((s.pad_stiffness_n_m + s.ballast_stiffness_n_m) * s.spacing_m);
@@ -721,7 +722,7 @@ mod tests {
         assert!(matches!(&e, ParamError::At { error, .. } if matches!(**error, ParamError::UnknownField { .. })), "{e}");
         assert_eq!(e.to_string(), "line 1, column 11: rail.colour: no such parameter");
         let e = Params::from_json("{\n\"speed_m_s\": 1e300}").unwrap_err().to_string();
-        assert_eq!(e, "line 2, column 14: speed_m_s = 1e300 m/s is out of range: allowed > 0 … 200 m/s");
+        assert_eq!(e, "line 2, column 14: speed_m_s = 1e300 m/s is out of range: allowed 2.77778 … 111.111 m/s");
         let e = Params::from_json(r#"{"simulation": {"welch_segment": 4096.0}}"#).unwrap_err().to_string();
         assert!(e.contains("simulation.welch_segment: expected a whole number ≥ 0, got the number 4096.0"), "{e}");
     }
@@ -749,13 +750,13 @@ mod tests {
         assert!(Params::from_json("{\"params\": {}}").is_err());
         // The page's text is not the user's: no position.
         let e = Params::from_json("{\"speed_m_s\": -5}").unwrap_err().without_position().to_string();
-        assert_eq!(e, "speed_m_s = -5 m/s is out of range: allowed > 0 … 200 m/s");
+        assert_eq!(e, "speed_m_s = -5 m/s is out of range: allowed 2.77778 … 111.111 m/s");
     }
 
     #[test]
     fn echoed_values_are_short_and_prefixed_once() {
         let e = Params::default().with_overrides(&["speed_m_s=1e300".into()]).unwrap_err().to_string();
-        assert_eq!(e, "speed_m_s = 1e300 m/s is out of range: allowed > 0 … 200 m/s");
+        assert_eq!(e, "speed_m_s = 1e300 m/s is out of range: allowed 2.77778 … 111.111 m/s");
         let big = format!("{{\"speed_m_s\": \"{}\"}}", "a".repeat(1_000_000));
         let e = Params::from_json(&big).unwrap_err().to_string();
         assert!(e.len() < 200 && e.contains("aaa…"), "{}", &e[..200.min(e.len())]);

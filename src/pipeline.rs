@@ -109,6 +109,9 @@ pub struct SimulationReport {
     pub max_force_n: f64,
     pub min_force_n: f64,
     pub contact_loss_fraction: f64,
+    /// Share of the smooth-rail run's steps without contact.
+    #[serde(default)]
+    pub contact_loss_fraction_smooth: f64,
     pub static_rail_deflection_m: f64,
     pub static_compression_m: f64,
     pub max_newton_iterations: usize,
@@ -148,7 +151,7 @@ pub struct GridReport {
 
 
 /// Upper frequency of the ESD1 table (Hz): just above the top band's upper edge (5.62 kHz), the same
-/// for every time grid, so ESD1 depends on the track alone (docs/theory.md §9.2). Above it (the
+/// for every time grid, so ESD1 depends on the track alone (docs/theory.md §8.5). Above it (the
 /// Welch grid reaches f_s/2 ≥ 8.4 kHz) ESD1 is extrapolated log–log; no band level uses that part.
 pub const ESD1_MAX_FREQUENCY_HZ: f64 = 6_000.0;
 
@@ -229,6 +232,10 @@ pub fn simulate(
     progress: &mut dyn FnMut(&str, f64) -> bool,
 ) -> Result<SimulationReport, SimulationError> {
     params.validate().map_err(|e| SimulationError::Setup(e.to_string()))?;
+    let cost = crate::cost::estimate_run(params, crate::cost::Budget::this_platform());
+    if !cost.ok {
+        return Err(SimulationError::TooExpensive(cost.message));
+    }
     let t0 = crate::wall_clock_s();
     let mut timings = SimulationTimings::default();
     let (table, stationary) = tables.ensure(params, progress)?;
@@ -286,7 +293,7 @@ pub const MAX_PLAUSIBLE_EXCESS_DB: f64 = 20.0;
 pub const EXCESS_WARNING_DB: f64 = 6.0;
 
 /// Checks a finished run against what a passive system can do; returns the warnings, or an error for
-/// a result that cannot be physics (docs/theory.md §10).
+/// a result that cannot be physics (docs/theory.md §10.1).
 fn plausibility(params: &Params, r: &SimulationReport, table: &crate::track::moving::MovingIrfTable) -> Result<Vec<Warning>, SimulationError> {
     use crate::params::sig;
     let p = params.wheel.preload_n;
@@ -300,8 +307,9 @@ fn plausibility(params: &Params, r: &SimulationReport, table: &crate::track::mov
             r.grid.steps_per_bay
         )))
     };
+    // Levels may be −∞ (no excitation at all: a smooth rail in the linear models); NaN and +∞ never.
     let all_finite = r.force_psd_n2_per_hz.iter().chain(&r.force_psd_smooth_n2_per_hz).all(|x| x.is_finite())
-        && [r.lwa_time_db, r.lwa_freq_db, r.lwa_local_db, r.lwa_smooth_db].iter().all(|x| x.is_finite());
+        && [r.lwa_time_db, r.lwa_freq_db, r.lwa_local_db, r.lwa_smooth_db].iter().all(|x| !x.is_nan() && *x != f64::INFINITY);
     if !all_finite {
         return implausible("the spectra contain non-finite values".into());
     }
@@ -356,8 +364,39 @@ fn plausibility(params: &Params, r: &SimulationReport, table: &crate::track::mov
             format!("the time-domain L_WA exceeds the frequency-domain model by {} dB(A), more than parametric excitation usually adds", sig(excess)),
         ));
     }
+    if let Some(m) = roughness_coverage(params) {
+        w.push(Warning::new(warnings::ROUGHNESS_RANGE, m));
+    }
     w.extend(grid_warnings(params, table));
     Ok(w)
+}
+
+/// The frequencies (Hz) at speed v that the roughness spectrum's wavelength range excites,
+/// `[v κ_lo, v κ_hi]` from its band edges (cycles/m); `None` for a smooth rail.
+pub fn roughness_frequency_range_hz(params: &Params) -> Option<(f64, f64)> {
+    let bands = params.roughness.bands().ok()?;
+    let b = bands.bands();
+    let (first, last) = (b.first()?.0, b.last()?.0);
+    let v = params.speed_m_s;
+    Some((v * crate::roughness::wavenumber_band(first).lower, v * crate::roughness::wavenumber_band(last).upper))
+}
+
+/// A sentence if the roughness spectrum leaves analysed bands (50 Hz – 5 kHz) without excitation at
+/// this speed: their frequency-domain levels are then −∞ (`null`), which is the data's limit, not
+/// the grid's.
+fn roughness_coverage(params: &Params) -> Option<String> {
+    use crate::params::sig;
+    let (lo, hi) = roughness_frequency_range_hz(params)?;
+    let (band_lo, band_hi) = (50.0 * 10f64.powf(-0.05), crate::grid::top_band_upper_edge_hz());
+    (lo > band_lo || hi < band_hi).then(|| {
+        format!(
+            "the roughness spectrum spans wavelengths that, at {} km/h, excite {} Hz … {} Hz only: bands outside have no \
+             roughness excitation (their frequency-domain levels are empty), only the parametric part",
+            sig(params.speed_m_s * 3.6),
+            sig(lo),
+            sig(hi)
+        )
+    })
 }
 
 /// Warnings about the numerical grid and the operating point, shared by the track and simulation
@@ -492,6 +531,7 @@ fn assemble(
         max_force_n: h.force_n.iter().cloned().fold(f64::NEG_INFINITY, f64::max),
         min_force_n: h.force_n.iter().cloned().fold(f64::INFINITY, f64::min),
         contact_loss_fraction: h.contact_loss_steps as f64 / n,
+        contact_loss_fraction_smooth: hs.contact_loss_steps as f64 / n,
         static_rail_deflection_m: h.static_rail_deflection_m,
         static_compression_m: h.static_compression_m,
         max_newton_iterations: h.max_newton_iterations,

@@ -71,6 +71,8 @@ pub enum SimulationError {
     Setup(String),
     /// The run finished but its result cannot be physics (message says what and why).
     Implausible(String),
+    /// The run would exceed the platform's time or memory budget (message says which settings to lower).
+    TooExpensive(String),
 }
 
 impl std::fmt::Display for SimulationError {
@@ -84,6 +86,7 @@ impl std::fmt::Display for SimulationError {
             SimulationError::ContactLostForWholeRun => write!(f, "the wheel lost contact for the whole run"),
             SimulationError::Setup(m) => write!(f, "{m}"),
             SimulationError::Implausible(m) => write!(f, "implausible result: {m}"),
+            SimulationError::TooExpensive(m) => write!(f, "{m}"),
         }
     }
 }
@@ -280,7 +283,7 @@ pub fn run(
 /// wrong sign of dissipation: coupled through the stiff contact spring, the loop then gains energy
 /// every step (the 100 km/h blow-up of an elastic wheel on a coarse grid). Modes whose frequency seen
 /// by the contact, `f_r + nΩ/2π`, lies above `0.4 f_s` (well inside the Nyquist limit) are therefore
-/// represented by their static compliance `1/(m_r ω_r²)` (docs/theory.md §5.3). The automatic grid
+/// represented by their static compliance `1/(m_r ω_r²)` (docs/theory.md §3.1). The automatic grid
 /// samples at ≥ 16.9 kHz, so every mode of the default table (≤ 4.7 kHz) is stepped dynamically.
 pub const MAX_DYNAMIC_MODE_FRACTION_OF_FS: f64 = 0.4;
 

@@ -31,3 +31,5 @@ pub const NEAR_CRITICAL_SPEED: &str = "near_critical_speed";
 /// The time-domain force exceeds the frequency-domain model by much more than parametric
 /// excitation usually adds.
 pub const LARGE_TIME_DOMAIN_EXCESS: &str = "large_time_domain_excess";
+/// The roughness spectrum does not reach every analysed band at this speed.
+pub const ROUGHNESS_RANGE: &str = "roughness_range";

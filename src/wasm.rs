@@ -114,7 +114,7 @@ pub fn track_report_js(
     let grid = log_grid(fmin_hz, fmax_hz, points);
     let report = TABLES
         .with(|t| track_report(&p, &grid, &mut t.borrow_mut(), &mut progress_fn(&progress)))
-        .map_err(|_| JsError::new("cancelled"))?;
+        .map_err(|e| JsError::new(&e.to_string()))?;
     to_js(&report)
 }
 

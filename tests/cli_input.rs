@@ -106,7 +106,7 @@ fn a_leading_byte_order_mark_is_allowed() {
 #[test]
 fn huge_numbers_print_short() {
     let err = refused_track(&["--set", "speed_m_s=1e300"]);
-    assert!(err.contains("speed_m_s = 1e300 m/s is out of range: allowed > 0 … 200 m/s"), "{err}");
+    assert!(err.contains("speed_m_s = 1e300 m/s is out of range: allowed 2.77778 … 111.111 m/s"), "{err}");
     assert!(!err.contains("0000000000"), "{err}");
     let d = dir("e300");
     let f = write(&d, "e300.json", "{\n  \"roughness\": {\"offset_db\": 1e300}\n}");
@@ -149,7 +149,7 @@ fn roughness_spectrum_errors_have_one_prefix() {
 fn negative_numbers_after_flags_are_values() {
     for args in [&["track", "--fmin", "-1"][..], &["track", "--fmin=-1"]] {
         let err = refused(args);
-        assert!(err.contains("--fmin = -1 Hz: allowed > 0 Hz"), "{args:?}: {err}");
+        assert!(err.contains("--fmin = -1 Hz: allowed 1 … 1e5 Hz"), "{args:?}: {err}");
         assert!(!err.contains("unexpected argument"), "{err}");
     }
     let err = refused(&["simulate", "--duration-s", "-1"]);
@@ -238,4 +238,108 @@ fn compare_needs_a_saved_simulate_run() {
     let a = track(&["--params", &saved]);
     let (code, _, err) = run(&a.iter().map(String::as_str).collect::<Vec<_>>());
     assert_eq!(code, 0, "a saved run is a --params file: {err}");
+}
+
+// ---- Inputs that once hung, exhausted memory or gave nonsense with exit 0 -------------------------
+
+/// JSON of an accepted `simulate …` run (exit 0).
+fn simulated(extra: &[&str]) -> serde_json::Value {
+    let mut a = vec!["simulate", "--duration-s", "0.1"];
+    a.extend_from_slice(extra);
+    let (code, out, err) = run(&a);
+    assert_eq!(code, 0, "{a:?}: {err}");
+    serde_json::from_str(&out).unwrap()
+}
+
+/// A sane result: finite L_WA of every model in the range of rolling noise, every band from 50 Hz
+/// to 5 kHz present, no contact loss, mean force = P.
+fn assert_sane(v: &serde_json::Value, what: &str) {
+    for k in ["lwa_time_db", "lwa_freq_db", "lwa_local_db", "lwa_smooth_db"] {
+        let l = v[k].as_f64().unwrap_or_else(|| panic!("{what}: {k} = {}", v[k]));
+        assert!((-100.0..140.0).contains(&l), "{what}: {k} = {l}");
+    }
+    for (l, b) in v["lw_third_octave_time_db"].as_array().unwrap().iter().zip(v["third_octave_nominal_hz"].as_array().unwrap()) {
+        if b.as_f64().unwrap() >= 50.0 {
+            assert!(l.is_number(), "{what}: band {b} Hz is {l}");
+        }
+    }
+    assert!(v["lwa_time_db"].as_f64().unwrap() < 130.0, "{what}");
+    assert_eq!(v["contact_loss_fraction"].as_f64(), Some(0.0), "{what}");
+    let mean = v["mean_force_n"].as_f64().unwrap();
+    assert!((mean / 85e3 - 1.0).abs() < 1e-3, "{what}: mean force {mean}");
+}
+
+/// Rails, sections and supports that are not a track are refused at once with key, unit and range
+/// (they once ran for minutes in the kernel's transforms, or failed with a message naming nothing).
+#[test]
+fn absurd_track_values_are_refused_at_once() {
+    for (set, key) in [
+        ("rail.youngs_modulus_pa=1.5", "rail.youngs_modulus_pa"),
+        ("rail.moment_of_inertia_m4=1e-300", "rail.moment_of_inertia_m4"),
+        ("rail.mass_per_length_kg_m=1e-300", "rail.mass_per_length_kg_m"),
+        ("support.pad_stiffness_n_m=1e-300", "support.pad_stiffness_n_m"),
+        ("support.spacing_m=0.05", "support.spacing_m"),
+        ("support.spacing_m=2.2", "support.spacing_m"),
+        ("rail.foot_width_m=1e-300", "rail.foot_width_m"),
+        ("radiation.air_density_kg_m3=1e-300", "radiation.air_density_kg_m3"),
+        ("simulation.irf_frequency_step_hz=0.1", "simulation.irf_frequency_step_hz"),
+        ("simulation.irf_length_s=2", "simulation.irf_length_s"),
+    ] {
+        let t = std::time::Instant::now();
+        let e = refused(&["simulate", "--duration-s", "0.2", "--set", set]);
+        assert!(e.contains(key) && e.contains("allowed"), "{set}: {e}");
+        assert!(t.elapsed().as_secs_f64() < 5.0, "{set} took {:?}", t.elapsed());
+    }
+    let e = refused(&[
+        "track", "--points", "50", "--set", "rail.youngs_modulus_pa=3.1e10", "--set", "rail.moment_of_inertia_m4=3e-6",
+        "--set", "rail.mass_per_length_kg_m=80", "--set", "support.spacing_m=2.2",
+    ]);
+    assert!(e.contains("rail.youngs_modulus_pa"), "{e}");
+}
+
+/// Grids inside their own ranges but too expensive together are refused by the cost model before any
+/// work, with the settings to lower (they once took minutes or reached 7.7 GB and aborted).
+#[test]
+fn runs_above_the_budget_are_refused_before_any_work() {
+    let t = std::time::Instant::now();
+    let e = refused(&["simulate", "--set", "simulation.steps_per_bay=2048"]);
+    assert!(e.contains("would need") && e.contains("simulation.steps_per_bay"), "{e}");
+    let e = refused(&[
+        "simulate", "--set", "simulation.irf_length_s=0.5", "--set", "simulation.irf_frequency_step_hz=0.5", "--set",
+        "simulation.steps_per_bay=4096", "--set", "simulation.irf_positions_per_bay=256", "--set", "speed_m_s=100",
+    ]);
+    assert!(e.contains("would need") && e.contains("MB of memory"), "{e}");
+    let e = refused(&["track", "--points", "100000"]);
+    assert!(e.contains("100000 frequency points"), "{e}");
+    assert!(t.elapsed().as_secs_f64() < 5.0, "refusals took {:?}", t.elapsed());
+}
+
+/// Ordinary values that once failed or gave nonsense now give sane results: 10, 12 and 40 m/s,
+/// 140 km/h, a sleeper spacing of 0.65 m, and an explicit 160 steps per bay; 64 steps per bay
+/// (8.9 kHz sampling, Nyquist below the top band) is refused naming both fields.
+#[test]
+fn ordinary_values_that_once_failed_are_sane() {
+    for set in ["speed_m_s=10", "speed_m_s=12", "speed_m_s=40", "speed_m_s=38.89", "support.spacing_m=0.65", "simulation.steps_per_bay=160"] {
+        assert_sane(&simulated(&["--set", set]), set);
+    }
+    let e = refused(&["simulate", "--set", "simulation.steps_per_bay=64"]);
+    assert!(e.contains("simulation.steps_per_bay") && e.contains("speed_m_s"), "{e}");
+    // At 80 km/h every band up to 5 kHz is there, in every model (the grid follows the bands).
+    let v = simulated(&["--set", "speed_m_s=22.22"]);
+    assert_sane(&v, "80 km/h");
+    assert!(v["frequency_hz"].as_array().unwrap().last().unwrap().as_f64().unwrap() > 5623.0);
+    assert!(v["grid"]["steps_per_bay"].as_u64().unwrap() >= 32);
+}
+
+/// `track --fmin 1e-300` once gave 31 of 50 values null; frequencies below 1 Hz are refused.
+#[test]
+fn track_frequencies_below_one_hertz_are_refused_and_the_rest_are_numbers() {
+    let e = refused(&["track", "--fmin", "1e-300"]);
+    assert!(e.contains("--fmin"), "{e}");
+    let (code, out, err) = run(&["track", "--points", "50", "--fmin", "1"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    for key in ["receptance_midspan_m_per_n", "moving_receptance_midspan_m_per_n", "moving_receptance_mean_m_per_n", "esd1_mean_m3_per_n2"] {
+        assert!(v[key].as_array().unwrap().iter().all(|x| x.as_f64().is_some_and(f64::is_finite)), "{key}: {}", v[key]);
+    }
 }

@@ -43,12 +43,12 @@ fn stationary_limit_of_moving_kernel_matches_exact_receptance() {
 
 /// The moving kernel tends to the stationary one as v → 0. At lower speed the bay takes more steps
 /// (Δt kept at the default 56 µs), and the largest difference from the stationary causal kernel
-/// (30 Hz – 5 kHz, force at mid-span) must shrink with v and be below 1 dB at 2.6 m/s (the remaining
-/// split of the pinned–pinned peak is ±v/(2L) = ±2 Hz).
+/// (30 Hz – 5 kHz, force at mid-span) must shrink with v and be below 1 dB at 10 km/h, the slowest
+/// speed accepted (the remaining split of the pinned–pinned peak is ±v/(2L) = ±2.3 Hz).
 #[test]
 fn moving_kernel_tends_to_stationary_as_speed_vanishes() {
     let mut worst = Vec::new();
-    for (speed, steps) in [(41.666_666_666_666_664, 256), (10.416_666_666_666_666, 1024), (2.604_166_666_666_666_5, 4096)] {
+    for (speed, steps) in [(150.0 / 3.6, 256), (40.0 / 3.6, 960), (10.0 / 3.6, 3840)] {
         let mut p = Params::default();
         p.damping.model = DampingModel::Viscous;
         p.speed_m_s = speed;

@@ -35,7 +35,7 @@
 //              WebAssembly.RuntimeError); the page then replaces the Worker, whose wasm state is lost;
 //       message: the text of the wasm Error. For invalid parameters it names the dotted key, its
 //                unit and the allowed range ("support.pad_stiffness_n_m = -1 N/m is out of range:
-//                allowed > 0 … 1e12 N/m"); for a failed simulation it says what failed
+//                allowed 1e7 … 1e10 N/m"); for a failed simulation it says what failed
 //                (non-convergence, loss of contact for the whole run, bad roughness).
 //
 // A worker handles runs one after another. To stop a run at once the page terminates the Worker

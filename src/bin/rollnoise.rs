@@ -155,6 +155,23 @@ enum Command {
         #[command(subcommand)]
         what: PlotWhat,
     },
+    /// Random parameter sets over the validated ranges, each run and checked (no panic, finite
+    /// numbers, every band present, mean force = P, implausible results reported): prints the counts
+    /// and every failure as JSON; exit code 1 if any check failed.
+    Fuzz {
+        /// Number of random sets.
+        #[arg(long, default_value_t = 1000)]
+        sets: u64,
+        /// First seed (sets use seeds first … first + sets − 1).
+        #[arg(long, default_value_t = 0)]
+        first_seed: u64,
+        /// Simulated duration of each set (s).
+        #[arg(long, default_value_t = 0.5)]
+        duration_s: f64,
+        /// Worker threads (default: the machine's cores).
+        #[arg(long)]
+        threads: Option<usize>,
+    },
     /// Time the expensive stages and print the figures (JSON).
     Bench {
         #[command(flatten)]
@@ -250,8 +267,8 @@ fn load_sim(args: &ParamArgs, sim: &SimArgs) -> Result<Params, String> {
 }
 
 fn grid(g: &GridArgs) -> Result<Vec<f64>, String> {
-    if !(g.fmin.is_finite() && g.fmin > 0.0) {
-        return Err(format!("--fmin = {} Hz: allowed > 0 Hz", display_number(g.fmin)));
+    if !(g.fmin.is_finite() && g.fmin >= 1.0) {
+        return Err(format!("--fmin = {} Hz: allowed 1 … 1e5 Hz", display_number(g.fmin)));
     }
     if !(g.fmax.is_finite() && g.fmax > g.fmin && g.fmax <= 1e5) {
         return Err(format!("--fmax = {} Hz: allowed {} … 1e5 Hz", display_number(g.fmax), display_number(g.fmin)));
@@ -282,7 +299,7 @@ fn write_charts(dir: &str, kind: &str, names: &[&str], report: &Value, svg: bool
 fn track_json(params: &ParamArgs, g: &GridArgs) -> Result<Value, String> {
     let p = load(params)?;
     let f = grid(g)?;
-    let report = track_report(&p, &f, &mut TrackTables::default(), &mut |_, _| true).map_err(|_| "cancelled".to_string())?;
+    let report = track_report(&p, &f, &mut TrackTables::default(), &mut |_, _| true).map_err(|e| e.to_string())?;
     Ok(serde_json::to_value(&report).unwrap())
 }
 
@@ -419,7 +436,78 @@ fn run(cli: Cli) -> Result<String, String> {
             written.extend(write_charts(&out, "wheel", &wheel_charts::WHEEL_CHARTS, &v["wheel"], true)?);
             Ok(json!({ "written": written }).to_string())
         }
+        Command::Fuzz { sets, first_seed, duration_s, threads } => fuzz(sets, first_seed, duration_s, threads),
         Command::Bench { params, repeat } => bench(&load(&params)?, repeat.max(1)),
+    }
+}
+
+/// `rollnoise fuzz`: run the sets on all cores; counts, warning codes and failures as JSON.
+fn fuzz(sets: u64, first_seed: u64, duration_s: f64, threads: Option<usize>) -> Result<String, String> {
+    use rollnoise::fuzz::{random_params, run_one, Outcome};
+    use std::sync::atomic::{AtomicU64, Ordering};
+    if !(duration_s.is_finite() && (0.01..=20.0).contains(&duration_s)) {
+        return Err(format!("--duration-s = {duration_s} s: allowed 0.01 … 20 s"));
+    }
+    let threads = threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get())).max(1);
+    let next = AtomicU64::new(0);
+    let t0 = std::time::Instant::now();
+    let results: Vec<(u64, Outcome)> = std::thread::scope(|s| {
+        let handles: Vec<_> = (0..threads)
+            .map(|_| {
+                s.spawn(|| {
+                    let mut out = Vec::new();
+                    loop {
+                        let i = next.fetch_add(1, Ordering::Relaxed);
+                        if i >= sets {
+                            break out;
+                        }
+                        let seed = first_seed + i;
+                        out.push((seed, run_one(&random_params(seed, duration_s))));
+                    }
+                })
+            })
+            .collect();
+        handles.into_iter().flat_map(|h| h.join().expect("fuzz worker")).collect()
+    });
+    let mut counts = std::collections::BTreeMap::<&str, usize>::new();
+    let mut warning_counts = std::collections::BTreeMap::<String, usize>::new();
+    let mut failures = Vec::new();
+    let mut reported = Vec::new();
+    for (seed, o) in &results {
+        match o {
+            Outcome::Refused(_) => *counts.entry("refused").or_default() += 1,
+            Outcome::Passed { warnings } => {
+                *counts.entry("passed").or_default() += 1;
+                for w in warnings {
+                    *warning_counts.entry(w.clone()).or_default() += 1;
+                }
+            }
+            Outcome::Reported(m) => {
+                *counts.entry("reported").or_default() += 1;
+                reported.push(json!({ "seed": seed, "message": m }));
+            }
+            Outcome::Failed(m) => {
+                *counts.entry("failed").or_default() += 1;
+                failures.push(json!({ "seed": seed, "message": m }));
+            }
+        }
+    }
+    let out = serde_json::to_string_pretty(&json!({
+        "sets": sets,
+        "first_seed": first_seed,
+        "duration_s": duration_s,
+        "seconds": t0.elapsed().as_secs_f64(),
+        "counts": counts,
+        "warnings": warning_counts,
+        "reported": reported.iter().take(50).collect::<Vec<_>>(),
+        "failures": failures,
+    }))
+    .unwrap();
+    if failures.is_empty() {
+        Ok(out)
+    } else {
+        println!("{out}");
+        Err(format!("{} of {sets} random sets failed a check (listed above)", failures.len()))
     }
 }
 

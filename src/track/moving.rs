@@ -397,11 +397,11 @@ impl MovingIrfTable {
     /// How far the kernel has not decayed by its last lag: the relative change of the contact's
     /// series compliance (rail plus Hertz spring) that dropping the IRF's last quarter would make, as
     /// an RMS over each third-octave band from 20 Hz to 5 kHz (8 frequencies a band), the largest over
-    /// bands and tabulated positions (docs/theory.md §6.1):
+    /// bands and tabulated positions (docs/theory.md §8.3):
     /// `max √(⟨|Σ_{m ≥ 3M/4} w(m) e^{−i2πf mΔt}|²⟩ / ⟨|Σ_m w(m) e^{−i2πf mΔt} + c_H|²⟩)`, with
     /// `c_H = contact_compliance_m_per_n`. The contact force responds to that sum. For a tail that
     /// decays within a quarter of the IRF this bounds the error of ending the IRF where it ends; a
-    /// much slower decay is underestimated (docs/theory.md §6.1 says when that happens).
+    /// much slower decay is underestimated (docs/theory.md §8.3 says when that happens).
     pub fn tail_fraction(&self, contact_compliance_m_per_n: f64) -> f64 {
         let dt = self.key.time_step_s;
         let mut worst = 0.0f64;

@@ -5,6 +5,7 @@ use super::decay::BandDecay;
 use super::moving::{Cancelled, MovingIrfKey, MovingIrfTable};
 use super::Track;
 use crate::params::Params;
+use crate::simulation::SimulationError;
 use serde::{Deserialize, Serialize};
 
 /// The moving impulse response at mid-span and above a sleeper (paper Fig. 3).
@@ -69,6 +70,9 @@ pub struct TrackReport {
     pub moving_irf: MovingIrfCurves,
     pub noncausal_energy_fraction: f64,
     pub irf_table_bytes: usize,
+    /// Caveats on this result (numerical limits, operating point): `{code, message}`.
+    #[serde(default)]
+    pub warnings: Vec<crate::warnings::Warning>,
     pub timings_s: TrackTimings,
 }
 
@@ -122,7 +126,7 @@ pub struct TrackTables {
 }
 
 /// Largest [`MovingIrfTable::tail_fraction`] accepted by the automatic grid: dropping the IRF's last
-/// quarter may change the band-RMS series compliance by at most 5 % (docs/theory.md §6.1). Table 1
+/// quarter may change the band-RMS series compliance by at most 5 % (docs/theory.md §8.3). Table 1
 /// at 0.05 s: 2.6 % (and doubling the length changes its band force levels by ≤ 0.01 dB,
 /// `tests/convergence.rs`); 10 MN/m pads: 6.8 % at 0.05 s, 0.4 % at 0.1 s.
 pub const MAX_TAIL_FRACTION: f64 = 5e-2;
@@ -134,7 +138,7 @@ pub const MAX_TAIL_FRACTION: f64 = 5e-2;
 pub const DECAY_CHECK_CONTACT_COMPLIANCE_M_PER_N: f64 = 2.5e-10;
 
 /// Oversampling of the frequency-domain model's stationary kernel relative to the time grid, so that
-/// its receptance is free of the time grid's aliasing at every band (docs/theory.md §7.1): the
+/// its receptance is free of the time grid's aliasing at every band (docs/theory.md §8.4): the
 /// smallest integer M with `M f_s ≥ FD_MIN_SAMPLING_RATE_HZ`.
 pub const FD_MIN_SAMPLING_RATE_HZ: f64 = 16_000.0;
 
@@ -162,6 +166,7 @@ impl TrackTables {
             while grid.irf_length_auto
                 && table.tail_fraction(DECAY_CHECK_CONTACT_COMPLIANCE_M_PER_N) > MAX_TAIL_FRACTION
                 && 2.0 * g.irf_length_s <= crate::grid::IRF_LENGTH_MAX_S * (1.0 + 1e-9)
+                && crate::cost::estimate_grid(params, &g.with_longer_irf(params), crate::cost::Budget::this_platform()).ok
             {
                 g = g.with_longer_irf(params);
                 let longer = MovingIrfKey::for_grid(params, &g);
@@ -188,13 +193,22 @@ impl TrackTables {
 /// `progress(stage, fraction)` may cancel by returning false.
 ///
 /// # Errors
-/// [`Cancelled`].
+/// Invalid parameters or frequencies, a report above the platform's cost budget
+/// ([`crate::cost`]), or cancellation.
 pub fn track_report(
     params: &Params,
     frequency_hz: &[f64],
     tables: &mut TrackTables,
     progress: &mut dyn FnMut(&str, f64) -> bool,
-) -> Result<TrackReport, Cancelled> {
+) -> Result<TrackReport, SimulationError> {
+    params.validate().map_err(|e| SimulationError::Setup(e.to_string()))?;
+    if frequency_hz.is_empty() || frequency_hz.iter().any(|f| !(f.is_finite() && *f > 0.0 && *f <= 1e5)) {
+        return Err(SimulationError::Setup("frequencies: need at least one, each finite, > 0 and ≤ 1e5 Hz".into()));
+    }
+    let cost = crate::cost::estimate_track(params, frequency_hz.len(), crate::cost::Budget::this_platform());
+    if !cost.ok {
+        return Err(SimulationError::TooExpensive(cost.message));
+    }
     let t_start = crate::wall_clock_s();
     let track = Track::new(params);
     let l = track.spacing_m();
@@ -202,7 +216,7 @@ pub fn track_report(
 
     let t = crate::wall_clock_s();
     if !progress("stationary receptance", 0.0) {
-        return Err(Cancelled);
+        return Err(SimulationError::Cancelled);
     }
     let slice = track.receptance_slice(frequency_hz);
     let pinned_pinned_hz = track.locate_pinned_pinned_hz();
@@ -237,7 +251,7 @@ pub fn track_report(
     let mut esd = [vec![], vec![], vec![]];
     for (i, &f) in frequency_hz.iter().enumerate() {
         if i % 8 == 0 && !progress("ESD1", i as f64 / frequency_hz.len() as f64) {
-            return Err(Cancelled);
+            return Err(SimulationError::Cancelled);
         }
         let x0: Vec<f64> = (0..8).map(|q| q as f64 * l / 8.0).collect();
         let vals = track.at(f).esd1_many(&x0);
@@ -249,7 +263,7 @@ pub fn track_report(
 
     let t = crate::wall_clock_s();
     if !progress("decay rate", 0.0) {
-        return Err(Cancelled);
+        return Err(SimulationError::Cancelled);
     }
     let fmin = frequency_hz.iter().cloned().fold(f64::INFINITY, f64::min);
     let fmax = frequency_hz.iter().cloned().fold(0.0, f64::max);
@@ -287,6 +301,7 @@ pub fn track_report(
         moving_irf: MovingIrfCurves { time_s, midspan_m_per_n_s: mid_h, sleeper_m_per_n_s: slp_h },
         noncausal_energy_fraction: table.noncausal_energy_fraction,
         irf_table_bytes: table.memory_bytes(),
+        warnings: crate::pipeline::grid_warnings(params, table),
         timings_s: timings,
     };
     Ok(report)

@@ -1,0 +1,151 @@
+//! Random parameter sets over the validated ranges, and the checks every run of one must pass: the
+//! property test in `tests/parameter_space.rs` draws a few hundred, `rollnoise fuzz --sets N` as many
+//! as asked (docs/theory.md §10.3).
+//!
+//! A set is drawn field by field: stiffnesses and other scale quantities log-uniformly between
+//! their bounds, the rest uniformly, choices uniformly; the simulated duration is given (0.5 s is
+//! enough for the mean force to equal P within 0.1 %: over a record of length T it differs by the
+//! wheel's momentum change M_w Δv/T; the kernels, not the loop, dominate the cost). Sets that fail a cross-field check
+//! are counted as refused, which is a valid outcome: validation names the fields.
+
+use crate::params::{DampingModel, Params};
+use crate::pipeline::{simulate, SimulationReport};
+use crate::roughness::{ContactFilterKind, RoughnessSpectrumKind, SplitMix64};
+
+use crate::simulation::SimulationError;
+use crate::track::report::TrackTables;
+
+/// What happened to one random set.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Outcome {
+    /// Refused by validation (a cross-field conflict), with the message.
+    Refused(String),
+    /// Ran; every promised number is finite and the checks held.
+    Passed { warnings: Vec<String> },
+    /// Ran to an error that the run reports as such (implausible result, contact lost throughout).
+    Reported(String),
+    /// A check failed: a bug.
+    Failed(String),
+}
+
+fn log_uniform(rng: &mut SplitMix64, lo: f64, hi: f64) -> f64 {
+    (lo.ln() + rng.next_f64() * (hi.ln() - lo.ln())).exp()
+}
+
+fn uniform(rng: &mut SplitMix64, lo: f64, hi: f64) -> f64 {
+    lo + rng.next_f64() * (hi - lo)
+}
+
+/// A random parameter set (module docs) from `seed`, with `duration_s` of rolling after a run-in of
+/// 10 bays.
+pub fn random_params(seed: u64, duration_s: f64) -> Params {
+    let mut r = SplitMix64::new(seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ 0x5EED);
+    let mut p = Params::default();
+    p.rail.youngs_modulus_pa = log_uniform(&mut r, 5e10, 5e11);
+    p.rail.loss_factor = log_uniform(&mut r, 5e-3, 0.5);
+    p.rail.moment_of_inertia_m4 = log_uniform(&mut r, 1e-6, 1e-4);
+    p.rail.mass_per_length_kg_m = log_uniform(&mut r, 10.0, 200.0);
+    p.rail.foot_width_m = uniform(&mut r, 0.05, 0.3);
+    p.support.spacing_m = uniform(&mut r, 0.3, 1.0);
+    p.support.pad_stiffness_n_m = log_uniform(&mut r, 1e7, 1e10);
+    p.support.pad_loss_factor = log_uniform(&mut r, 0.05, 2.0);
+    p.support.sleeper_mass_kg = log_uniform(&mut r, 10.0, 1000.0);
+    p.support.ballast_stiffness_n_m = log_uniform(&mut r, 5e6, 5e9);
+    p.support.ballast_loss_factor = log_uniform(&mut r, 0.2, 4.0);
+    p.wheel.mass_kg = log_uniform(&mut r, 50.0, 5000.0);
+    p.wheel.preload_n = log_uniform(&mut r, 1e3, 3e5);
+    p.wheel.radius_m = uniform(&mut r, 0.2, 0.7);
+    p.wheel.rigid = r.next_f64() < 0.5;
+    p.damping.model = if r.next_f64() < 0.5 { DampingModel::Hysteretic } else { DampingModel::Viscous };
+    p.damping.rail_reference_hz = log_uniform(&mut r, 1.0, 1e5);
+    p.damping.pad_reference_hz = log_uniform(&mut r, 1.0, 1e5);
+    p.damping.ballast_reference_hz = log_uniform(&mut r, 1.0, 1e5);
+    p.contact.youngs_modulus_pa = log_uniform(&mut r, 5e10, 5e11);
+    p.contact.poisson_ratio = uniform(&mut r, 0.0, 0.499);
+    p.contact.rail_head_radius_m = log_uniform(&mut r, 0.05, 5.0);
+    p.speed_m_s = uniform(&mut r, crate::params::MIN_SPEED_M_S, crate::params::MAX_SPEED_M_S);
+    p.roughness.spectrum = match (r.next_f64() * 3.0) as u32 {
+        0 => RoughnessSpectrumKind::Smooth,
+        _ => RoughnessSpectrumKind::Iso3095,
+    };
+    p.roughness.offset_db = uniform(&mut r, -30.0, 20.0);
+    p.roughness.contact_filter = match (r.next_f64() * 3.0) as u32 {
+        0 => ContactFilterKind::None,
+        1 => ContactFilterKind::Analytic,
+        _ => ContactFilterKind::Cnossos,
+    };
+    p.roughness.seed = r.next_u64() % 1000;
+    p.radiation.air_density_kg_m3 = uniform(&mut r, 0.5, 2.0);
+    p.radiation.sound_speed_m_s = uniform(&mut r, 300.0, 400.0);
+    p.radiation.train_length_m = log_uniform(&mut r, 1.0, 2000.0);
+    p.simulation.duration_s = duration_s;
+    p.simulation.run_in_bays = 10;
+    p
+}
+
+/// The checks on a finished run: finite numbers wherever a number is promised, every band from 50 Hz
+/// to 5 kHz present, the mean force equal to the preload within 0.1 %.
+pub fn check_report(p: &Params, r: &SimulationReport) -> Result<(), String> {
+    let finite = |name: &str, v: &[f64]| -> Result<(), String> {
+        match v.iter().position(|x| !x.is_finite()) {
+            Some(i) => Err(format!("{name}[{i}] = {}", v[i])),
+            None => Ok(()),
+        }
+    };
+    finite("frequency_hz", &r.frequency_hz)?;
+    finite("force_psd_n2_per_hz", &r.force_psd_n2_per_hz)?;
+    finite("force_psd_smooth_n2_per_hz", &r.force_psd_smooth_n2_per_hz)?;
+    finite("force_psd_freq_n2_per_hz", &r.frequency_domain.force_psd_freq_n2_per_hz)?;
+    finite("sound_power_time_w_per_hz", &r.sound_power_time_w_per_hz)?;
+    finite("esd1_mean_m3_per_n2", &r.esd1_mean_m3_per_n2)?;
+    let top = crate::grid::top_band_upper_edge_hz();
+    if r.frequency_hz.last().is_none_or(|&f| f < top) {
+        return Err(format!("frequency_hz ends at {:?}, below the top band edge {top} Hz", r.frequency_hz.last()));
+    }
+    // The linear models have nothing to pass on where the roughness spectrum does not reach (a smooth
+    // rail, or wavelengths beyond its table at this speed): their levels there are −∞.
+    let excited = crate::pipeline::roughness_frequency_range_hz(p);
+    let bands = |name: &str, v: &[f64], needs_roughness: bool| -> Result<(), String> {
+        for ((l, b), c) in v.iter().zip(&r.third_octave_nominal_hz).zip(&r.third_octave_hz) {
+            let (lo, hi) = (c * 10f64.powf(-0.05), c * 10f64.powf(0.05));
+            let reached = excited.is_some_and(|(a, z)| a < hi && z > lo);
+            let must = *b >= 50.0 && (reached || !needs_roughness);
+            if must && !l.is_finite() {
+                return Err(format!("{name} at {b} Hz is {l}"));
+            }
+        }
+        Ok(())
+    };
+    bands("force_level_third_octave_db", &r.force_level_third_octave_db, false)?;
+    bands("force_level_third_octave_freq_db", &r.force_level_third_octave_freq_db, true)?;
+    bands("lw_third_octave_time_db", &r.lw_third_octave_time_db, false)?;
+    bands("lw_third_octave_freq_db", &r.lw_third_octave_freq_db, true)?;
+    bands("lw_third_octave_smooth_db", &r.lw_third_octave_smooth_db, false)?;
+    for (name, v) in [("lwa_time_db", r.lwa_time_db), ("lwa_smooth_db", r.lwa_smooth_db)] {
+        if !v.is_finite() {
+            return Err(format!("{name} = {v}"));
+        }
+    }
+    let dev = r.mean_force_n / p.wheel.preload_n - 1.0;
+    if dev.abs() > 1e-3 {
+        return Err(format!("mean force {} N against preload {} N ({:+.3} %)", r.mean_force_n, p.wheel.preload_n, 100.0 * dev));
+    }
+    Ok(())
+}
+
+/// Validate and run one set with fresh caches, catching panics, and classify the outcome.
+pub fn run_one(p: &Params) -> Outcome {
+    if let Err(e) = p.validate() {
+        return Outcome::Refused(e.to_string());
+    }
+    let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| simulate(p, &mut TrackTables::default(), &mut None, &mut |_, _| true)));
+    match result {
+        Err(_) => Outcome::Failed("panicked".into()),
+        Ok(Ok(r)) => match check_report(p, &r) {
+            Ok(()) => Outcome::Passed { warnings: r.warnings.iter().map(|w| w.code.clone()).collect() },
+            Err(e) => Outcome::Failed(e),
+        },
+        Ok(Err(e @ (SimulationError::Implausible(_) | SimulationError::ContactLostForWholeRun))) => Outcome::Reported(e.to_string()),
+        Ok(Err(e)) => Outcome::Failed(e.to_string()),
+    }
+}

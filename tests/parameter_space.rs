@@ -1,0 +1,200 @@
+//! The model across the parameter space, not at the default: speed × spacing × wheel × damping
+//! sweeps, random parameter sets over the validated ranges, and caches that never change a result.
+#![cfg(not(target_arch = "wasm32"))]
+
+use rollnoise::fuzz::{check_report, random_params, run_one, Outcome};
+use rollnoise::params::{DampingModel, Params};
+use rollnoise::pipeline::{simulate, Esd1Table, SimulationReport};
+use rollnoise::track::report::TrackTables;
+
+/// Run `f` on every item across the machine's cores (results in input order).
+fn parallel<T: Sync, R: Send>(items: &[T], f: impl Fn(&T) -> R + Sync) -> Vec<R> {
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get()).min(items.len().max(1));
+    let chunk = items.len().div_ceil(threads.max(1)).max(1);
+    std::thread::scope(|s| {
+        let handles: Vec<_> = items.chunks(chunk).map(|c| s.spawn(|| c.iter().map(&f).collect::<Vec<R>>())).collect();
+        handles.into_iter().flat_map(|h| h.join().unwrap()).collect()
+    })
+}
+
+/// Issue 9's sweep: every speed from 40 to 400 km/h at every spacing from 0.5 to 0.8 m, both wheels
+/// and both damping laws. Every run finishes with finite output, the mean force equals P within
+/// 0.1 %, every band 50 Hz–5 kHz is present, and a smooth rail under a rigid wheel never loses
+/// contact. The tables are built once per (speed, spacing, damping) and shared by the two wheels.
+/// 0.5 s of rolling: the mean force is P only on average (over T it differs by M_w Δv/T, a few
+/// 1e-4 P at 0.1 s); the loop is cheap next to the kernels.
+#[test]
+fn every_speed_spacing_wheel_and_damping_law_gives_a_sound_result() {
+    let speeds_kmh = [40.0, 80.0, 100.0, 120.0, 140.0, 150.0, 160.0, 200.0, 250.0, 300.0, 320.0, 350.0, 400.0];
+    let spacings = [0.5, 0.6, 0.65, 0.7, 0.8];
+    let mut cases = Vec::new();
+    for damping in [DampingModel::Hysteretic, DampingModel::Viscous] {
+        for &l in &spacings {
+            cases.push((damping, l));
+        }
+    }
+    let failures: Vec<String> = parallel(&cases, |&(damping, l)| {
+        let mut out = Vec::new();
+        let mut esd1: Option<Esd1Table> = None;
+        for &kmh in &speeds_kmh {
+            let mut tables = TrackTables::default();
+            for rigid in [true, false] {
+                let mut p = Params::default();
+                p.speed_m_s = kmh / 3.6;
+                p.support.spacing_m = l;
+                p.damping.model = damping;
+                p.wheel.rigid = rigid;
+                p.simulation.duration_s = 0.5;
+                p.simulation.run_in_bays = 20;
+                let what = format!("{kmh} km/h, L = {l} m, {damping:?}, rigid wheel {rigid}");
+                match simulate(&p, &mut tables, &mut esd1, &mut |_, _| true) {
+                    Err(e) => out.push(format!("{what}: {e}")),
+                    Ok(r) => {
+                        if let Err(e) = check_report(&p, &r) {
+                            out.push(format!("{what}: {e}"));
+                        }
+                        if rigid && r.contact_loss_fraction_smooth > 0.0 {
+                            out.push(format!("{what}: smooth rail loses contact ({})", r.contact_loss_fraction_smooth));
+                        }
+                    }
+                }
+            }
+        }
+        out
+    })
+    .into_iter()
+    .flatten()
+    .collect();
+    assert!(failures.is_empty(), "{} failures:\n{}", failures.len(), failures.join("\n"));
+}
+
+/// Random parameter sets over the whole validated space (`rollnoise fuzz --sets N` runs more): no
+/// panic, no non-finite number where one is promised, mean force = P, and anything implausible
+/// reported as an error, never as a result. Refusals by a cross-field check are allowed but must be
+/// a minority (the ranges are meant to be usable together).
+#[test]
+fn random_parameter_sets_run_or_are_refused_with_a_reason() {
+    let seeds: Vec<u64> = (0..160).collect();
+    let outcomes = parallel(&seeds, |&s| (s, run_one(&random_params(s, 0.5))));
+    let mut counts = [0usize; 4];
+    let mut failed = Vec::new();
+    for (s, o) in &outcomes {
+        match o {
+            Outcome::Refused(_) => counts[0] += 1,
+            Outcome::Passed { .. } => counts[1] += 1,
+            Outcome::Reported(_) => counts[2] += 1,
+            Outcome::Failed(m) => {
+                counts[3] += 1;
+                failed.push(format!("seed {s}: {m}"));
+            }
+        }
+    }
+    eprintln!("random sets: {} refused, {} passed, {} reported, {} failed", counts[0], counts[1], counts[2], counts[3]);
+    assert!(failed.is_empty(), "{}", failed.join("\n"));
+    assert!(counts[1] > seeds.len() / 2, "too few runs: {counts:?}");
+}
+
+/// JSON of a report without its timings (the only part that may differ between equal runs).
+fn without_timings(r: &SimulationReport) -> String {
+    let mut v = serde_json::to_value(r).unwrap();
+    v.as_object_mut().unwrap().remove("timings_s");
+    v.to_string()
+}
+
+/// A run after any other run equals a fresh run of the same parameters to the last bit: the caches
+/// are keyed by everything they depend on. Pairs of random sets (short runs), each B run once after
+/// A with A's caches and once fresh.
+#[test]
+fn a_run_after_another_equals_a_fresh_run_bit_for_bit() {
+    let mut pairs = Vec::new();
+    for s in 0..40u64 {
+        let a = random_params(1000 + s, 0.02);
+        let mut b = random_params(2000 + s, 0.02);
+        // Half the pairs share the track, so that the cached tables are candidates for reuse.
+        if s % 2 == 0 {
+            b.rail = a.rail.clone();
+            b.support = a.support.clone();
+            b.damping = a.damping.clone();
+            b.speed_m_s = a.speed_m_s;
+        }
+        if a.validate().is_ok() && b.validate().is_ok() {
+            pairs.push((a, b));
+        }
+        if pairs.len() == 6 {
+            break;
+        }
+    }
+    // And the case that once failed on the page: 150 km/h after 300 km/h.
+    let mut slow = Params::default();
+    slow.speed_m_s = 150.0 / 3.6;
+    slow.simulation.duration_s = 0.1;
+    let mut fast = slow.clone();
+    fast.speed_m_s = 300.0 / 3.6;
+    pairs.push((fast, slow));
+    let bad: Vec<String> = parallel(&pairs, |(a, b)| {
+        let (mut tables, mut esd1) = (TrackTables::default(), None);
+        let _ = simulate(a, &mut tables, &mut esd1, &mut |_, _| true);
+        let after = simulate(b, &mut tables, &mut esd1, &mut |_, _| true).map(|r| without_timings(&r)).map_err(|e| e.to_string());
+        let fresh = simulate(b, &mut TrackTables::default(), &mut None, &mut |_, _| true).map(|r| without_timings(&r)).map_err(|e| e.to_string());
+        (after != fresh).then(|| format!("speed {} after {}: results differ", b.speed_m_s, a.speed_m_s))
+    })
+    .into_iter()
+    .flatten()
+    .collect();
+    assert!(bad.is_empty(), "{bad:?}");
+}
+
+/// The elastic wheel at 100 km/h on a grid that once made it blow up (128 steps per bay, 5.9 kHz:
+/// modes above the Nyquist frequency) is now refused as too coarse for the bands, and on the automatic
+/// grid it gives the same level as the rigid wheel within a few dB, without contact loss.
+#[test]
+fn elastic_wheel_at_100_kmh_is_sound() {
+    let mut p = Params::default();
+    p.speed_m_s = 100.0 / 3.6;
+    p.simulation.duration_s = 0.3;
+    p.simulation.steps_per_bay = Some(128);
+    let e = p.validate().unwrap_err().to_string();
+    assert!(e.contains("simulation.steps_per_bay") && e.contains("speed_m_s"), "{e}");
+    p.simulation.steps_per_bay = None;
+    let elastic = simulate(&p, &mut TrackTables::default(), &mut None, &mut |_, _| true).unwrap();
+    p.wheel.rigid = true;
+    let rigid = simulate(&p, &mut TrackTables::default(), &mut None, &mut |_, _| true).unwrap();
+    eprintln!("100 km/h: L_WA elastic {:.1}, rigid {:.1} dB(A)", elastic.lwa_time_db, rigid.lwa_time_db);
+    assert_eq!(elastic.contact_loss_fraction, 0.0);
+    assert!((elastic.lwa_time_db - rigid.lwa_time_db).abs() < 3.0);
+    assert!(elastic.max_force_n < 2.0 * p.wheel.preload_n);
+}
+
+/// The coupled loop stays stable whatever the time step: on a grid whose Nyquist frequency (2.96 kHz)
+/// lies below four of the wheel's modes (3.25–4.7 kHz), built directly (validation refuses such a
+/// grid for results), the modes above 0.4 f_s act as static compliance and a smooth-rail run stays
+/// bounded. With every mode stepped dynamically the same run gained energy every step.
+#[test]
+fn coupled_step_is_stable_with_modes_above_the_nyquist_frequency() {
+    use rollnoise::grid::SimulationGrid;
+    use rollnoise::simulation::{run, split_wheel_modes, wheel_modes};
+    use rollnoise::track::moving::{MovingIrfKey, MovingIrfTable};
+    let mut p = Params::default();
+    p.speed_m_s = 100.0 / 3.6;
+    let steps = 128;
+    let dt = p.support.spacing_m / (p.speed_m_s * steps as f64);
+    let grid = SimulationGrid {
+        time_step_s: dt,
+        sampling_rate_hz: 1.0 / dt,
+        steps_per_bay: steps,
+        irf_positions_per_bay: 32,
+        irf_length_s: 0.05,
+        irf_lags: (0.05 / dt).ceil() as usize,
+        irf_frequency_step_hz: 10.0,
+        irf_length_auto: false,
+    };
+    let table = MovingIrfTable::build(&MovingIrfKey::for_grid(&p, &grid), &mut |_| true).unwrap();
+    let modes = wheel_modes(&p);
+    let omega = p.speed_m_s / p.wheel.radius_m;
+    let (dynamic, quasi) = split_wheel_modes(&modes, omega, dt);
+    assert!(!quasi.is_empty() && !dynamic.is_empty(), "{} dynamic, {} quasi-static", dynamic.len(), quasi.len());
+    let n = 60 * steps;
+    let h = run(&p, &table, &modes, &vec![0.0; n], 20 * steps, 40 * steps, &mut |_| true).unwrap();
+    let (lo, hi) = h.force_n.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &f| (a.min(f), b.max(f)));
+    assert!(lo > 0.5 * p.wheel.preload_n && hi < 1.5 * p.wheel.preload_n, "force {lo} … {hi} N");
+}
