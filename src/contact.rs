@@ -41,11 +41,12 @@ impl fmt::Display for ContactError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             ContactError::InvalidArgument { name, unit, value, allowed } => {
-                write!(f, "{name} = {value} {unit} is out of range: allowed {allowed}")
+                write!(f, "{name} = {} {unit} is out of range: allowed {allowed}", crate::input::display_number(*value))
             }
             ContactError::TooElongated { curvature_ratio } => write!(
                 f,
-                "curvature ratio B/A = {curvature_ratio} is beyond the eccentricity solver's range (≤ 1e6)"
+                "curvature ratio B/A = {} is beyond the eccentricity solver's range (≤ 1e6)",
+                crate::input::display_number(*curvature_ratio)
             ),
             ContactError::NotConverged { iterations, last_change_n, tolerance_n } => write!(
                 f,

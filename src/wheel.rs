@@ -43,10 +43,10 @@ impl fmt::Display for WheelError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             WheelError::InvalidMode { index, field, value, allowed } => {
-                write!(f, "wheel modes[{index}].{field} = {value} is out of range: allowed {allowed}")
+                write!(f, "wheel modes[{index}].{field} = {} is out of range: allowed {allowed}", crate::input::display_number(*value))
             }
             WheelError::InvalidArgument { name, unit, value, allowed } => {
-                write!(f, "{name} = {value} {unit} is out of range: allowed {allowed}")
+                write!(f, "{name} = {} {unit} is out of range: allowed {allowed}", crate::input::display_number(*value))
             }
             WheelError::Json(m) => write!(f, "wheel mode table: {m}"),
         }
