@@ -36,6 +36,14 @@
 //! - The kernel exactly as built (128 positions): ≤ 0.034 dB (asserted 0.1 dB, 1°).
 //! - rollnoise's defaults (32 load positions per bay, trigonometric interpolation): ≤ 0.05 dB at all
 //!   eight harmonics (asserted 0.2 dB).
+//! - Other operating points (issue 9), rollnoise's automatic grid as the pipeline builds it
+//!   (`TrackTables::ensure`) against the FE at a fixed 512 steps per bay, 0.25 s of run-in, 10
+//!   recorded bays: 80, 140 and 350 km/h on 0.6 m, and 300 km/h on 0.65 and 0.8 m sleeper spacing.
+//!   Harmonics 1–3 asserted within 0.1 dB and 1° (measured ≤ 0.02 dB and ≤ 0.12° except 0.8 m:
+//!   0.05 dB, 0.51°, from the 0.1 s IRF the decay check chose there; 0.2 s gives ≤ 0.005 dB);
+//!   harmonics 4–8 printed (measured ≤ 0.09 dB; at 140 km/h the residual at n = 6 … 8 is the 32
+//!   load positions' and at n = 4 the time step's, by rollnoise runs with 96 positions and 576
+//!   steps per bay). The FE's Δt, mesh and length convergence at these points is its own test.
 //!
 //! This check found two errors that are now fixed: the causal lag-0 weight stopped its integral at
 //! 1/Δt (2.2–2.45 % low: −0.21 dB at n = 5), and 16 load positions with linear interpolation
@@ -488,6 +496,17 @@ fn viscous_params() -> Params {
     p
 }
 
+/// [`viscous_params`] at `speed_kmh` and sleeper spacing `spacing_m`.
+fn case_params(speed_kmh: f64, spacing_m: f64) -> Params {
+    let mut p = Params::default();
+    p.damping.model = DampingModel::Viscous;
+    p.speed_m_s = speed_kmh / 3.6;
+    p.support.spacing_m = spacing_m;
+    p.wheel.rigid = true;
+    p.validate().unwrap();
+    p
+}
+
 const N_HARM: usize = 8;
 const RUN_IN_BAYS: usize = 35;
 const RECORDED_BAYS: usize = 20;
@@ -590,17 +609,26 @@ fn exact_lag0(p: &Params) -> Vec<f64> {
 
 /// rollnoise's loop on a smooth rail (rigid wheel, viscous damping), as in the module docs.
 fn rollnoise_run(p: &Params, table: &MovingIrfTable) -> rollnoise::simulation::History {
-    let s = p.grid().steps_per_bay;
-    assert_eq!(table.key.steps_per_bay, s);
-    assert!((table.key.time_step_s - p.support.spacing_m / (p.speed_m_s * s as f64)).abs() < 1e-15);
-    let rough = vec![0.0; (RUN_IN_BAYS + RECORDED_BAYS) * s];
-    run(p, table, &[], &rough, RUN_IN_BAYS * s, RECORDED_BAYS * s, &mut |_| true).unwrap()
+    rollnoise_run_bays(p, table, RUN_IN_BAYS, RECORDED_BAYS)
+}
+
+/// rollnoise's loop on a smooth rail with `run_in_bays` discarded and `recorded_bays` recorded.
+fn rollnoise_run_bays(p: &Params, table: &MovingIrfTable, run_in_bays: usize, recorded_bays: usize) -> rollnoise::simulation::History {
+    let s = table.key.steps_per_bay;
+    assert_eq!(p.grid().steps_per_bay, s);
+    assert!((table.key.time_step_s / (p.support.spacing_m / (p.speed_m_s * s as f64)) - 1.0).abs() < 1e-12);
+    let rough = vec![0.0; (run_in_bays + recorded_bays) * s];
+    run(p, table, &[], &rough, run_in_bays * s, recorded_bays * s, &mut |_| true).unwrap()
 }
 
 /// Print the per-harmonic table; return (harmonic, level difference dB, phase difference °).
 fn compare_table(label: &str, rn: &[C], fe: &[C]) -> Vec<(usize, f64, f64)> {
     let p = viscous_params();
-    let f1 = p.speed_m_s / p.support.spacing_m;
+    compare_table_at(label, p.speed_m_s / p.support.spacing_m, rn, fe)
+}
+
+/// [`compare_table`] with the sleeper-passing frequency `f1` (Hz) given.
+fn compare_table_at(label: &str, f1: f64, rn: &[C], fe: &[C]) -> Vec<(usize, f64, f64)> {
     eprintln!("{label}");
     eprintln!("  n   f (Hz)  rollnoise (dB re 1 N)  FE (dB re 1 N)  diff (dB)  phase diff (°)");
     (0..rn.len())
@@ -616,7 +644,11 @@ fn compare_table(label: &str, rn: &[C], fe: &[C]) -> Vec<(usize, f64, f64)> {
 /// Mean rail deflection under the wheel, rollnoise vs FE (512 steps/bay); returns the relative
 /// difference.
 fn compare_mean_deflection(h: &rollnoise::simulation::History) -> f64 {
-    let fe = fe_reference(512);
+    compare_mean_deflection_with(h, fe_reference(512))
+}
+
+/// [`compare_mean_deflection`] against a given FE history.
+fn compare_mean_deflection_with(h: &rollnoise::simulation::History, fe: &FeHistory) -> f64 {
     let (mr, mf) = (mean(&h.rail_displacement_m), mean(&fe.rail_displacement_m));
     eprintln!(
         "mean rail deflection under the wheel: rollnoise {:.5} mm, FE {:.5} mm ({:+.4} %); mean force {:.3} / {:.3} N",
@@ -805,4 +837,189 @@ fn default_loop_matches_fe_time_integration() {
         .map(|(n, d, _)| format!("harmonic {n}: {d:+.3} dB"))
         .collect();
     assert!(failures.is_empty(), "harmonics disagree: {failures:?}");
+}
+
+// ---------------------------------------------------------------------------------------------------
+// Other speeds and sleeper spacings (issue 9)
+// ---------------------------------------------------------------------------------------------------
+
+/// The operating points beyond Table 1's 300 km/h / 0.6 m: (speed km/h, sleeper spacing m).
+const CASES: [(f64, f64); 5] = [(80.0, 0.6), (140.0, 0.6), (350.0, 0.6), (300.0, 0.65), (300.0, 0.8)];
+
+/// FE time steps per bay at every speed. What the FE must resolve is the periodic steady state,
+/// whose force lines are the harmonics n·v/L, and the moving load's passage over the elements
+/// (element-passing harmonic 16): both scale with v/L, so the Newmark period error at harmonic n,
+/// ≈ (2πn/S)²/12, is the same at every speed for a fixed S. 512 (≥ 64 steps per period of n = 8):
+/// halving to 256 changes harmonics 1–3 by ≤ 0.006 dB in every case
+/// ([`fe_reference_is_converged_at_other_speeds_and_spacings`]); 1024 changed them by ≤ 0.002 dB
+/// (checked once, 80 km/h … 0.8 m).
+const CASE_FE_STEPS_PER_BAY: usize = 512;
+/// Run-in time (s), as whole bays: what has to decay is the start-up transient (the wheel starts
+/// at rest in the static deflection), a matter of time, not of bays; 0.25 s is the 35 bays of the
+/// 300 km/h reference. Doubling it (or, at 80 km/h, halving it) changed no harmonic (< 0.001 dB).
+const CASE_RUN_IN_S: f64 = 0.25;
+/// Recorded bays after the run-in: the response is bay-periodic, so a few whole bays suffice.
+const CASE_RECORDED_BAYS: usize = 10;
+/// Rail beyond the wheel's path at each end (bays): 45 bays ≥ 27 m; 90 changes nothing (< 0.001 dB,
+/// checked at 80 km/h, where the wheel stays longest in the mesh, and at 0.8 m).
+const CASE_MARGIN_BAYS: usize = 45;
+
+/// Viscous, rigid-wheel parameters of `CASES[i]`.
+fn case_params_of(i: usize) -> Params {
+    let (kmh, l) = CASES[i];
+    case_params(kmh, l)
+}
+
+/// FE configuration of a case with `steps_per_bay` (see the constants above).
+fn case_cfg(p: &Params, steps_per_bay: usize) -> FeRun {
+    let run_in_bays = (CASE_RUN_IN_S * p.speed_m_s / p.support.spacing_m).ceil() as usize;
+    FeRun {
+        bays: 2 * CASE_MARGIN_BAYS + run_in_bays + CASE_RECORDED_BAYS + 1,
+        elements_per_bay: 16,
+        steps_per_bay,
+        start_bay: CASE_MARGIN_BAYS,
+        run_in_bays,
+        recorded_bays: CASE_RECORDED_BAYS,
+    }
+}
+
+fn case_label(i: usize) -> String {
+    let (kmh, l) = CASES[i];
+    format!("{kmh} km/h, L = {l} m")
+}
+
+/// The FE reference of `CASES[i]` at [`CASE_FE_STEPS_PER_BAY`], computed once (shared by the
+/// comparison and the convergence test).
+fn case_fe_reference(i: usize) -> &'static FeHistory {
+    static CELLS: [OnceLock<FeHistory>; CASES.len()] = [const { OnceLock::new() }; CASES.len()];
+    CELLS[i].get_or_init(|| {
+        let p = case_params_of(i);
+        let t = Instant::now();
+        let h = fe_run(&p, &case_cfg(&p, CASE_FE_STEPS_PER_BAY));
+        eprintln!("{}: FE run, {CASE_FE_STEPS_PER_BAY} steps/bay: {:.1} s", case_label(i), t.elapsed().as_secs_f64());
+        h
+    })
+}
+
+/// rollnoise with its automatic grid, exactly as the pipeline builds it (`TrackTables::ensure`:
+/// Δt from the band range, 32 load positions, IRF length from the kernel's decay), on a smooth rail,
+/// against the FE reference of `CASES[i]`: harmonics n·v/L, n = 1 … 8 printed; n = 1 … 3 asserted
+/// within 0.1 dB and 1°, and the mean rail deflection under the wheel within 1 %.
+fn check_default_grid_case(i: usize) {
+    let p = case_params_of(i);
+    let c = case_cfg(&p, CASE_FE_STEPS_PER_BAY);
+    let t = Instant::now();
+    let mut tables = rollnoise::track::report::TrackTables::default();
+    let (table, _) = tables.ensure(&p, &mut |_, _| true).unwrap();
+    let h = rollnoise_run_bays(&p, table, c.run_in_bays, c.recorded_bays);
+    let k = &table.key;
+    eprintln!(
+        "{}: rollnoise automatic grid: {} steps/bay (fs = {:.0} Hz), {} positions/bay, IRF {:.3} s (tail fraction {:.2} %); \
+         tables + loop {:.1} s; run-in {} bays, {} recorded",
+        case_label(i),
+        k.steps_per_bay,
+        1.0 / k.time_step_s,
+        k.positions_per_bay,
+        k.lags as f64 * k.time_step_s,
+        100.0 * table.tail_fraction(rollnoise::track::report::DECAY_CHECK_CONTACT_COMPLIANCE_M_PER_N),
+        t.elapsed().as_secs_f64(),
+        c.run_in_bays,
+        c.recorded_bays
+    );
+    let rn = harmonics(&h.force_n, k.steps_per_bay, N_HARM);
+    let fe_h = case_fe_reference(i);
+    let fe = harmonics(&fe_h.force_n, CASE_FE_STEPS_PER_BAY, N_HARM);
+    let f1 = p.speed_m_s / p.support.spacing_m;
+    let rows = compare_table_at(
+        &format!("{}: rollnoise (automatic grid) vs FE ({CASE_FE_STEPS_PER_BAY} steps/bay)", case_label(i)),
+        f1,
+        &rn,
+        &fe,
+    );
+    let dm = compare_mean_deflection_with(&h, fe_h);
+    assert!(dm.abs() < 1e-2, "{}: mean rail deflection differs by {dm}", case_label(i));
+    let failures: Vec<String> = rows
+        .iter()
+        .filter(|&&(n, d, ph)| n <= 3 && !(d.abs() < 0.1 && ph.abs() < 1.0))
+        .map(|(n, d, ph)| format!("harmonic {n}: {d:+.3} dB, {ph:+.2}°"))
+        .collect();
+    assert!(failures.is_empty(), "{}: harmonics disagree: {failures:?}", case_label(i));
+}
+
+/// 80 km/h (v/L = 37 Hz; rollnoise 480 steps/bay). Measured: n = 1 … 3 within 0.02 dB, 0.05°.
+#[test]
+fn default_grid_matches_fe_time_integration_at_80_kmh() {
+    check_default_grid_case(0);
+}
+
+/// 140 km/h (v/L = 65 Hz; 288 steps/bay). Measured: n = 1 … 3 within 0.02 dB, 0.12°.
+#[test]
+fn default_grid_matches_fe_time_integration_at_140_kmh() {
+    check_default_grid_case(1);
+}
+
+/// 350 km/h (v/L = 162 Hz; 128 steps/bay, fs = 20.7 kHz). Measured: n = 1 … 3 within 0.02 dB, 0.1°.
+#[test]
+fn default_grid_matches_fe_time_integration_at_350_kmh() {
+    check_default_grid_case(2);
+}
+
+/// 300 km/h on 0.65 m sleeper spacing (v/L = 128 Hz; 160 steps/bay). Measured: n = 1 … 3 within
+/// 0.01 dB, 0.03°.
+#[test]
+fn default_grid_matches_fe_time_integration_at_0_65_m_spacing() {
+    check_default_grid_case(3);
+}
+
+/// 300 km/h on 0.8 m sleeper spacing (v/L = 104 Hz; 192 steps/bay; the decay check doubles the IRF
+/// to 0.1 s). Measured: n = 1 … 3 within 0.05 dB, 0.51° — the largest of the cases, and the IRF
+/// length's: with `irf_length_s` = 0.2 s they fall to ≤ 0.005 dB, 0.02°.
+#[test]
+fn default_grid_matches_fe_time_integration_at_0_8_m_spacing() {
+    check_default_grid_case(4);
+}
+
+/// The FE references of [`CASES`] are converged: halving Δt (512 → 256 steps per bay) changes
+/// harmonics n = 1 … 3 by < 0.02 dB in every case (measured ≤ 0.006 dB; second order, so 512 is
+/// within ~0.002 dB of the limit, as a 1024-step run confirmed); 32 instead of 16 elements per bay
+/// (at 256 steps/bay) at 350 km/h (harmonics up to 1.3 kHz) and at 0.8 m (the longest elements,
+/// 50 mm) changes them by < 0.01 dB (measured ≤ 0.0002 dB); 90 instead of 45 bays of rail beyond the
+/// wheel's path at 80 km/h (the longest stay in the mesh) by < 0.01 dB (measured < 0.001 dB). All
+/// eight harmonics are printed.
+#[test]
+fn fe_reference_is_converged_at_other_speeds_and_spacings() {
+    let mut failures = Vec::new();
+    let mut check = |label: String, a: &[C], b: &[C], tol: f64| {
+        eprintln!("{label}:");
+        for n in 0..N_HARM {
+            let d = db(a[n]) - db(b[n]);
+            eprintln!("  n = {}: {:.3} vs {:.3} dB ({d:+.4} dB)", n + 1, db(a[n]), db(b[n]));
+            if n < 3 && (d.is_nan() || d.abs() >= tol) {
+                failures.push(format!("{label}: harmonic {}: {d:+.4} dB", n + 1));
+            }
+        }
+    };
+    for i in 0..CASES.len() {
+        let p = case_params_of(i);
+        let t = Instant::now();
+        let coarse = harmonics(&fe_run(&p, &case_cfg(&p, 256)).force_n, 256, N_HARM);
+        let el = t.elapsed().as_secs_f64();
+        let fine = harmonics(&case_fe_reference(i).force_n, CASE_FE_STEPS_PER_BAY, N_HARM);
+        check(format!("{}: FE 256 vs {CASE_FE_STEPS_PER_BAY} steps/bay ({el:.1} s)", case_label(i)), &coarse, &fine, 0.02);
+        let mut variants = Vec::new();
+        if CASES[i].0 > 300.0 || CASES[i].1 > 0.7 {
+            variants.push(("32 elements/bay", FeRun { elements_per_bay: 32, ..case_cfg(&p, 256) }));
+        }
+        if CASES[i].0 < 100.0 {
+            let c = case_cfg(&p, 256);
+            variants.push(("90 bays of margin", FeRun { bays: c.bays + 2 * CASE_MARGIN_BAYS, start_bay: 2 * CASE_MARGIN_BAYS, ..c }));
+        }
+        for (what, c) in variants {
+            let t = Instant::now();
+            let a = harmonics(&fe_run(&p, &c).force_n, 256, N_HARM);
+            let el = t.elapsed().as_secs_f64();
+            check(format!("{}: FE {what} vs 16 elements/bay, 45 bays (256 steps/bay; {el:.1} s)", case_label(i)), &a, &coarse, 0.01);
+        }
+    }
+    assert!(failures.is_empty(), "FE reference not converged: {failures:?}");
 }
