@@ -84,7 +84,8 @@ pub fn random_params(seed: u64, duration_s: f64) -> Params {
 }
 
 /// The checks on a finished run: finite numbers wherever a number is promised, every band from 50 Hz
-/// to 5 kHz present, the mean force equal to the preload within 0.1 %.
+/// to 5 kHz present, the mean force equal to the preload within 0.1 % plus what the wheel's momentum
+/// change over the record explains.
 pub fn check_report(p: &Params, r: &SimulationReport) -> Result<(), String> {
     let finite = |name: &str, v: &[f64]| -> Result<(), String> {
         match v.iter().position(|x| !x.is_finite()) {
@@ -126,9 +127,14 @@ pub fn check_report(p: &Params, r: &SimulationReport) -> Result<(), String> {
             return Err(format!("{name} = {v}"));
         }
     }
-    let dev = r.mean_force_n / p.wheel.preload_n - 1.0;
-    if dev.abs() > 1e-3 {
-        return Err(format!("mean force {} N against preload {} N ({:+.3} %)", r.mean_force_n, p.wheel.preload_n, 100.0 * dev));
+    // Mean force = P, up to the wheel's momentum change over the record (which a short record of a
+    // rough rail under a heavy wheel makes noticeable): M_w Δv/T is computed from the stepped velocity.
+    let dev = (r.mean_force_n - p.wheel.preload_n).abs();
+    if dev > 1e-3 * p.wheel.preload_n + 1.01 * r.wheel_momentum_force_n.abs() {
+        return Err(format!(
+            "mean force {} N against preload {} N, momentum change {} N",
+            r.mean_force_n, p.wheel.preload_n, r.wheel_momentum_force_n
+        ));
     }
     Ok(())
 }

@@ -106,6 +106,11 @@ pub struct SimulationReport {
     #[serde(deserialize_with = "crate::json::nullable")]
     pub lwa_freq_per_metre_db: f64,
     pub mean_force_n: f64,
+    /// `M_w Δv / T − (f_N − f_0)/(2N)` (N): the wheel's momentum change over the record T (N steps),
+    /// with the end term of the trapezoidal rule that the stepper integrates `P − f` by; the momentum
+    /// balance makes `mean_force_n = P − wheel_momentum_force_n` exactly (to round-off).
+    #[serde(default)]
+    pub wheel_momentum_force_n: f64,
     pub max_force_n: f64,
     pub min_force_n: f64,
     pub contact_loss_fraction: f64,
@@ -280,9 +285,12 @@ pub fn simulate(
 pub const CONTACT_LOSS_WARNING_FRACTION: f64 = 0.0;
 /// Peak force over the preload above which a warning is given.
 pub const PEAK_FORCE_WARNING_RATIO: f64 = 3.0;
-/// The mean contact force must equal the preload within this fraction (the wheel's mean acceleration
-/// vanishes over a steady run); beyond it the run is numerically broken.
+/// Over a long record the mean contact force equals the preload (the wheel's mean acceleration
+/// vanishes); beyond this fraction a warning says the record is too short.
 pub const MEAN_FORCE_TOLERANCE: f64 = 0.02;
+/// The momentum balance `mean f + wheel_momentum_force = P` holds for any record to round-off;
+/// beyond this fraction of P the step is broken.
+pub const MOMENTUM_TOLERANCE: f64 = 1e-6;
 /// A-weighted sound power per wheel above which a result is refused as implausible (dB(A) re 1 pW):
 /// far above any measured rolling noise (about 100–120 dB(A) per wheel at 300 km/h).
 pub const MAX_PLAUSIBLE_LWA_DB: f64 = 150.0;
@@ -313,12 +321,15 @@ fn plausibility(params: &Params, r: &SimulationReport, table: &crate::track::mov
     if !all_finite {
         return implausible("the spectra contain non-finite values".into());
     }
-    if (r.mean_force_n / p - 1.0).abs() > MEAN_FORCE_TOLERANCE {
+    // The momentum balance holds for any record; a violation is a broken step, not physics.
+    let balance = r.mean_force_n + r.wheel_momentum_force_n - p;
+    if balance.abs() > MOMENTUM_TOLERANCE * p {
         return implausible(format!(
-            "the mean contact force {} N differs from the preload {} N by more than {} %",
+            "the mean contact force {} N and the wheel's momentum change ({} N over the record) do not add up to \
+             the preload {} N",
             sig(r.mean_force_n),
-            sig(p),
-            100.0 * MEAN_FORCE_TOLERANCE
+            sig(r.wheel_momentum_force_n),
+            sig(p)
         ));
     }
     if r.lwa_time_db > MAX_PLAUSIBLE_LWA_DB || r.lwa_smooth_db > MAX_PLAUSIBLE_LWA_DB {
@@ -337,6 +348,19 @@ fn plausibility(params: &Params, r: &SimulationReport, table: &crate::track::mov
         ));
     }
     let mut w = Vec::new();
+    if (r.mean_force_n / p - 1.0).abs() > MEAN_FORCE_TOLERANCE {
+        w.push(Warning::new(
+            warnings::SHORT_RECORD,
+            format!(
+                "the mean contact force {} N differs from the static load {} N by {} %: over this short record the \
+                 wheel's vertical momentum changed ({} N of the difference); simulate longer for steady levels",
+                sig(r.mean_force_n),
+                sig(p),
+                sig(100.0 * (r.mean_force_n / p - 1.0)),
+                sig(r.wheel_momentum_force_n)
+            ),
+        ));
+    }
     if r.contact_loss_fraction > CONTACT_LOSS_WARNING_FRACTION {
         w.push(Warning::new(
             warnings::CONTACT_LOSS,
@@ -528,6 +552,8 @@ fn assemble(
         sound_power_local_w_per_hz: w_local,
         sound_power_smooth_w_per_hz: w_smooth,
         mean_force_n: h.force_n.iter().sum::<f64>() / n,
+        wheel_momentum_force_n: params.wheel.mass_kg * h.wheel_velocity_change_m_s / (n * h.time_step_s)
+            - (h.force_n.last().copied().unwrap_or(h.force_before_record_n) - h.force_before_record_n) / (2.0 * n),
         max_force_n: h.force_n.iter().cloned().fold(f64::NEG_INFINITY, f64::max),
         min_force_n: h.force_n.iter().cloned().fold(f64::INFINITY, f64::min),
         contact_loss_fraction: h.contact_loss_steps as f64 / n,

@@ -54,6 +54,12 @@ pub struct History {
     pub static_rail_deflection_m: f64,
     /// Static Hertz compression (m).
     pub static_compression_m: f64,
+    /// Change of the wheel mass's velocity over the recorded steps (m/s, downward positive). The
+    /// momentum balance `M_w Δv = ∫(P − f) dt` makes the record's mean force `P − M_w Δv/T`: equal to P
+    /// only as T grows.
+    pub wheel_velocity_change_m_s: f64,
+    /// The contact force of the step before the record (N), for the momentum balance's end term.
+    pub force_before_record_n: f64,
 }
 
 /// Why a run produced no result.
@@ -230,12 +236,19 @@ pub fn run(
         max_newton_iterations: 0,
         static_rail_deflection_m: static_rail,
         static_compression_m: delta0,
+        wheel_velocity_change_m_s: 0.0,
+        force_before_record_n: p_n,
     };
+    let mut v_start = 0.0;
     let tolerance = FORCE_TOLERANCE_RELATIVE * p_n;
     let mut f_prev = p_n;
     for k in 0..total {
         if k % 2048 == 0 && !progress(k as f64 / total as f64) {
             return Err(SimulationError::Cancelled);
+        }
+        if k == run_in_steps {
+            v_start = mass.velocity();
+            out.force_before_record_n = f_prev;
         }
         let pos = k % kernel.steps;
         // Every displacement = free part + compliance × current force (δ = y_m − u_w − y_r + r).
@@ -269,6 +282,7 @@ pub fn run(
             out.max_newton_iterations = out.max_newton_iterations.max(sol.iterations);
         }
     }
+    out.wheel_velocity_change_m_s = mass.velocity() - v_start;
     progress(1.0);
     if recorded_steps > 0 && out.contact_loss_steps == recorded_steps {
         return Err(SimulationError::ContactLostForWholeRun);

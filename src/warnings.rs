@@ -33,3 +33,5 @@ pub const NEAR_CRITICAL_SPEED: &str = "near_critical_speed";
 pub const LARGE_TIME_DOMAIN_EXCESS: &str = "large_time_domain_excess";
 /// The roughness spectrum does not reach every analysed band at this speed.
 pub const ROUGHNESS_RANGE: &str = "roughness_range";
+/// The record is too short for the mean force to settle at the preload.
+pub const SHORT_RECORD: &str = "short_record";

@@ -450,6 +450,8 @@ fn fuzz(sets: u64, first_seed: u64, duration_s: f64, threads: Option<usize>) -> 
     }
     let threads = threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get())).max(1);
     let next = AtomicU64::new(0);
+    let done = AtomicU64::new(0);
+    let failed = AtomicU64::new(0);
     let t0 = std::time::Instant::now();
     let results: Vec<(u64, Outcome)> = std::thread::scope(|s| {
         let handles: Vec<_> = (0..threads)
@@ -462,7 +464,20 @@ fn fuzz(sets: u64, first_seed: u64, duration_s: f64, threads: Option<usize>) -> 
                             break out;
                         }
                         let seed = first_seed + i;
-                        out.push((seed, run_one(&random_params(seed, duration_s))));
+                        let o = run_one(&random_params(seed, duration_s));
+                        if let Outcome::Failed(m) = &o {
+                            failed.fetch_add(1, Ordering::Relaxed);
+                            eprintln!("rollnoise fuzz: seed {seed} failed: {m}");
+                        }
+                        out.push((seed, o));
+                        let n = done.fetch_add(1, Ordering::Relaxed) + 1;
+                        if n % 250 == 0 {
+                            eprintln!(
+                                "rollnoise fuzz: {n} of {sets} sets, {} failed, {:.0} s",
+                                failed.load(Ordering::Relaxed),
+                                t0.elapsed().as_secs_f64()
+                            );
+                        }
                     }
                 })
             })
