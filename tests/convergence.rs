@@ -2,6 +2,10 @@
 //! IRF length leave the third-octave contact-force levels unchanged within the stated tolerances.
 //! Rough rail (TSI + 3 dB, seed 1), elastic rotating wheel: the reference run of issue 4.
 
+// Native only: for wasm32 (`wasm-pack test`, scripts/test-wasm.sh) this file compiles to nothing;
+// the browser tests are tests/wasm.rs.
+#![cfg(not(target_arch = "wasm32"))]
+
 use rollnoise::params::Params;
 use rollnoise::simulation::{roughness_profile, run, step_counts, wheel_modes};
 use rollnoise::spectrum::{band_mean_squares, level_db, third_octave_bands, welch_psd, Quantity};

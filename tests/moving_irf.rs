@@ -1,6 +1,10 @@
 //! Checks of the causal moving-IRF kernel (track::moving) against the exact stationary Green's
 //! function, its own convergence, and the paper's speed-split pinned–pinned peak.
 
+// Native only: for wasm32 (`wasm-pack test`, scripts/test-wasm.sh) this file compiles to nothing;
+// the browser tests are tests/wasm.rs.
+#![cfg(not(target_arch = "wasm32"))]
+
 use rollnoise::params::{DampingModel, Params};
 use rollnoise::track::moving::{MovingIrfKey, MovingIrfTable};
 use rollnoise::track::Track;

@@ -1,5 +1,9 @@
 //! Checks of the sound-power chain and of the model comparison (issue 5).
 
+// Native only: for wasm32 (`wasm-pack test`, scripts/test-wasm.sh) this file compiles to nothing;
+// the browser tests are tests/wasm.rs.
+#![cfg(not(target_arch = "wasm32"))]
+
 use num_complex::Complex64;
 use rollnoise::params::{DampingModel, Params};
 use rollnoise::pipeline::{simulate, Esd1Table};

@@ -1,5 +1,9 @@
 //! Invariants and limits of the time-stepping loop (issue 4 checks).
 
+// Native only: for wasm32 (`wasm-pack test`, scripts/test-wasm.sh) this file compiles to nothing;
+// the browser tests are tests/wasm.rs.
+#![cfg(not(target_arch = "wasm32"))]
+
 use rollnoise::params::Params;
 use rollnoise::simulation::{run, step_counts, History};
 use rollnoise::track::moving::{MovingIrfKey, MovingIrfTable};

@@ -41,6 +41,10 @@
 //! 1/Δt (2.2–2.45 % low: −0.21 dB at n = 5), and 16 load positions with linear interpolation
 //! attenuated harmonic n by ≈ sinc²(n/16) (−1.8 dB at n = 4). See each test's docs.
 
+// Native only: for wasm32 (`wasm-pack test`, scripts/test-wasm.sh) this file compiles to nothing;
+// the browser tests are tests/wasm.rs.
+#![cfg(not(target_arch = "wasm32"))]
+
 // Index loops over banded storage read better than iterator chains here.
 #![allow(clippy::needless_range_loop)]
 

@@ -1,6 +1,10 @@
 //! Tests of `spectrum`: A-weighting against IEC 61672-1, Welch normalisation (Parseval), band levels
 //! of a sinusoid, energy conservation from narrow band to third octaves.
 
+// Native only: for wasm32 (`wasm-pack test`, scripts/test-wasm.sh) this file compiles to nothing;
+// the browser tests are tests/wasm.rs.
+#![cfg(not(target_arch = "wasm32"))]
+
 use rollnoise::roughness::SplitMix64;
 use rollnoise::spectrum::*;
 use std::f64::consts::PI;

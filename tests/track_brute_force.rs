@@ -16,6 +16,10 @@
 //!
 //! Cases: both damping laws × stiff (1000 MN/m, Table 1) and soft (100 MN/m) pads.
 
+// Native only: for wasm32 (`wasm-pack test`, scripts/test-wasm.sh) this file compiles to nothing;
+// the browser tests are tests/wasm.rs.
+#![cfg(not(target_arch = "wasm32"))]
+
 mod common;
 
 use common::*;

@@ -2,6 +2,10 @@
 //! (model.md §3). Every expected value is computed here from its formula; the crate contributes only
 //! the damping law `stiffness_factor` (via tests/common) and the quantities under test.
 
+// Native only: for wasm32 (`wasm-pack test`, scripts/test-wasm.sh) this file compiles to nothing;
+// the browser tests are tests/wasm.rs.
+#![cfg(not(target_arch = "wasm32"))]
+
 mod common;
 
 use common::*;

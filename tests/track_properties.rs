@@ -1,6 +1,10 @@
 //! Property tests (proptest) of the periodic Green's function over random positions, frequencies and
 //! track parameters: reciprocity, periodicity, and passivity (the point receptance dissipates).
 
+// Native only: proptest (a native-only dev-dependency) does not build for wasm32, so for wasm32
+// (`wasm-pack test`, scripts/test-wasm.sh) this file compiles to nothing.
+#![cfg(not(target_arch = "wasm32"))]
+
 use proptest::prelude::*;
 use rollnoise::params::{DampingModel, Params};
 use rollnoise::track::Track;

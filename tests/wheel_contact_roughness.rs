@@ -1,6 +1,10 @@
 //! Tests of `contact` (Hertz, Johnson's elliptic solution, the step solver), `wheel` (receptances,
 //! rotation, the exact first-order-hold recursion) and `roughness` (tables, filters, synthesis).
 
+// Native only: for wasm32 (`wasm-pack test`, scripts/test-wasm.sh) this file compiles to nothing;
+// the browser tests are tests/wasm.rs.
+#![cfg(not(target_arch = "wasm32"))]
+
 use num_complex::Complex64;
 use rollnoise::contact::*;
 use rollnoise::roughness::*;
