@@ -143,6 +143,21 @@ impl SimulationGrid {
         })
     }
 
+    /// The grid a kernel was built on (`auto`: whether its IRF length was chosen automatically).
+    pub fn of_key(key: &crate::track::moving::MovingIrfKey, auto: bool) -> SimulationGrid {
+        let dt = key.time_step_s;
+        SimulationGrid {
+            time_step_s: dt,
+            sampling_rate_hz: 1.0 / dt,
+            steps_per_bay: key.steps_per_bay,
+            irf_positions_per_bay: key.positions_per_bay,
+            irf_length_s: key.lags as f64 * dt,
+            irf_lags: key.lags,
+            irf_frequency_step_hz: key.frequency_step_hz,
+            irf_length_auto: auto,
+        }
+    }
+
     /// The same grid with the IRF length doubled (and the transform step halved, if it was automatic).
     pub fn with_longer_irf(&self, params: &Params) -> SimulationGrid {
         let length = 2.0 * self.irf_length_s;

@@ -133,17 +133,14 @@ pub struct SimulationReport {
     pub timings_s: SimulationTimings,
 }
 
-/// The grid of a run as reported (`grid` in the JSON).
-#[derive(Clone, Debug, Default, Serialize, Deserialize)]
+/// The grid of a run as reported (`grid` in the JSON): the grid the kernels were built on (after the
+/// automatic IRF lengthening) and what the run derived from it.
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct GridReport {
-    pub time_step_s: f64,
-    pub sampling_rate_hz: f64,
-    pub steps_per_bay: usize,
-    pub irf_positions_per_bay: usize,
-    pub irf_length_s: f64,
-    pub irf_lags: usize,
-    /// Transform step actually used, `1/(NΔt)` (Hz).
-    pub irf_frequency_step_hz: f64,
+    #[serde(flatten)]
+    pub grid: crate::grid::SimulationGrid,
+    /// Transform step actually used, `1/(NΔt)` (Hz), ≤ `irf_frequency_step_hz`.
+    pub irf_transform_step_hz: f64,
     /// Relative change that the IRF's last quarter makes ([`crate::track::moving::MovingIrfTable::tail_fraction`]).
     pub irf_tail_fraction: f64,
     /// Time step of the frequency-domain model's stationary kernel (s): Δt or a fraction of it.
@@ -312,7 +309,7 @@ fn plausibility(params: &Params, r: &SimulationReport, table: &crate::track::mov
             sig(params.speed_m_s * 3.6),
             sig(params.support.pad_stiffness_n_m / 1e6),
             sig(params.support.spacing_m),
-            r.grid.steps_per_bay
+            r.grid.grid.steps_per_bay
         )))
     };
     // Levels may be −∞ (no excitation at all: a smooth rail in the linear models); NaN and +∞ never.
@@ -566,13 +563,8 @@ fn assemble(
         recorded_steps: recorded,
         sleeper_passing_hz: params.speed_m_s / params.support.spacing_m,
         grid: GridReport {
-            time_step_s: h.time_step_s,
-            sampling_rate_hz: fs,
-            steps_per_bay: table.key.steps_per_bay,
-            irf_positions_per_bay: table.key.positions_per_bay,
-            irf_length_s: table.key.lags as f64 * table.key.time_step_s,
-            irf_lags: table.key.lags,
-            irf_frequency_step_hz: table.key.effective_frequency_step_hz(),
+            grid: crate::grid::SimulationGrid::of_key(&table.key, params.simulation.irf_length_s.is_none()),
+            irf_transform_step_hz: table.key.effective_frequency_step_hz(),
             irf_tail_fraction: table.tail_fraction(crate::track::report::DECAY_CHECK_CONTACT_COMPLIANCE_M_PER_N),
             frequency_domain_time_step_s: stationary.key.time_step_s,
             esd1_max_frequency_hz: esd.max_frequency_hz(),
