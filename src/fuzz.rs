@@ -139,19 +139,39 @@ pub fn check_report(p: &Params, r: &SimulationReport) -> Result<(), String> {
     Ok(())
 }
 
-/// Validate and run one set with fresh caches, catching panics, and classify the outcome.
+/// A run slower than this multiple of its cost estimate (plus [`HANG_SLACK_S`]) counts as a hang:
+/// the estimate is about 2.5× pessimistic, so only a run that escapes the cost model by an order of
+/// magnitude trips it, not a busy machine.
+pub const HANG_FACTOR: f64 = 20.0;
+/// Seconds added to the hang bound.
+pub const HANG_SLACK_S: f64 = 10.0;
+
+/// Validate and run one set with fresh caches, catching panics, and classify the outcome; a run
+/// above its cost model's time bound fails as a hang.
 pub fn run_one(p: &Params) -> Outcome {
     if let Err(e) = p.validate() {
         return Outcome::Refused(e.to_string());
     }
+    let estimate = crate::cost::estimate_run(p, crate::cost::Budget::this_platform());
+    if !estimate.ok {
+        return Outcome::Refused(estimate.message);
+    }
+    let t0 = std::time::Instant::now();
     let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| simulate(p, &mut TrackTables::default(), &mut None, &mut |_, _| true)));
+    let elapsed = t0.elapsed().as_secs_f64();
+    let bound = HANG_FACTOR * estimate.seconds_estimate + HANG_SLACK_S;
+    if elapsed > bound {
+        return Outcome::Failed(format!("took {elapsed:.1} s, above the cost model's bound {bound:.1} s"));
+    }
     match result {
         Err(_) => Outcome::Failed("panicked".into()),
         Ok(Ok(r)) => match check_report(p, &r) {
             Ok(()) => Outcome::Passed { warnings: r.warnings.iter().map(|w| w.code.clone()).collect() },
             Err(e) => Outcome::Failed(e),
         },
-        Ok(Err(e @ (SimulationError::Implausible(_) | SimulationError::ContactLostForWholeRun))) => Outcome::Reported(e.to_string()),
+        Ok(Err(e @ (SimulationError::Implausible(_) | SimulationError::ContactLostForWholeRun | SimulationError::ModelLimit(_)))) => {
+            Outcome::Reported(e.to_string())
+        }
         Ok(Err(e)) => Outcome::Failed(e.to_string()),
     }
 }

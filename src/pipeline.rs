@@ -294,6 +294,8 @@ pub const MAX_PLAUSIBLE_LWA_DB: f64 = 150.0;
 /// Excess of the time-domain L_WA over both the frequency-domain model and the smooth rail above which
 /// a result is refused (dB): parametric excitation adds a few dB, not tens.
 pub const MAX_PLAUSIBLE_EXCESS_DB: f64 = 20.0;
+/// Share of the hysteretic kernel's energy at negative times above which a warning is given.
+pub const NONCAUSAL_WARNING_FRACTION: f64 = 0.1;
 /// Excess above which a warning is given (dB).
 pub const EXCESS_WARNING_DB: f64 = 6.0;
 
@@ -450,6 +452,17 @@ pub fn grid_warnings(params: &Params, table: &crate::track::moving::MovingIrfTab
                 ),
             ));
         }
+    }
+    if table.noncausal_energy_fraction > NONCAUSAL_WARNING_FRACTION {
+        w.push(Warning::new(
+            warnings::NONCAUSAL_KERNEL,
+            format!(
+                "{} % of the hysteretic rail kernel's energy lies before the impulse and is cut off (Table 1: 3 %): with \
+                 loss factors this large the time-domain model departs from the hysteretic law; damping.model = viscous \
+                 is causal",
+                sig(100.0 * table.noncausal_energy_fraction)
+            ),
+        ));
     }
     let v_cr = params.critical_speed_m_s();
     if params.speed_m_s > 0.5 * v_cr {

@@ -79,6 +79,9 @@ pub enum SimulationError {
     Implausible(String),
     /// The run would exceed the platform's time or memory budget (message says which settings to lower).
     TooExpensive(String),
+    /// The inputs are valid one by one but outside what the time-domain model can represent (message
+    /// says why and what to change).
+    ModelLimit(String),
 }
 
 impl std::fmt::Display for SimulationError {
@@ -93,6 +96,7 @@ impl std::fmt::Display for SimulationError {
             SimulationError::Setup(m) => write!(f, "{m}"),
             SimulationError::Implausible(m) => write!(f, "implausible result: {m}"),
             SimulationError::TooExpensive(m) => write!(f, "{m}"),
+            SimulationError::ModelLimit(m) => write!(f, "{m}"),
         }
     }
 }
@@ -240,6 +244,23 @@ pub fn run(
         force_before_record_n: p_n,
     };
     let mut v_start = 0.0;
+    // The contact equation δ_free − α_0 f = (f/C_H)^{2/3} has one solution for every δ_free only if the
+    // instantaneous compliance α_0 is positive. For a causal, passive system it is; the hysteretic law
+    // is neither, and with large loss factors its truncated kernel's lag-0 weight turns negative.
+    let alpha_fixed = -mass.instantaneous_coefficient() + elastic.as_ref().map_or(0.0, |e| e.instantaneous_compliance()) + residual;
+    let worst = kernel.lag0.iter().fold(f64::INFINITY, |a, &w| a.min(w + alpha_fixed));
+    if !(worst > 0.0) {
+        return Err(SimulationError::ModelLimit(format!(
+            "the hysteretic damping law with these loss factors (rail.loss_factor = {}, support.pad_loss_factor = {}, \
+             support.ballast_loss_factor = {}) is too far from causal for the time domain: {} % of the rail kernel's \
+             energy lies before the impulse, and the instantaneous compliance at the contact comes out negative; \
+             lower the loss factors or use damping.model = viscous",
+            crate::params::sig(params.rail.loss_factor),
+            crate::params::sig(params.support.pad_loss_factor),
+            crate::params::sig(params.support.ballast_loss_factor),
+            crate::params::sig(100.0 * table.noncausal_energy_fraction)
+        )));
+    }
     let tolerance = FORCE_TOLERANCE_RELATIVE * p_n;
     let mut f_prev = p_n;
     for k in 0..total {

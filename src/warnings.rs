@@ -35,3 +35,5 @@ pub const LARGE_TIME_DOMAIN_EXCESS: &str = "large_time_domain_excess";
 pub const ROUGHNESS_RANGE: &str = "roughness_range";
 /// The record is too short for the mean force to settle at the preload.
 pub const SHORT_RECORD: &str = "short_record";
+/// The hysteretic kernel lost a large share of its energy to the causal truncation.
+pub const NONCAUSAL_KERNEL: &str = "noncausal_kernel";

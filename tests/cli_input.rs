@@ -245,7 +245,7 @@ fn compare_needs_a_saved_simulate_run() {
 
 /// JSON of an accepted `simulate …` run (exit 0).
 fn simulated(extra: &[&str]) -> serde_json::Value {
-    let mut a = vec!["simulate", "--duration-s", "0.1"];
+    let mut a = vec!["simulate", "--duration-s", "0.5"];
     a.extend_from_slice(extra);
     let (code, out, err) = run(&a);
     assert_eq!(code, 0, "{a:?}: {err}");
@@ -266,8 +266,11 @@ fn assert_sane(v: &serde_json::Value, what: &str) {
     }
     assert!(v["lwa_time_db"].as_f64().unwrap() < 130.0, "{what}");
     assert_eq!(v["contact_loss_fraction"].as_f64(), Some(0.0), "{what}");
+    // Mean force = P within 0.1 %, beyond what the wheel's momentum change over the record explains.
     let mean = v["mean_force_n"].as_f64().unwrap();
-    assert!((mean / 85e3 - 1.0).abs() < 1e-3, "{what}: mean force {mean}");
+    let momentum = v["wheel_momentum_force_n"].as_f64().unwrap();
+    assert!((mean - 85e3).abs() < 85.0 + momentum.abs(), "{what}: mean force {mean}, momentum {momentum}");
+    assert!((mean + momentum - 85e3).abs() < 1e-3, "{what}: momentum balance {mean} + {momentum}");
 }
 
 /// Rails, sections and supports that are not a track are refused at once with key, unit and range

@@ -74,7 +74,7 @@ fn every_speed_spacing_wheel_and_damping_law_gives_a_sound_result() {
 /// a minority (the ranges are meant to be usable together).
 #[test]
 fn random_parameter_sets_run_or_are_refused_with_a_reason() {
-    let seeds: Vec<u64> = (0..160).collect();
+    let seeds: Vec<u64> = (0..200).collect();
     let outcomes = parallel(&seeds, |&s| (s, run_one(&random_params(s, 0.5))));
     let mut counts = [0usize; 4];
     let mut failed = Vec::new();

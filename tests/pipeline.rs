@@ -100,24 +100,21 @@ fn soft_pads_time_and_frequency_domain_agree_within_half_a_dba() {
     }
 }
 
-/// A nearly uniform track (supports every 7.5 cm with the same stiffness and mass per metre as
-/// Table 1; pinned–pinned far above 5 kHz) and small roughness (TSI − 20 dB): models (a), (b) and
-/// (c) coincide — L_WA within 0.5 dB(A), (a) and (b) within 0.05 dB(A).
+/// A nearly uniform track and small roughness (TSI − 20 dB): models (a), (b) and (c) coincide —
+/// L_WA within 0.5 dB(A), (a) and (b) within 0.05 dB(A). Within the accepted ranges the track closest
+/// to uniform has the closest sleepers (0.3 m), the softest pads (10 MN/m) and the stiffest rail
+/// section (I = 1e-4 m⁴): the pinned–pinned frequency is 10.3 kHz, above every band, and the
+/// receptance barely varies along the bay (measured: (a) − (b) < 1e-6 dB(A), (c) − (a) 0.015 dB(A)).
 #[test]
 fn uniform_track_and_small_roughness_make_the_models_coincide() {
     let mut p = Params::default();
-    let scale = 0.075 / p.support.spacing_m;
-    p.support.spacing_m = 0.075;
-    p.support.pad_stiffness_n_m *= scale;
-    p.support.ballast_stiffness_n_m *= scale;
-    p.support.sleeper_mass_kg *= scale;
-    p.simulation.steps_per_bay = Some(16);
-    p.simulation.irf_positions_per_bay = Some(8);
-    p.simulation.run_in_bays = 280;
-    p.simulation.welch_segment = 4096;
+    p.support.spacing_m = 0.3;
+    p.support.pad_stiffness_n_m = 1e7;
+    p.rail.moment_of_inertia_m4 = 1e-4;
+    p.simulation.run_in_bays = 100;
     p.roughness.offset_db = -20.0;
     let r = simulate(&p, &mut TrackTables::default(), &mut None, &mut |_, _| true).unwrap();
-    eprintln!("uniform: L_WA time {:.2}, freq {:.2}, local {:.2}", r.lwa_time_db, r.lwa_freq_db, r.lwa_local_db);
+    eprintln!("uniform: L_WA time {:.3}, freq {:.3}, local {:.3}", r.lwa_time_db, r.lwa_freq_db, r.lwa_local_db);
     assert!((r.lwa_freq_db - r.lwa_local_db).abs() < 0.05);
     assert!((r.lwa_time_db - r.lwa_freq_db).abs() < 0.5);
 }

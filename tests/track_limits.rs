@@ -31,12 +31,14 @@ fn free_beam(r: &Reference, u: f64) -> C {
 // (a) Free-beam limit
 // ---------------------------------------------------------------------------------------------------
 
-/// Table 1 with the damping law and the pad stiffness set directly (validation needs K_p > 0 only).
+/// Table 1 with the damping law and the pad stiffness set directly. The limits below go outside
+/// the calculator's accepted ranges on purpose (pads of 1 N/m, supports every 5 cm, loss factors of
+/// 1e-6): `Track` is defined for any positive, finite parameters, and these are limits of its
+/// model, not inputs a user can give, so the parameter sets are not validated.
 fn with_pad(model: DampingModel, kp: f64) -> Params {
     let mut p = Params::default();
     p.damping.model = model;
     p.support.pad_stiffness_n_m = kp;
-    p.validate().unwrap();
     p
 }
 
@@ -210,7 +212,6 @@ fn smeared(model: DampingModel, l: f64) -> Params {
     p.support.pad_stiffness_n_m *= r;
     p.support.ballast_stiffness_n_m *= r;
     p.support.sleeper_mass_kg *= r;
-    p.validate().unwrap();
     p
 }
 
@@ -297,7 +298,6 @@ fn low_frequency_receptance_equals_static_discrete_support_beam() {
         p.rail.loss_factor = 1e-6;
         p.support.pad_loss_factor = 1e-6;
         p.support.ballast_loss_factor = 1e-6;
-        p.validate().unwrap();
         let track = Track::new(&p);
         let table = track.at(0.5).floquet(0);
         let g_sleeper = table.green(0.0, 0.0);
@@ -408,7 +408,6 @@ fn pinned_pinned_frequency_matches_closed_form_and_rigid_support_peak() {
         r.damping.model = model;
         r.support.pad_stiffness_n_m = 1e12;
         r.support.ballast_stiffness_n_m = 1e12;
-        r.validate().unwrap();
         let freqs: Vec<f64> = (0..=400).map(|i| 1010.0 + 0.5 * i as f64).collect();
         let slice = Track::new(&r).receptance_slice(&freqs);
         let imax = (0..freqs.len())
