@@ -41,10 +41,10 @@ fn uniform(rng: &mut SplitMix64, lo: f64, hi: f64) -> f64 {
 pub fn random_params(seed: u64, duration_s: f64) -> Params {
     let mut r = SplitMix64::new(seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ 0x5EED);
     let mut p = Params::default();
-    p.rail.youngs_modulus_pa = log_uniform(&mut r, 5e10, 5e11);
+    p.rail.youngs_modulus_pa = log_uniform(&mut r, 1e11, 3e11);
     p.rail.loss_factor = log_uniform(&mut r, 5e-3, 0.5);
-    p.rail.moment_of_inertia_m4 = log_uniform(&mut r, 1e-6, 1e-4);
-    p.rail.mass_per_length_kg_m = log_uniform(&mut r, 10.0, 200.0);
+    p.rail.moment_of_inertia_m4 = log_uniform(&mut r, 5e-6, 1e-4);
+    p.rail.mass_per_length_kg_m = log_uniform(&mut r, 30.0, 100.0);
     p.rail.foot_width_m = uniform(&mut r, 0.05, 0.3);
     p.support.spacing_m = uniform(&mut r, 0.3, 1.0);
     p.support.pad_stiffness_n_m = log_uniform(&mut r, 1e7, 1e10);
@@ -57,10 +57,10 @@ pub fn random_params(seed: u64, duration_s: f64) -> Params {
     p.wheel.radius_m = uniform(&mut r, 0.2, 0.7);
     p.wheel.rigid = r.next_f64() < 0.5;
     p.damping.model = if r.next_f64() < 0.5 { DampingModel::Hysteretic } else { DampingModel::Viscous };
-    p.damping.rail_reference_hz = log_uniform(&mut r, 1.0, 1e5);
-    p.damping.pad_reference_hz = log_uniform(&mut r, 1.0, 1e5);
-    p.damping.ballast_reference_hz = log_uniform(&mut r, 1.0, 1e5);
-    p.contact.youngs_modulus_pa = log_uniform(&mut r, 5e10, 5e11);
+    p.damping.rail_reference_hz = log_uniform(&mut r, 20.0, 5000.0);
+    p.damping.pad_reference_hz = log_uniform(&mut r, 20.0, 5000.0);
+    p.damping.ballast_reference_hz = log_uniform(&mut r, 20.0, 5000.0);
+    p.contact.youngs_modulus_pa = log_uniform(&mut r, 1e11, 3e11);
     p.contact.poisson_ratio = uniform(&mut r, 0.0, 0.499);
     p.contact.rail_head_radius_m = log_uniform(&mut r, 0.05, 5.0);
     p.speed_m_s = uniform(&mut r, crate::params::MIN_SPEED_M_S, crate::params::MAX_SPEED_M_S);

@@ -361,10 +361,10 @@ impl Params {
     /// or a 1e-300 m⁴ section is not a track this model describes.
     fn validate_fields(&self) -> Result<(), ParamError> {
         let r = &self.rail;
-        check("rail.youngs_modulus_pa", "Pa", r.youngs_modulus_pa, 5e10, false, 5e11)?;
+        check("rail.youngs_modulus_pa", "Pa", r.youngs_modulus_pa, 1e11, false, 3e11)?;
         check("rail.loss_factor", "", r.loss_factor, 5e-3, false, 0.5)?;
-        check("rail.moment_of_inertia_m4", "m^4", r.moment_of_inertia_m4, 1e-6, false, 1e-4)?;
-        check("rail.mass_per_length_kg_m", "kg/m", r.mass_per_length_kg_m, 10.0, false, 200.0)?;
+        check("rail.moment_of_inertia_m4", "m^4", r.moment_of_inertia_m4, 5e-6, false, 1e-4)?;
+        check("rail.mass_per_length_kg_m", "kg/m", r.mass_per_length_kg_m, 30.0, false, 100.0)?;
         check("rail.foot_width_m", "m", r.foot_width_m, 0.05, false, 0.3)?;
         let s = &self.support;
         check("support.spacing_m", "m", s.spacing_m, 0.3, false, 1.0)?;
@@ -378,11 +378,11 @@ impl Params {
         check("wheel.preload_n", "N", w.preload_n, 1e3, false, 3e5)?;
         check("wheel.radius_m", "m", w.radius_m, 0.2, false, 0.7)?;
         let d = &self.damping;
-        check("damping.rail_reference_hz", "Hz", d.rail_reference_hz, 1.0, false, 1e5)?;
-        check("damping.pad_reference_hz", "Hz", d.pad_reference_hz, 1.0, false, 1e5)?;
-        check("damping.ballast_reference_hz", "Hz", d.ballast_reference_hz, 1.0, false, 1e5)?;
+        check("damping.rail_reference_hz", "Hz", d.rail_reference_hz, 20.0, false, 5000.0)?;
+        check("damping.pad_reference_hz", "Hz", d.pad_reference_hz, 20.0, false, 5000.0)?;
+        check("damping.ballast_reference_hz", "Hz", d.ballast_reference_hz, 20.0, false, 5000.0)?;
         let c = &self.contact;
-        check("contact.youngs_modulus_pa", "Pa", c.youngs_modulus_pa, 5e10, false, 5e11)?;
+        check("contact.youngs_modulus_pa", "Pa", c.youngs_modulus_pa, 1e11, false, 3e11)?;
         check("contact.poisson_ratio", "", c.poisson_ratio, 0.0, false, 0.499)?;
         check("contact.rail_head_radius_m", "m", c.rail_head_radius_m, 0.05, false, 5.0)?;
         let m = &self.simulation;

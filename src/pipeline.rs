@@ -242,6 +242,7 @@ pub fn simulate(
     let mut timings = SimulationTimings::default();
     let (table, stationary) = tables.ensure(params, progress)?;
     timings.track_tables = crate::wall_clock_s() - t0;
+    check_kernel_decayed(params, table)?;
 
     let t = crate::wall_clock_s();
     let dt = table.key.time_step_s;
@@ -276,6 +277,35 @@ pub fn simulate(
     report.warnings = plausibility(params, &report, table)?;
     progress("done", 1.0);
     Ok(report)
+}
+
+/// [`crate::track::moving::MovingIrfTable::tail_fraction`] above which a run is refused: the kernel
+/// has not decayed at the longest IRF the grid goes to, and what it leaves out changes the force
+/// by a quarter or more.
+pub const MAX_TAIL_FRACTION_FOR_A_RUN: f64 = 0.25;
+/// For the viscous (causal) law, kernel energy at negative lags beyond this share means the response
+/// outlasted the transform's period and wrapped around: the kernel is wrong.
+pub const MAX_VISCOUS_WRAPPED_FRACTION: f64 = 0.05;
+
+/// Refuse a kernel that has not decayed within the longest IRF (docs/theory.md §8.3): a lightly damped
+/// track rings for longer than the grid can hold, and the truncated kernel would give wrong forces.
+fn check_kernel_decayed(params: &Params, table: &crate::track::moving::MovingIrfTable) -> Result<(), SimulationError> {
+    use crate::params::sig;
+    let tail = table.tail_fraction(crate::track::report::DECAY_CHECK_CONTACT_COMPLIANCE_M_PER_N);
+    let wrapped = params.damping.model == crate::params::DampingModel::Viscous
+        && table.noncausal_energy_fraction > MAX_VISCOUS_WRAPPED_FRACTION;
+    if tail > MAX_TAIL_FRACTION_FOR_A_RUN || wrapped {
+        return Err(SimulationError::ModelLimit(format!(
+            "the rail's moving impulse response has not decayed within {} s (its last quarter changes the contact \
+             force by {} %{}): the track is too lightly damped for the time domain's longest kernel; raise \
+             rail.loss_factor, support.pad_loss_factor or support.ballast_loss_factor (for the viscous law, lower \
+             the damping.*_reference_hz, which lowers the damping below them), or set simulation.irf_length_s",
+            sig(table.key.lags as f64 * table.key.time_step_s),
+            sig(100.0 * tail),
+            if wrapped { format!(", and {} % of it wrapped round to negative times", sig(100.0 * table.noncausal_energy_fraction)) } else { String::new() }
+        )));
+    }
+    Ok(())
 }
 
 /// Share of the steps with contact loss above which a warning is given (any loss at all).

@@ -245,20 +245,29 @@ pub fn run(
     };
     let mut v_start = 0.0;
     // The contact equation δ_free − α_0 f = (f/C_H)^{2/3} has one solution for every δ_free only if the
-    // instantaneous compliance α_0 is positive. For a causal, passive system it is; the hysteretic law
-    // is neither, and with large loss factors its truncated kernel's lag-0 weight turns negative.
+    // instantaneous compliance α_0 is positive. For a causal, passive system it is; the computed rail
+    // lag-0 weight can come out negative (docs/theory.md §10.1): the hysteretic law is not causal, and
+    // the weight is a small difference of large low-frequency terms when the track's static compliance
+    // dwarfs its instantaneous one.
     let alpha_fixed = -mass.instantaneous_coefficient() + elastic.as_ref().map_or(0.0, |e| e.instantaneous_compliance()) + residual;
     let worst = kernel.lag0.iter().fold(f64::INFINITY, |a, &w| a.min(w + alpha_fixed));
     if !(worst > 0.0) {
         return Err(SimulationError::ModelLimit(format!(
-            "the hysteretic damping law with these loss factors (rail.loss_factor = {}, support.pad_loss_factor = {}, \
-             support.ballast_loss_factor = {}) is too far from causal for the time domain: {} % of the rail kernel's \
-             energy lies before the impulse, and the instantaneous compliance at the contact comes out negative; \
-             lower the loss factors or use damping.model = viscous",
+            "the rail kernel's instantaneous compliance at the contact comes out negative ({} m/N), so the contact \
+             equation has no unique solution. With the {} damping law, rail.loss_factor = {}, support.pad_loss_factor = \
+             {} and support.ballast_loss_factor = {} ({} % of the kernel's energy before the impulse), and a static \
+             track compliance {} times the first step's, this track is outside what this implementation's lag-0 weight \
+             resolves; stiffer or better-damped supports, or the viscous law, are inside it",
+            crate::params::sig(worst),
+            match params.damping.model {
+                crate::params::DampingModel::Hysteretic => "hysteretic",
+                crate::params::DampingModel::Viscous => "viscous",
+            },
             crate::params::sig(params.rail.loss_factor),
             crate::params::sig(params.support.pad_loss_factor),
             crate::params::sig(params.support.ballast_loss_factor),
-            crate::params::sig(100.0 * table.noncausal_energy_fraction)
+            crate::params::sig(100.0 * table.noncausal_energy_fraction),
+            crate::params::sig(table.weights[0].iter().sum::<f64>() / kernel.lag0.iter().fold(0.0f64, |a, w| a.max(w.abs())).max(1e-300))
         )));
     }
     let tolerance = FORCE_TOLERANCE_RELATIVE * p_n;
