@@ -140,11 +140,12 @@ pub fn check_report(p: &Params, r: &SimulationReport) -> Result<(), String> {
 }
 
 /// A run slower than this multiple of its cost estimate (plus [`HANG_SLACK_S`]) counts as a hang:
-/// the estimate is about 2.5× pessimistic, so only a run that escapes the cost model by an order of
-/// magnitude trips it, not a busy machine.
-pub const HANG_FACTOR: f64 = 20.0;
+/// the estimate is about 2.5× pessimistic, so only a run that escapes the cost model by two orders
+/// of magnitude (the inputs that once ran for > 10 min) trips it, not a busy machine (wall time:
+/// a run starved of CPU by other work took 5× its bound at a factor of 20).
+pub const HANG_FACTOR: f64 = 100.0;
 /// Seconds added to the hang bound.
-pub const HANG_SLACK_S: f64 = 10.0;
+pub const HANG_SLACK_S: f64 = 60.0;
 
 /// Validate and run one set with fresh caches, catching panics, and classify the outcome; a run
 /// above its cost model's time bound fails as a hang.
