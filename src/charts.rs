@@ -4,6 +4,7 @@
 //! Every chart is a [`line::LineChart`] (axes, labelled series, vertical markers) built from the
 //! physics output by one function per chart (`receptance::chart`, …).
 
+pub mod check;
 pub mod line;
 pub mod receptance;
 pub mod simulation;
@@ -40,19 +41,49 @@ pub fn to_csv(chart: &line::LineChart) -> String {
     out
 }
 
-/// Every chart of a kind (`track`, `simulation`, `wheel`) by name, from a report given as JSON.
+/// Every chart of a kind (`track`, `simulation`, `wheel`) by name, from a report given as JSON. The
+/// report is checked first ([`check_report`]), so a malformed one (an imported file, a report object
+/// from the page) is refused with a message instead of being drawn.
 ///
 /// # Errors
-/// An unknown kind or chart name, or a report that does not parse.
+/// An unknown kind or chart name, or a report that does not parse or does not pass the checks.
 pub fn chart_from_json(kind: &str, name: &str, report: &serde_json::Value) -> Result<(line::LineChart, &'static str), String> {
-    let parse_err = |e: serde_json::Error| format!("{kind} report: {e}");
-    let found = match kind {
-        "track" => track::chart(name, &serde_json::from_value(report.clone()).map_err(parse_err)?),
-        "simulation" => simulation::chart(name, &serde_json::from_value(report.clone()).map_err(parse_err)?),
-        "wheel" => wheel::chart(name, &serde_json::from_value(report.clone()).map_err(parse_err)?),
-        _ => return Err(format!("no chart kind {kind}")),
-    };
-    found.ok_or_else(|| format!("no {kind} chart {name}"))
+    match kind {
+        "track" => {
+            let r = check::parse(kind, report)?;
+            check::track(&r)?;
+            track::chart(name, &r)
+        }
+        "simulation" => {
+            let r = check::parse(kind, report)?;
+            check::simulation(&r)?;
+            simulation::chart(name, &r)
+        }
+        "wheel" => {
+            let r = check::parse(kind, report)?;
+            check::wheel(&r)?;
+            wheel::chart(name, &r)
+        }
+        _ => Err(unknown_kind(kind)),
+    }
+}
+
+fn unknown_kind(kind: &str) -> String {
+    format!("no chart kind \"{kind}\" (expected \"track\", \"simulation\" or \"wheel\")")
+}
+
+/// Check a report of `kind` (`track`, `simulation`, `wheel`) given as JSON: required keys present
+/// with the right types, every curve as long as its axis, axes finite and increasing.
+///
+/// # Errors
+/// The first problems found, naming the keys (`"simulation report: frequency_hz is empty …"`).
+pub fn check_report(kind: &str, report: &serde_json::Value) -> Result<(), String> {
+    match kind {
+        "track" => check::track(&check::parse(kind, report)?),
+        "simulation" => check::simulation(&check::parse(kind, report)?),
+        "wheel" => check::wheel(&check::parse(kind, report)?),
+        _ => Err(unknown_kind(kind)),
+    }
 }
 
 /// `chart` with the series of `reference` (an earlier run's same chart) added faintly, named

@@ -2,16 +2,24 @@
 //!
 //! JS-facing names are camelCase. Parameters cross as plain JS objects (serde-wasm-bindgen); bulk
 //! results as `Float64Array`s inside plain objects; errors as JS `Error`s carrying the core's message.
+//!
+//! Every export takes its arguments as `JsValue`s and checks them itself (type, finite, whole number,
+//! range), so that a wrong call from JS is an `Error` naming the function and the argument
+//! ("trackReport: points must be a whole number from 2 to 100000, got 4294967346") and never a trap,
+//! a silent truncation or an out-of-bounds memory access. The cached tables of the instance are
+//! borrowed with `try_borrow_mut`: a call made while another computation runs in the same instance
+//! (from a progress callback) is refused with "busy: …" instead of panicking.
 
 use crate::charts::{line, receptance, simulation as sim_charts, track as track_charts};
+use crate::params::Params;
 use crate::pipeline::{simulate, Esd1Table};
 use crate::track::report::{track_report, TrackTables};
-use std::cell::RefCell;
-use crate::params::Params;
 use crate::track::{log_grid, ReceptanceSlice, Track};
 use plotters::prelude::*;
 use plotters_canvas::CanvasBackend;
+use std::cell::RefCell;
 use wasm_bindgen::prelude::*;
+use wasm_bindgen::JsCast;
 use web_sys::HtmlCanvasElement;
 
 #[wasm_bindgen(start)]
@@ -19,157 +27,412 @@ pub fn start() {
     console_error_panic_hook::set_once();
 }
 
+/// The message of a call made while another computation holds this instance's caches.
+pub const BUSY: &str = "busy: another computation is running in this instance";
+
 fn to_js<T: serde::Serialize>(value: &T) -> Result<JsValue, JsError> {
     value
         .serialize(&serde_wasm_bindgen::Serializer::json_compatible())
         .map_err(|e| JsError::new(&e.to_string()))
 }
 
-fn params_from_js(params: JsValue) -> Result<Params, JsError> {
+// ---- Argument checks ------------------------------------------------------------------------------
+
+/// What a JS value is, for messages: `the string "abc"`, `the number NaN`, `an object`, ….
+fn describe(v: &JsValue) -> String {
+    if v.is_undefined() {
+        "undefined (missing)".into()
+    } else if v.is_null() {
+        "null".into()
+    } else if let Some(x) = v.as_f64() {
+        format!("the number {}", js_number(x))
+    } else if let Some(s) = v.as_string() {
+        let short: String = s.chars().take(40).collect();
+        format!("the string {short:?}{}", if s.chars().count() > 40 { "…" } else { "" })
+    } else if let Some(b) = v.as_bool() {
+        format!("{b}")
+    } else if v.is_bigint() {
+        "a BigInt".into()
+    } else if v.is_symbol() {
+        "a Symbol".into()
+    } else if v.is_function() {
+        "a function".into()
+    } else if js_sys::Array::is_array(v) {
+        "an array".into()
+    } else {
+        "an object".into()
+    }
+}
+
+/// A number as JS writes it (`Infinity`, `NaN`, `4294967346`, `0.5`).
+fn js_number(x: f64) -> String {
+    if x.is_nan() {
+        "NaN".into()
+    } else if x.is_infinite() {
+        if x > 0.0 { "Infinity".into() } else { "-Infinity".into() }
+    } else if x == x.trunc() && x.abs() < 1e21 {
+        format!("{x:.0}")
+    } else {
+        format!("{x}")
+    }
+}
+
+fn arg_error(func: &str, name: &str, want: &str, got: &JsValue) -> JsError {
+    JsError::new(&format!("{func}: {name} must be {want}, got {}", describe(got)))
+}
+
+fn arg_str(func: &str, name: &str, v: &JsValue, want: &str) -> Result<String, JsError> {
+    v.as_string().ok_or_else(|| arg_error(func, name, want, v))
+}
+
+/// A finite number in `lo ..= hi` (`want` says so in words).
+fn arg_f64(func: &str, name: &str, v: &JsValue, lo: f64, hi: f64, want: &str) -> Result<f64, JsError> {
+    match v.as_f64() {
+        Some(x) if x.is_finite() && x >= lo && x <= hi => Ok(x),
+        _ => Err(arg_error(func, name, want, v)),
+    }
+}
+
+/// A whole number in `lo ..= hi`.
+fn arg_count(func: &str, name: &str, v: &JsValue, lo: usize, hi: usize) -> Result<usize, JsError> {
+    match v.as_f64() {
+        Some(x) if x.is_finite() && x == x.trunc() && x >= lo as f64 && x <= hi as f64 => Ok(x as usize),
+        _ => Err(arg_error(func, name, &format!("a whole number from {lo} to {hi}"), v)),
+    }
+}
+
+/// true or false; `undefined` is `default`.
+fn arg_bool(func: &str, name: &str, v: &JsValue, default: bool) -> Result<bool, JsError> {
+    if v.is_undefined() {
+        return Ok(default);
+    }
+    v.as_bool().ok_or_else(|| arg_error(func, name, "true or false", v))
+}
+
+/// A progress callback: a function, or null/undefined for none.
+fn arg_progress(func: &str, v: &JsValue) -> Result<Option<js_sys::Function>, JsError> {
+    if v.is_undefined() || v.is_null() {
+        return Ok(None);
+    }
+    v.clone().dyn_into::<js_sys::Function>().map(Some).map_err(|_| arg_error(func, "progress", "a function (stage, fraction) or null", v))
+}
+
+fn arg_canvas(func: &str, v: &JsValue) -> Result<HtmlCanvasElement, JsError> {
+    v.clone().dyn_into::<HtmlCanvasElement>().map_err(|_| arg_error(func, "canvas", "a <canvas> element", v))
+}
+
+/// A plain object (not null, not an array, not a function).
+fn arg_object(func: &str, name: &str, v: &JsValue, want: &str) -> Result<(), JsError> {
+    if v.is_object() && !js_sys::Array::is_array(v) && !v.is_function() {
+        Ok(())
+    } else {
+        Err(arg_error(func, name, want, v))
+    }
+}
+
+fn params_from_js(func: &str, params: &JsValue) -> Result<Params, JsError> {
+    arg_object(func, "params", params, "a parameter object (as returned by defaults())")?;
     // Through JSON text, so that unknown keys are rejected exactly as on the command line
     // (serde-wasm-bindgen would ignore them).
-    let text = js_sys::JSON::stringify(&params)
-        .map_err(|_| JsError::new("params: not serialisable"))?
+    let text = js_sys::JSON::stringify(params)
+        .map_err(|_| JsError::new(&format!("{func}: params cannot be written as JSON (a cycle, a BigInt, or a getter that throws)")))?
         .as_string()
         .unwrap_or_default();
     Params::from_json(&text).map_err(|e| JsError::new(&e.to_string()))
 }
 
-/// The default parameters (Table 1) as a plain object.
-#[wasm_bindgen]
-pub fn defaults() -> Result<JsValue, JsError> {
-    to_js(&Params::default())
+/// A report object as JSON (NaN and ±Infinity become null, as in an exported file).
+fn report_from_js(func: &str, name: &str, kind: &str, v: &JsValue) -> Result<serde_json::Value, JsError> {
+    arg_object(func, name, v, &format!("a {kind} report object"))?;
+    serde_wasm_bindgen::from_value(v.clone()).map_err(|e| JsError::new(&format!("{func}: {name}: {e}")))
 }
 
-/// Validate a parameter object; throws an Error naming the field, unit and allowed range.
-#[wasm_bindgen]
-pub fn validate(params: JsValue) -> Result<(), JsError> {
-    params_from_js(params).map(|_| ())
-}
+const KINDS: &str = "\"track\", \"simulation\" or \"wheel\"";
 
-/// Point receptance slice `{frequency_hz, receptance_midspan_m_per_n, receptance_sleeper_m_per_n}`
-/// (magnitudes, m/N) on `points` log-spaced frequencies from `fmin_hz` to `fmax_hz`, plus
-/// `pinned_pinned_estimate_hz`.
-#[wasm_bindgen(js_name = trackReceptance)]
-pub fn track_receptance(params: JsValue, fmin_hz: f64, fmax_hz: f64, points: usize) -> Result<JsValue, JsError> {
-    let p = params_from_js(params)?;
-    if !(fmin_hz > 0.0 && fmax_hz > fmin_hz && (2..=100_000).contains(&points)) {
-        return Err(JsError::new("frequency grid: need 0 < fmin_hz < fmax_hz and 2 ≤ points ≤ 100000"));
+/// The frequency grid of `trackReceptance` and `trackReport`: 0 < fmin < fmax ≤ 100 kHz, 2 … 100000
+/// points (as the command line's `--fmin/--fmax/--points`).
+fn grid_from_js(func: &str, fmin_hz: &JsValue, fmax_hz: &JsValue, points: &JsValue) -> Result<Vec<f64>, JsError> {
+    let fmin = arg_f64(func, "fmin_hz", fmin_hz, f64::MIN_POSITIVE, 1e5, "a frequency in Hz, > 0 and below 1e5")?;
+    let fmax = arg_f64(func, "fmax_hz", fmax_hz, f64::MIN_POSITIVE, 1e5, "a frequency in Hz, > 0 and ≤ 1e5")?;
+    if fmax <= fmin {
+        return Err(JsError::new(&format!("{func}: fmax_hz = {} must be above fmin_hz = {}", js_number(fmax), js_number(fmin))));
     }
-    let track = Track::new(&p);
-    let slice = track.receptance_slice(&log_grid(fmin_hz, fmax_hz, points));
+    let points = arg_count(func, "points", points, 2, 100_000)?;
+    Ok(log_grid(fmin, fmax, points))
+}
+
+// ---- The exports ---------------------------------------------------------------------------------
+
+/// The functions JS sees (their JS names are camelCase), every argument a `JsValue` checked here.
+pub mod js {
+    use super::*;
+
+
+    /// The default parameters (Table 1) as a plain object.
+    #[wasm_bindgen]
+    pub fn defaults() -> Result<JsValue, JsError> {
+        to_js(&Params::default())
+    }
+
+    /// Validate a parameter object; throws an Error naming the field, unit and allowed range.
+    #[wasm_bindgen]
+    pub fn validate(params: JsValue) -> Result<(), JsError> {
+        params_from_js("validate", &params).map(|_| ())
+    }
+
+    /// Point receptance slice `{frequency_hz, receptance_midspan_m_per_n, receptance_sleeper_m_per_n}`
+    /// (magnitudes, m/N) on `points` log-spaced frequencies from `fmin_hz` to `fmax_hz`, plus
+    /// `pinned_pinned_estimate_hz`.
+    #[wasm_bindgen(js_name = trackReceptance)]
+    pub fn track_receptance(params: JsValue, fmin_hz: JsValue, fmax_hz: JsValue, points: JsValue) -> Result<JsValue, JsError> {
+        let f = "trackReceptance";
+        let p = params_from_js(f, &params)?;
+        let grid = grid_from_js(f, &fmin_hz, &fmax_hz, &points)?;
+        let track = Track::new(&p);
+        let slice = track.receptance_slice(&grid);
+        #[derive(serde::Serialize)]
+        struct Out<'a> {
+            #[serde(flatten)]
+            slice: &'a ReceptanceSlice,
+            pinned_pinned_estimate_hz: f64,
+        }
+        to_js(&Out { slice: &slice, pinned_pinned_estimate_hz: track.pinned_pinned_estimate_hz() })
+    }
+
+    /// Draw the receptance chart of a `trackReceptance` result onto a canvas (main thread only).
+    #[wasm_bindgen(js_name = drawReceptance)]
+    pub fn draw_receptance(canvas: JsValue, data: JsValue) -> Result<(), JsError> {
+        let f = "drawReceptance";
+        let canvas = arg_canvas(f, &canvas)?;
+        let v = report_from_js(f, "data", "receptance", &data)?;
+        let slice: ReceptanceSlice = crate::charts::check::parse("receptance", &v).map_err(|e| JsError::new(&e))?;
+        crate::charts::check::receptance(&slice).map_err(|e| JsError::new(&e))?;
+        draw_chart(canvas, &receptance::chart(&slice, None)).map(|_| ())
+    }
+
+    /// Draw onto a canvas; returns the plotting area `[left, top, right, bottom]` in canvas pixels.
+    fn draw_chart(canvas: HtmlCanvasElement, chart: &line::LineChart) -> Result<[i32; 4], JsError> {
+        // plotters lays out axes in the canvas' pixels; a canvas too small for them has nothing to show.
+        if canvas.width() < 16 || canvas.height() < 16 {
+            return Err(JsError::new(&format!(
+                "drawChart: the canvas is {}×{} pixels; at least 16×16 are needed",
+                canvas.width(),
+                canvas.height()
+            )));
+        }
+        let backend = CanvasBackend::with_canvas_object(canvas).ok_or_else(|| JsError::new("no 2d canvas context"))?;
+        let root = backend.into_drawing_area();
+        let area = line::draw(&root, chart).map_err(|e| JsError::new(&e.to_string()))?;
+        root.present().map_err(|e| JsError::new(&e.to_string()))?;
+        Ok(area)
+    }
+
+    thread_local! {
+        /// The rail kernels of the last run in this wasm instance (one per Worker): a run that changes
+        /// only roughness or wheel parameters reuses them.
+        static TABLES: RefCell<TrackTables> = RefCell::new(TrackTables::default());
+        static ESD1: RefCell<Option<Esd1Table>> = const { RefCell::new(None) };
+    }
+
+    fn progress_fn(callback: Option<&js_sys::Function>) -> impl FnMut(&str, f64) -> bool + '_ {
+        move |stage: &str, fraction: f64| {
+            if let Some(cb) = callback {
+                // A callback that throws does not stop the computation.
+                let _ = cb.call2(&JsValue::NULL, &JsValue::from_str(stage), &JsValue::from_f64(fraction));
+            }
+            true
+        }
+    }
+
+    /// The full track report (see `track::report::TrackReport`) on a log grid; `progress(stage,
+    /// fraction)` (a function, or null) is called as the work goes on. Reuses the cached rail kernels
+    /// when they match.
+    #[wasm_bindgen(js_name = trackReport)]
+    pub fn track_report_js(
+        params: JsValue,
+        fmin_hz: JsValue,
+        fmax_hz: JsValue,
+        points: JsValue,
+        progress: JsValue,
+    ) -> Result<JsValue, JsError> {
+        let f = "trackReport";
+        let p = params_from_js(f, &params)?;
+        let grid = grid_from_js(f, &fmin_hz, &fmax_hz, &points)?;
+        let progress = arg_progress(f, &progress)?;
+        let report = TABLES.with(|t| {
+            let mut tables = t.try_borrow_mut().map_err(|_| JsError::new(BUSY))?;
+            track_report(&p, &grid, &mut tables, &mut progress_fn(progress.as_ref())).map_err(|_| JsError::new("cancelled"))
+        })?;
+        to_js(&report)
+    }
+
+    /// Run the rolling simulation (see `simulation::SimulationReport`); `progress(stage, fraction)` (a
+    /// function, or null).
+    #[wasm_bindgen(js_name = simulate)]
+    pub fn simulate_js(params: JsValue, progress: JsValue) -> Result<JsValue, JsError> {
+        let f = "simulate";
+        let p = params_from_js(f, &params)?;
+        let progress = arg_progress(f, &progress)?;
+        let report = TABLES.with(|t| {
+            ESD1.with(|e| {
+                let (Ok(mut tables), Ok(mut esd1)) = (t.try_borrow_mut(), e.try_borrow_mut()) else {
+                    return Err(JsError::new(BUSY));
+                };
+                simulate(&p, &mut tables, &mut esd1, &mut progress_fn(progress.as_ref())).map_err(|e| JsError::new(&e.to_string()))
+            })
+        })?;
+        to_js(&report)
+    }
+
+    /// The wheel curves (stationary and rotating receptance, impulse responses) of a parameter set.
+    #[wasm_bindgen(js_name = wheelReport)]
+    pub fn wheel_report_js(params: JsValue) -> Result<JsValue, JsError> {
+        let p = params_from_js("wheelReport", &params)?;
+        to_js(&crate::charts::wheel::wheel_report(&p))
+    }
+
+    /// Names of the charts of a kind (`track`, `simulation`, `wheel`), in page order.
+    #[wasm_bindgen(js_name = chartNames)]
+    pub fn chart_names(kind: JsValue) -> Result<Vec<String>, JsError> {
+        let f = "chartNames";
+        let kind = arg_str(f, "kind", &kind, KINDS)?;
+        let names: &[&str] = match kind.as_str() {
+            "track" => &track_charts::TRACK_CHARTS,
+            "simulation" => &sim_charts::SIMULATION_CHARTS,
+            "wheel" => &crate::charts::wheel::WHEEL_CHARTS,
+            _ => return Err(arg_error(f, "kind", KINDS, &JsValue::from_str(&kind))),
+        };
+        Ok(names.iter().map(|s| s.to_string()).collect())
+    }
+
+    fn chart_of(func: &str, kind: &str, name: &str, arg: &str, report: &JsValue) -> Result<(line::LineChart, &'static str), JsError> {
+        let v = report_from_js(func, arg, kind, report)?;
+        crate::charts::chart_from_json(kind, name, &v).map_err(|e| JsError::new(&e))
+    }
+
+    fn kind_and_name(func: &str, kind: &JsValue, name: &JsValue) -> Result<(String, String), JsError> {
+        let k = arg_str(func, "kind", kind, KINDS)?;
+        if !["track", "simulation", "wheel"].contains(&k.as_str()) {
+            return Err(arg_error(func, "kind", KINDS, kind));
+        }
+        let n = arg_str(func, "name", name, "a chart name (see chartNames(kind))")?;
+        Ok((k, n))
+    }
+
+    /// Check a report of `kind` (`track`, `simulation`, `wheel`), e.g. from an imported run file,
+    /// before it is kept and drawn: throws an Error naming what is wrong ("simulation report:
+    /// frequency_hz is empty …"), or returns undefined.
+    #[wasm_bindgen(js_name = checkReport)]
+    pub fn check_report(kind: JsValue, report: JsValue) -> Result<(), JsError> {
+        let f = "checkReport";
+        let k = arg_str(f, "kind", &kind, KINDS)?;
+        if !["track", "simulation", "wheel"].contains(&k.as_str()) {
+            return Err(arg_error(f, "kind", KINDS, &kind));
+        }
+        let v = report_from_js(f, "report", &k, &report)?;
+        crate::charts::check_report(&k, &v).map_err(|e| JsError::new(&e))
+    }
+
+    /// Where a drawn chart's data lie on the canvas, for hover read-outs: the plotting area in canvas
+    /// pixels and the axis ranges (x in data units; `x_log` for a log axis).
     #[derive(serde::Serialize)]
-    struct Out<'a> {
-        #[serde(flatten)]
-        slice: &'a ReceptanceSlice,
-        pinned_pinned_estimate_hz: f64,
+    struct ChartInfo {
+        caption: String,
+        plot_px: [i32; 4],
+        x_range: [f64; 2],
+        y_range: [f64; 2],
+        x_log: bool,
+        x_label: String,
+        y_label: String,
     }
-    to_js(&Out { slice: &slice, pinned_pinned_estimate_hz: track.pinned_pinned_estimate_hz() })
+
+    /// Draw chart `name` of a report of `kind` onto `canvas`; with `reference` (an earlier report of the
+    /// same kind, or null) its curves are added faintly; `pixel_ratio` (devicePixelRatio, default 1)
+    /// scales text and lines for HiDPI canvases. Returns `{caption, plot_px, x_range, y_range,
+    /// x_log, x_label, y_label}`.
+    #[wasm_bindgen(js_name = drawChart)]
+    pub fn draw_chart_js(
+        canvas: JsValue,
+        kind: JsValue,
+        name: JsValue,
+        report: JsValue,
+        reference: JsValue,
+        pixel_ratio: JsValue,
+    ) -> Result<JsValue, JsError> {
+        let f = "drawChart";
+        let canvas = arg_canvas(f, &canvas)?;
+        let (kind, name) = kind_and_name(f, &kind, &name)?;
+        let ratio = if pixel_ratio.is_undefined() || pixel_ratio.is_null() {
+            1.0
+        } else {
+            arg_f64(f, "pixel_ratio", &pixel_ratio, 0.1, 16.0, "a device pixel ratio from 0.1 to 16, or undefined")?
+        };
+        let (mut chart, caption) = chart_of(f, &kind, &name, "report", &report)?;
+        chart.pixel_ratio = ratio;
+        if !reference.is_null() && !reference.is_undefined() {
+            let (r, _) = chart_of(f, &kind, &name, "reference", &reference)?;
+            chart = crate::charts::with_reference(chart, r);
+        }
+        let plot_px = draw_chart(canvas, &chart)?;
+        let ((x0, x1), (y0, y1)) = chart.ranges().unwrap_or(((1.0, 10.0), (0.0, 1.0)));
+        to_js(&ChartInfo {
+            caption: caption.to_string(),
+            plot_px,
+            x_range: [x0, x1],
+            y_range: [y0, y1],
+            x_log: chart.x_log,
+            x_label: chart.x_label.clone(),
+            y_label: chart.y_label.clone(),
+        })
+    }
+
+    /// The data of chart `name` of a report of `kind` as CSV (long form: series, x, y).
+    #[wasm_bindgen(js_name = chartCsv)]
+    pub fn chart_csv(kind: JsValue, name: JsValue, report: JsValue) -> Result<String, JsError> {
+        let f = "chartCsv";
+        let (kind, name) = kind_and_name(f, &kind, &name)?;
+        Ok(crate::charts::to_csv(&chart_of(f, &kind, &name, "report", &report)?.0))
+    }
+
+    /// The values of a sweep `key=lo:hi:n[:log]`: `{key, values, log}`; `log` (true/false, default
+    /// false) forces log steps.
+    #[wasm_bindgen(js_name = sweepRange)]
+    pub fn sweep_range(spec: JsValue, log: JsValue) -> Result<JsValue, JsError> {
+        let f = "sweepRange";
+        let spec = arg_str(f, "spec", &spec, "a string key=lo:hi:n or key=lo:hi:n:log")?;
+        let log = arg_bool(f, "log", &log, false)?;
+        to_js(&crate::sweep::parse_range(&spec, log).map_err(|e| JsError::new(&e))?)
+    }
 }
 
-/// Draw the receptance chart of a `trackReceptance` result onto a canvas (main thread only).
-#[wasm_bindgen(js_name = drawReceptance)]
+// ---- The same with typed arguments, for Rust callers (tests/wasm.rs) ---------------------------------
+
+/// [`js::track_receptance`] with typed arguments.
+pub fn track_receptance(params: JsValue, fmin_hz: f64, fmax_hz: f64, points: usize) -> Result<JsValue, JsError> {
+    js::track_receptance(params, fmin_hz.into(), fmax_hz.into(), (points as f64).into())
+}
+
+/// [`js::draw_receptance`] with a typed canvas.
 pub fn draw_receptance(canvas: HtmlCanvasElement, data: JsValue) -> Result<(), JsError> {
-    let slice: ReceptanceSlice = serde_wasm_bindgen::from_value(data).map_err(|e| JsError::new(&e.to_string()))?;
-    draw_chart(canvas, &receptance::chart(&slice, None)).map(|_| ())
+    js::draw_receptance(canvas.into(), data)
 }
 
-/// Draw onto a canvas; returns the plotting area `[left, top, right, bottom]` in canvas pixels.
-fn draw_chart(canvas: HtmlCanvasElement, chart: &line::LineChart) -> Result<[i32; 4], JsError> {
-    let backend = CanvasBackend::with_canvas_object(canvas).ok_or_else(|| JsError::new("no 2d canvas context"))?;
-    let root = backend.into_drawing_area();
-    let area = line::draw(&root, chart).map_err(|e| JsError::new(&e.to_string()))?;
-    root.present().map_err(|e| JsError::new(&e.to_string()))?;
-    Ok(area)
+/// [`js::track_report_js`] with typed arguments.
+pub fn track_report_js(params: JsValue, fmin_hz: f64, fmax_hz: f64, points: usize, progress: js_sys::Function) -> Result<JsValue, JsError> {
+    js::track_report_js(params, fmin_hz.into(), fmax_hz.into(), (points as f64).into(), progress.into())
 }
 
-thread_local! {
-    /// The rail kernels of the last run in this wasm instance (one per Worker): a run that changes
-    /// only roughness or wheel parameters reuses them.
-    static TABLES: RefCell<TrackTables> = RefCell::new(TrackTables::default());
-    static ESD1: RefCell<Option<Esd1Table>> = const { RefCell::new(None) };
-}
-
-fn progress_fn(callback: &js_sys::Function) -> impl FnMut(&str, f64) -> bool + '_ {
-    move |stage: &str, fraction: f64| {
-        let _ = callback.call2(&JsValue::NULL, &JsValue::from_str(stage), &JsValue::from_f64(fraction));
-        true
-    }
-}
-
-/// The full track report (see `track::report::TrackReport`) on a log grid; `progress(stage,
-/// fraction)` is called as the work goes on. Reuses the cached rail kernels when they match.
-#[wasm_bindgen(js_name = trackReport)]
-pub fn track_report_js(
-    params: JsValue,
-    fmin_hz: f64,
-    fmax_hz: f64,
-    points: usize,
-    progress: js_sys::Function,
-) -> Result<JsValue, JsError> {
-    let p = params_from_js(params)?;
-    if !(fmin_hz > 0.0 && fmax_hz > fmin_hz && (2..=100_000).contains(&points)) {
-        return Err(JsError::new("frequency grid: need 0 < fmin_hz < fmax_hz and 2 ≤ points ≤ 100000"));
-    }
-    let grid = log_grid(fmin_hz, fmax_hz, points);
-    let report = TABLES
-        .with(|t| track_report(&p, &grid, &mut t.borrow_mut(), &mut progress_fn(&progress)))
-        .map_err(|_| JsError::new("cancelled"))?;
-    to_js(&report)
-}
-
-/// Run the rolling simulation (see `simulation::SimulationReport`); `progress(stage, fraction)`.
-#[wasm_bindgen(js_name = simulate)]
+/// [`js::simulate_js`] with a typed callback.
 pub fn simulate_js(params: JsValue, progress: js_sys::Function) -> Result<JsValue, JsError> {
-    let p = params_from_js(params)?;
-    let report = TABLES
-        .with(|t| ESD1.with(|e| simulate(&p, &mut t.borrow_mut(), &mut e.borrow_mut(), &mut progress_fn(&progress))))
-        .map_err(|e| JsError::new(&e.to_string()))?;
-    to_js(&report)
+    js::simulate_js(params, progress.into())
 }
 
-/// The wheel curves (stationary and rotating receptance, impulse responses) of a parameter set.
-#[wasm_bindgen(js_name = wheelReport)]
-pub fn wheel_report_js(params: JsValue) -> Result<JsValue, JsError> {
-    let p = params_from_js(params)?;
-    to_js(&crate::charts::wheel::wheel_report(&p))
-}
-
-/// Names of the charts of a kind (`track`, `simulation`, `wheel`), in page order.
-#[wasm_bindgen(js_name = chartNames)]
+/// [`js::chart_names`] with a typed kind.
 pub fn chart_names(kind: &str) -> Result<Vec<String>, JsError> {
-    let names: &[&str] = match kind {
-        "track" => &track_charts::TRACK_CHARTS,
-        "simulation" => &sim_charts::SIMULATION_CHARTS,
-        "wheel" => &crate::charts::wheel::WHEEL_CHARTS,
-        _ => return Err(JsError::new(&format!("no chart kind {kind}"))),
-    };
-    Ok(names.iter().map(|s| s.to_string()).collect())
+    js::chart_names(JsValue::from_str(kind))
 }
 
-fn chart_of(kind: &str, name: &str, report: &JsValue) -> Result<(line::LineChart, &'static str), JsError> {
-    let v: serde_json::Value = serde_wasm_bindgen::from_value(report.clone()).map_err(|e| JsError::new(&e.to_string()))?;
-    crate::charts::chart_from_json(kind, name, &v).map_err(|e| JsError::new(&e))
-}
-
-/// Where a drawn chart's data lie on the canvas, for hover read-outs: the plotting area in canvas
-/// pixels and the axis ranges (x in data units; `x_log` for a log axis).
-#[derive(serde::Serialize)]
-struct ChartInfo {
-    caption: String,
-    plot_px: [i32; 4],
-    x_range: [f64; 2],
-    y_range: [f64; 2],
-    x_log: bool,
-    x_label: String,
-    y_label: String,
-}
-
-/// Draw chart `name` of a report of `kind` onto `canvas`; with `reference` (an earlier report of the
-/// same kind, or null) its curves are added faintly; `pixel_ratio` (devicePixelRatio, default 1)
-/// scales text and lines for HiDPI canvases. Returns `{caption, plot_px, x_range, y_range,
-/// x_log, x_label, y_label}`.
-#[wasm_bindgen(js_name = drawChart)]
+/// [`js::draw_chart_js`] with typed arguments.
 pub fn draw_chart_js(
     canvas: HtmlCanvasElement,
     kind: &str,
@@ -178,37 +441,17 @@ pub fn draw_chart_js(
     reference: JsValue,
     pixel_ratio: Option<f64>,
 ) -> Result<JsValue, JsError> {
-    let (mut chart, caption) = chart_of(kind, name, &report)?;
-    chart.pixel_ratio = pixel_ratio.unwrap_or(1.0);
-    if !reference.is_null() && !reference.is_undefined() {
-        let (r, _) = chart_of(kind, name, &reference)?;
-        chart = crate::charts::with_reference(chart, r);
-    }
-    let plot_px = draw_chart(canvas, &chart)?;
-    let ((x0, x1), (y0, y1)) = chart.ranges().unwrap_or(((1.0, 10.0), (0.0, 1.0)));
-    to_js(&ChartInfo {
-        caption: caption.to_string(),
-        plot_px,
-        x_range: [x0, x1],
-        y_range: [y0, y1],
-        x_log: chart.x_log,
-        x_label: chart.x_label.clone(),
-        y_label: chart.y_label.clone(),
-    })
+    js::draw_chart_js(canvas.into(), kind.into(), name.into(), report, reference, pixel_ratio.map_or(JsValue::UNDEFINED, JsValue::from_f64))
 }
 
-/// The data of chart `name` of a report of `kind` as CSV (long form: series, x, y).
-#[wasm_bindgen(js_name = chartCsv)]
+/// [`js::chart_csv`] with typed arguments.
 pub fn chart_csv(kind: &str, name: &str, report: JsValue) -> Result<String, JsError> {
-    Ok(crate::charts::to_csv(&chart_of(kind, name, &report)?.0))
+    js::chart_csv(kind.into(), name.into(), report)
 }
 
-/// The values of a sweep `key=lo:hi:n[:log]`: `{key, values, log}`.
-#[wasm_bindgen(js_name = sweepRange)]
+/// [`js::sweep_range`] with typed arguments.
 pub fn sweep_range(spec: &str, log: bool) -> Result<JsValue, JsError> {
-    to_js(&crate::sweep::parse_range(spec, log).map_err(|e| JsError::new(&e))?)
+    js::sweep_range(spec.into(), log.into())
 }
 
-
-
-
+pub use js::{check_report, defaults, validate, wheel_report_js};

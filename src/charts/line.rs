@@ -118,7 +118,11 @@ impl LineChart {
         let ylo = self.y_span.map_or(ylo, |span| ylo.max(yhi - span));
         let pad = ((yhi - ylo) * 0.05).max(1e-9 * yhi.abs().max(1.0));
         let xs = if xs.1 > xs.0 { xs } else { (xs.0 * 0.9, xs.0 * 1.1 + 1.0) };
-        Some((xs, (ylo - pad, yhi + pad)))
+        let ys = (ylo - pad, yhi + pad);
+        // Values near the limits of f64 (a malformed report) would give infinite spans, which
+        // plotters cannot lay out: such a chart has no drawable data.
+        let spans_finite = [xs.0, xs.1, ys.0, ys.1, xs.1 - xs.0, ys.1 - ys.0].iter().all(|v| v.is_finite());
+        spans_finite.then_some((xs, ys))
     }
 }
 

@@ -9,7 +9,11 @@ use crate::spectrum::{level_db, Quantity};
 pub const SIMULATION_CHARTS: [&str; 5] = ["force_spectrum", "force_models", "vibration", "sound_power", "force_time"];
 
 fn narrow(r: &SimulationReport, psd: &[f64], q: Quantity) -> (Vec<f64>, Vec<f64>) {
-    let df = r.frequency_hz.get(1).copied().unwrap_or(1.0) - r.frequency_hz[0];
+    let f = &r.frequency_hz;
+    let df = match (f.first(), f.get(1)) {
+        (Some(a), Some(b)) => b - a,
+        _ => 1.0,
+    };
     r.frequency_hz
         .iter()
         .zip(psd)
@@ -23,9 +27,15 @@ fn harmonics(r: &SimulationReport) -> Vec<Marker> {
 }
 
 /// The chart called `name` (one of [`SIMULATION_CHARTS`]) and its caption.
-pub fn chart(name: &str, r: &SimulationReport) -> Option<(LineChart, &'static str)> {
+///
+/// Nothing here indexes out of bounds or panics on a malformed report; [`super::check::simulation`]
+/// tells whether the report is sound.
+///
+/// # Errors
+/// An unknown chart name.
+pub fn chart(name: &str, r: &SimulationReport) -> Result<(LineChart, &'static str), String> {
     let s = |name: &str, x: Vec<f64>, y: Vec<f64>, colour: usize| Series { name: name.into(), x, y, colour, faint: false };
-    Some(match name {
+    Ok(match name {
         "force_spectrum" => {
             let (x, y) = narrow(r, &r.force_psd_n2_per_hz, Quantity::Force);
             (
@@ -132,6 +142,6 @@ pub fn chart(name: &str, r: &SimulationReport) -> Option<(LineChart, &'static st
                 "The force swings about the static load P; a bay is crossed every L/v = 7.2 ms at 300 km/h.",
             )
         }
-        _ => return None,
+        _ => return Err(format!("no simulation chart {name}")),
     })
 }

@@ -28,10 +28,16 @@ fn track_markers(r: &TrackReport, harmonics: bool) -> Vec<Marker> {
 /// Names of the track charts, in page order.
 pub const TRACK_CHARTS: [&str; 5] = ["receptance", "moving_irf", "moving_receptance", "decay_rate", "esd1"];
 
-/// The chart called `name` (one of [`TRACK_CHARTS`]) and its caption, or `None` for an unknown name.
-pub fn chart(name: &str, r: &TrackReport) -> Option<(LineChart, &'static str)> {
+/// The chart called `name` (one of [`TRACK_CHARTS`]) and its caption.
+///
+/// Nothing here indexes out of bounds or panics on a malformed report (curves shorter than their
+/// axis are cut to the shorter length); [`super::check::track`] tells whether the report is sound.
+///
+/// # Errors
+/// An unknown chart name.
+pub fn chart(name: &str, r: &TrackReport) -> Result<(LineChart, &'static str), String> {
     let f = &r.frequency_hz;
-    Some(match name {
+    Ok(match name {
         "receptance" => {
             let slice = ReceptanceSlice {
                 frequency_hz: r.frequency_hz.clone(),
@@ -47,10 +53,12 @@ pub fn chart(name: &str, r: &TrackReport) -> Option<(LineChart, &'static str)> {
             )
         }
         "moving_irf" => {
+            // The first 30 ms (at least two points).
             let t = &r.moving_irf.time_s;
-            let n = t.len().min((0.03 / t.get(1).copied().unwrap_or(1.0)).ceil() as usize).max(2).min(t.len());
-            let ms: Vec<f64> = t[..n].iter().map(|t| t * 1e3).collect();
-            let scale = |v: &[f64]| v[..n].iter().map(|h| h * 1e6).collect::<Vec<_>>();
+            let dt = t.get(1).copied().unwrap_or(1.0) - t.first().copied().unwrap_or(0.0);
+            let n = if dt > 0.0 { ((0.03 / dt).ceil() as usize).max(2) } else { t.len() };
+            let ms: Vec<f64> = t.iter().take(n).map(|t| t * 1e3).collect();
+            let scale = |v: &[f64]| v.iter().take(n).map(|h| h * 1e6).collect::<Vec<_>>();
             (
                 LineChart {
                     title: "Moving impulse response of the rail".into(),
@@ -124,6 +132,6 @@ pub fn chart(name: &str, r: &TrackReport) -> Option<(LineChart, &'static str)> {
             "The vibration energy along the whole rail per unit force: it sets how much a given contact \
              force radiates, and it varies strongly along the bay near f_pp.",
         ),
-        _ => return None,
+        _ => return Err(format!("no track chart {name}")),
     })
 }

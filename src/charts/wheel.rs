@@ -58,11 +58,17 @@ pub fn wheel_report(params: &Params) -> WheelReport {
 pub const WHEEL_CHARTS: [&str; 2] = ["wheel_receptance", "wheel_irf"];
 
 /// The chart called `name` (one of [`WHEEL_CHARTS`]) and its caption.
-pub fn chart(name: &str, r: &WheelReport) -> Option<(LineChart, &'static str)> {
+///
+/// Nothing here indexes out of bounds or panics on a malformed report; [`super::check::wheel`]
+/// tells whether the report is sound.
+///
+/// # Errors
+/// An unknown chart name.
+pub fn chart(name: &str, r: &WheelReport) -> Result<(LineChart, &'static str), String> {
     let s = |n: &str, x: &[f64], y: Vec<f64>, c: usize| Series { name: n.into(), x: x.to_vec(), y, colour: c, faint: false };
     let db = |v: &[f64]| v.iter().map(|x| 20.0 * x.log10()).collect::<Vec<_>>();
     let markers: Vec<Marker> = r.mode_hz.iter().map(|&f| Marker { x: f, label: format!("{f:.0}") }).collect();
-    Some(match name {
+    Ok(match name {
         "wheel_receptance" => (
             LineChart {
                 title: "Wheel radial receptance at the contact (indicative modes)".into(),
@@ -100,6 +106,6 @@ pub fn chart(name: &str, r: &WheelReport) -> Option<(LineChart, &'static str)> {
                 "The rotating contact point sees each mode beat at n·Ω: the envelope swells and fades.",
             )
         }
-        _ => return None,
+        _ => return Err(format!("no wheel chart {name}")),
     })
 }
