@@ -138,7 +138,18 @@ fn params_from_js(func: &str, params: &JsValue) -> Result<Params, JsError> {
         .map_err(|_| JsError::new(&format!("{func}: params cannot be written as JSON (a cycle, a BigInt, or a getter that throws)")))?
         .as_string()
         .unwrap_or_default();
-    Params::from_json(&text).map_err(|e| JsError::new(&e.to_string()))
+    // As `Params::from_json`, but a wrong type names its dotted key ("simulation.steps_per_bay:
+    // invalid type: null, expected usize"), so that the page can mark the field.
+    let mut de = serde_json::Deserializer::from_str(&text);
+    let p: Params = serde_path_to_error::deserialize(&mut de).map_err(|e| {
+        let path = e.path().to_string();
+        let field = if path.is_empty() || path == "." { "params".to_string() } else { path };
+        let inner = e.inner().to_string();
+        let message = inner.rfind(" at line ").map_or(inner.as_str(), |i| &inner[..i]).to_string();
+        JsError::new(&crate::params::ParamError::Invalid { field, message }.to_string())
+    })?;
+    p.validate().map_err(|e| JsError::new(&e.to_string()))?;
+    Ok(p)
 }
 
 /// A report object as JSON (NaN and ±Infinity become null, as in an exported file).

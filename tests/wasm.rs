@@ -139,3 +139,268 @@ fn short_simulation_runs_and_its_charts_draw() {
         assert!(csv.lines().count() > 10, "{name}: csv {csv}");
     }
 }
+
+// ---- Issue 13: every export refuses garbage arguments with an Error naming them, and then works ----
+// (src/wasm.rs `js::*`, the functions as JS sees them: every argument a JsValue.)
+
+mod garbage {
+    use super::{make_canvas, non_white_pixels};
+    use rollnoise::wasm::js;
+    use std::cell::RefCell;
+    use std::rc::Rc;
+    use wasm_bindgen::prelude::*;
+    use wasm_bindgen::JsCast;
+    use wasm_bindgen_test::*;
+
+    fn message(e: JsError) -> String {
+        let v: JsValue = e.into();
+        js_sys::Error::from(v).message().into()
+    }
+
+    fn key(obj: &JsValue, k: &str) -> JsValue {
+        js_sys::Reflect::get(obj, &JsValue::from_str(k)).unwrap()
+    }
+
+    fn put(obj: &JsValue, k: &str, v: JsValue) {
+        js_sys::Reflect::set(obj, &JsValue::from_str(k), &v).unwrap();
+    }
+
+    /// A deep copy (through JSON, as a file would be).
+    fn copy(v: &JsValue) -> JsValue {
+        js_sys::JSON::parse(&js_sys::JSON::stringify(v).unwrap().as_string().unwrap()).unwrap()
+    }
+
+    fn f(x: f64) -> JsValue {
+        JsValue::from_f64(x)
+    }
+
+    fn s(x: &str) -> JsValue {
+        JsValue::from_str(x)
+    }
+
+    /// Values that are no valid argument of anything (strings and numbers are added per argument).
+    fn junk() -> Vec<JsValue> {
+        vec![
+            JsValue::UNDEFINED,
+            JsValue::NULL,
+            JsValue::TRUE,
+            js_sys::Object::new().into(),
+            js_sys::Array::new().into(),
+            js_sys::Function::new_no_args("return 1").into(),
+            js_sys::Symbol::for_("x").into(),
+            js_sys::BigInt::from(5u32).into(),
+        ]
+    }
+
+    fn numbers() -> Vec<JsValue> {
+        [f64::NAN, f64::INFINITY, f64::NEG_INFINITY, -1.0, 0.0, 1.5, 4294967346.0, 1e300].into_iter().map(f).collect()
+    }
+
+    /// `call(arg)` fails for every value, with a message that starts with `prefix`.
+    fn refuses(what: &str, prefix: &str, values: Vec<JsValue>, call: impl Fn(JsValue) -> Result<JsValue, JsError>) {
+        for v in values {
+            let shown = format!("{v:?}");
+            match call(v) {
+                Ok(out) => panic!("{what}: {shown} was accepted ({out:?})"),
+                Err(e) => {
+                    let m = message(e);
+                    assert!(m.starts_with(prefix), "{what}: {shown}: message {m:?} should start with {prefix:?}");
+                }
+            }
+        }
+    }
+
+    fn short_params() -> JsValue {
+        let p = js::defaults().unwrap();
+        let sim = key(&p, "simulation");
+        put(&sim, "duration_s", f(0.1));
+        put(&sim, "run_in_bays", f(12.0));
+        put(&sim, "welch_segment", f(1024.0));
+        put(&key(&p, "roughness"), "spectrum", s("smooth"));
+        p
+    }
+
+    fn with(mut base: Vec<JsValue>, more: Vec<JsValue>) -> Vec<JsValue> {
+        base.extend(more);
+        base
+    }
+
+    #[wasm_bindgen_test]
+    fn params_and_grids_are_type_checked() {
+        let ok = || js::defaults().unwrap();
+        // (A plain object is a parameter set: its missing keys take their defaults.)
+        let bad_params: Vec<JsValue> = with(junk(), vec![f(5.0), s("{}")]).into_iter().filter(|v| !(v.is_object() && !js_sys::Array::is_array(v) && !v.is_function())).collect();
+        // The parameter object: not an object, or an object that is not a parameter set.
+        refuses("validate(params)", "validate: params must be a parameter object", bad_params.clone(), |v| js::validate(v).map(|_| JsValue::NULL));
+        refuses("wheelReport(params)", "wheelReport: params must be", bad_params.clone(), js::wheel_report_js);
+        js::validate(js_sys::Object::new().into()).map_err(message).expect("an empty object is the defaults");
+        let m = message(js::validate(js_sys::JSON::parse(r#"{"rail": 5}"#).unwrap()).unwrap_err());
+        assert_eq!(m, "rail: invalid type: integer `5`, expected struct RailParams");
+        let m = message(js::validate(js_sys::JSON::parse(r#"{"simulation": {"steps_per_bay": "many"}}"#).unwrap()).unwrap_err());
+        assert!(m.starts_with("simulation.steps_per_bay: invalid type: string \"many\""), "{m}");
+        let cyclic = js::defaults().unwrap();
+        put(&cyclic, "me", cyclic.clone());
+        assert!(message(js::validate(cyclic).unwrap_err()).contains("cannot be written as JSON"));
+
+        // trackReceptance / trackReport grids: 0 < fmin < fmax ≤ 1e5 Hz, 2 … 100000 points.
+        let grid = |fmin: JsValue, fmax: JsValue, points: JsValue| js::track_receptance(ok(), fmin, fmax, points);
+        refuses("trackReceptance(params)", "trackReceptance: params must be", bad_params.clone(), |v| js::track_receptance(v, f(20.0), f(5000.0), f(10.0)));
+        refuses("fmin_hz", "trackReceptance: fmin_hz must be a frequency in Hz", with(junk(), vec![f(f64::NAN), f(-1.0), f(0.0), f(f64::INFINITY), s("20")]), |v| grid(v, f(5000.0), f(10.0)));
+        refuses("fmax_hz", "trackReceptance: fmax_hz must be a frequency in Hz", with(junk(), vec![f(f64::INFINITY), f(f64::NAN), f(1e6), s("5000")]), |v| grid(f(20.0), v, f(10.0)));
+        refuses("fmax ≤ fmin", "trackReceptance: fmax_hz = 20 must be above fmin_hz = 20", vec![f(20.0)], |v| grid(f(20.0), v, f(10.0)));
+        let points = with(junk(), vec![f(4294967346.0), f(4294967296.0), f(1.5), f(-1.0), f(1.0), f(100001.0), f(f64::NAN), f(f64::INFINITY), s("50")]);
+        refuses("points", "trackReceptance: points must be a whole number from 2 to 100000", points.clone(), |v| grid(f(20.0), f(5000.0), v));
+        let m = message(grid(f(20.0), f(5000.0), f(4294967346.0)).unwrap_err());
+        assert!(m.ends_with("got the number 4294967346"), "{m}");
+        let m = message(js::track_report_js(ok(), f(20.0), f(f64::INFINITY), f(50.0), JsValue::NULL).unwrap_err());
+        assert_eq!(m, "trackReport: fmax_hz must be a frequency in Hz, > 0 and ≤ 1e5, got the number Infinity");
+        refuses("trackReport(points)", "trackReport: points must be a whole number", points, |v| js::track_report_js(ok(), f(20.0), f(5000.0), v, JsValue::NULL));
+        let not_functions = vec![f(5.0), s("progress"), js_sys::Object::new().into(), JsValue::TRUE];
+        refuses("trackReport(progress)", "trackReport: progress must be a function", not_functions.clone(), |v| js::track_report_js(ok(), f(20.0), f(5000.0), f(10.0), v));
+        refuses("simulate(progress)", "simulate: progress must be a function", not_functions, |v| js::simulate_js(short_params(), v));
+        refuses("simulate(params)", "simulate: params must be", bad_params, |v| js::simulate_js(v, JsValue::NULL));
+
+        // And then valid calls work (with and without a progress callback).
+        let out = grid(f(20.0), f(5000.0), f(10.0)).unwrap();
+        assert_eq!(js_sys::Array::from(&key(&out, "frequency_hz")).length(), 10);
+        let w = js::wheel_report_js(ok()).unwrap();
+        assert!(key(&w, "frequency_hz").is_object());
+        js::validate(ok()).unwrap();
+    }
+
+    #[wasm_bindgen_test]
+    fn chart_exports_are_type_checked() {
+        let wheel = js::wheel_report_js(js::defaults().unwrap()).unwrap();
+        // chartNames(5), chartNames({}) used to read memory out of bounds.
+        refuses("chartNames(kind)", "chartNames: kind must be \"track\", \"simulation\" or \"wheel\"", with(with(junk(), numbers()), vec![s("sound"), s("")]), |v| {
+            js::chart_names(v).map(|n| JsValue::from(n.len()))
+        });
+        assert_eq!(js::chart_names(s("wheel")).unwrap(), vec!["wheel_receptance", "wheel_irf"]);
+
+        // sweepRange(5, false) likewise.
+        refuses("sweepRange(spec)", "sweepRange: spec must be a string", with(junk(), numbers()), |v| js::sweep_range(v, JsValue::FALSE));
+        refuses("sweepRange(log)", "sweepRange: log must be true or false", vec![JsValue::NULL, f(1.0), s("log"), js_sys::Object::new().into()], |v| {
+            js::sweep_range(s("speed_m_s=10:20:3"), v)
+        });
+        refuses("sweepRange(malformed)", "--set-range", vec![s("speed_m_s=1:2:100000"), s("x"), s("x=a:b:c"), s("x=0:1:3:log")], |v| js::sweep_range(v, JsValue::FALSE));
+        let r = js::sweep_range(s("speed_m_s=10:20:3"), JsValue::UNDEFINED).unwrap();
+        assert_eq!(js_sys::Array::from(&key(&r, "values")).length(), 3);
+
+        // checkReport, chartCsv and drawChart: kind, name, report.
+        let kinds = with(junk(), vec![f(5.0), s("sound")]);
+        refuses("checkReport(kind)", "checkReport: kind must be", kinds.clone(), |v| js::check_report(v, wheel.clone()).map(|_| JsValue::NULL));
+        refuses("checkReport(report)", "checkReport: report must be a wheel report object", with(junk(), vec![f(5.0), s("{}")]).into_iter().filter(|v| !v.is_object() || js_sys::Array::is_array(v) || v.is_function()).collect(), |v| {
+            js::check_report(s("wheel"), v).map(|_| JsValue::NULL)
+        });
+        refuses("checkReport({})", "wheel report: missing field", vec![js_sys::Object::new().into()], |v| js::check_report(s("wheel"), v).map(|_| JsValue::NULL));
+        js::check_report(s("wheel"), wheel.clone()).unwrap();
+        refuses("chartCsv(kind)", "chartCsv: kind must be", kinds.clone(), |v| js::chart_csv(v, s("wheel_irf"), wheel.clone()).map(JsValue::from));
+        refuses("chartCsv(name)", "chartCsv: name must be a chart name", with(junk(), vec![f(5.0)]), |v| js::chart_csv(s("wheel"), v, wheel.clone()).map(JsValue::from));
+        refuses("chartCsv(unknown name)", "no wheel chart nope", vec![s("nope")], |v| js::chart_csv(s("wheel"), v, wheel.clone()).map(JsValue::from));
+        refuses("chartCsv(report)", "chartCsv: report must be a wheel report object", vec![JsValue::NULL, JsValue::UNDEFINED, f(5.0), s("x"), js_sys::Array::new().into()], |v| {
+            js::chart_csv(s("wheel"), s("wheel_irf"), v).map(JsValue::from)
+        });
+        assert!(js::chart_csv(s("wheel"), s("wheel_irf"), wheel.clone()).unwrap().lines().count() > 100);
+
+        let canvas = make_canvas(480, 300);
+        let draw = |c: JsValue, kind: JsValue, name: JsValue, report: JsValue, reference: JsValue, ratio: JsValue| js::draw_chart_js(c, kind, name, report, reference, ratio);
+        let div: JsValue = web_sys::window().unwrap().document().unwrap().create_element("div").unwrap().into();
+        refuses("drawChart(canvas)", "drawChart: canvas must be a <canvas> element", with(junk(), vec![f(5.0), s("canvas"), div]), |v| {
+            draw(v, s("wheel"), s("wheel_irf"), wheel.clone(), JsValue::NULL, JsValue::UNDEFINED)
+        });
+        refuses("drawChart(kind)", "drawChart: kind must be", kinds, |v| draw(canvas.clone().into(), v, s("wheel_irf"), wheel.clone(), JsValue::NULL, JsValue::UNDEFINED));
+        refuses("drawChart(name)", "drawChart: name must be", with(junk(), vec![f(1.0)]), |v| draw(canvas.clone().into(), s("wheel"), v, wheel.clone(), JsValue::NULL, JsValue::UNDEFINED));
+        refuses("drawChart(report)", "drawChart: report must be a wheel report object", vec![JsValue::NULL, f(5.0), s("x"), js_sys::Array::new().into()], |v| {
+            draw(canvas.clone().into(), s("wheel"), s("wheel_irf"), v, JsValue::NULL, JsValue::UNDEFINED)
+        });
+        refuses("drawChart(reference)", "drawChart: reference must be a wheel report object", vec![f(5.0), s("x"), JsValue::TRUE], |v| {
+            draw(canvas.clone().into(), s("wheel"), s("wheel_irf"), wheel.clone(), v, JsValue::UNDEFINED)
+        });
+        refuses("drawChart(pixel_ratio)", "drawChart: pixel_ratio must be a device pixel ratio", vec![f(f64::NAN), f(0.0), f(-1.0), f(f64::INFINITY), f(1e9), s("2"), JsValue::TRUE], |v| {
+            draw(canvas.clone().into(), s("wheel"), s("wheel_irf"), wheel.clone(), JsValue::NULL, v)
+        });
+        for (w, h) in [(0, 0), (1, 1), (15, 400)] {
+            let tiny = make_canvas(w, h);
+            let m = message(draw(tiny.into(), s("wheel"), s("wheel_irf"), wheel.clone(), JsValue::NULL, JsValue::UNDEFINED).unwrap_err());
+            assert!(m.contains("at least 16×16"), "{w}×{h}: {m}");
+        }
+        refuses("drawReceptance(canvas)", "drawReceptance: canvas must be a <canvas> element", with(junk(), vec![f(5.0)]), |v| js::draw_receptance(v, JsValue::NULL).map(|_| JsValue::NULL));
+        refuses("drawReceptance(data)", "drawReceptance: data must be a receptance report object", vec![JsValue::NULL, f(5.0)], |v| js::draw_receptance(canvas.clone().into(), v).map(|_| JsValue::NULL));
+        refuses("drawReceptance({})", "receptance report: missing field", vec![js_sys::Object::new().into()], |v| js::draw_receptance(canvas.clone().into(), v).map(|_| JsValue::NULL));
+
+        // And then a valid drawing works.
+        assert_eq!(non_white_pixels(&canvas), 0);
+        let info = draw(canvas.clone().into(), s("wheel"), s("wheel_receptance"), wheel.clone(), wheel.clone(), f(2.0)).unwrap();
+        assert!(key(&info, "caption").as_string().unwrap().len() > 20);
+        assert!(non_white_pixels(&canvas) > 1000);
+    }
+
+    /// A progress callback that calls back into the instance gets "busy" (it used to panic on a
+    /// RefCell and leave the instance dead); the outer run finishes, and the instance works after.
+    #[wasm_bindgen_test]
+    fn reentrant_calls_are_refused_busy() {
+        let seen: Rc<RefCell<Vec<String>>> = Rc::default();
+        let log = seen.clone();
+        let inner = Closure::<dyn FnMut(JsValue, JsValue)>::new(move |_stage: JsValue, _fraction: JsValue| {
+            let mut log = log.borrow_mut();
+            if log.len() >= 6 {
+                return;
+            }
+            let p = js::defaults().unwrap();
+            log.push(js::simulate_js(p.clone(), JsValue::NULL).map(|_| "simulate ran".to_string()).unwrap_or_else(message));
+            log.push(js::track_report_js(p, f(20.0), f(5000.0), f(10.0), JsValue::NULL).map(|_| "trackReport ran".to_string()).unwrap_or_else(message));
+            // Calls that hold no cache are fine meanwhile.
+            log.push(js::chart_names(s("track")).map(|n| format!("{} names", n.len())).unwrap_or_else(message));
+        });
+        let progress: &js_sys::Function = inner.as_ref().unchecked_ref();
+        let out = js::track_report_js(short_params(), f(20.0), f(5000.0), f(12.0), progress.clone().into()).expect("the outer run finishes");
+        assert_eq!(js_sys::Array::from(&key(&out, "frequency_hz")).length(), 12);
+        let seen = seen.borrow().clone();
+        assert_eq!(seen.len(), 6, "{seen:?}");
+        for pair in seen.chunks(3) {
+            assert_eq!(pair[0], "busy: another computation is running in this instance");
+            assert_eq!(pair[1], "busy: another computation is running in this instance");
+            assert_eq!(pair[2], "5 names");
+        }
+        // A callback that throws does not stop the run either.
+        let throws = js_sys::Function::new_no_args("throw new Error('progress failed')");
+        let r = js::simulate_js(short_params(), throws.into()).expect("a run with a throwing callback finishes");
+        let mean = key(&r, "mean_force_n").as_f64().unwrap();
+        assert!((mean / 85e3 - 1.0).abs() < 1e-3, "mean force {mean}");
+    }
+
+    /// The two hostile run files of issue 13 (and more): refused with the key named, by checkReport,
+    /// drawChart (as report or as the faint reference) and chartCsv; then the real report draws.
+    #[wasm_bindgen_test]
+    fn hostile_reports_are_refused_not_drawn() {
+        let p = short_params();
+        let sim = js::simulate_js(p.clone(), JsValue::NULL).unwrap();
+        let track = js::track_report_js(p, f(20.0), f(5000.0), f(40.0), JsValue::NULL).unwrap();
+        let empty_axis = copy(&sim);
+        put(&empty_axis, "frequency_hz", js_sys::Array::new().into());
+        let short_irf = copy(&track);
+        put(&key(&short_irf, "moving_irf"), "midspan_m_per_n_s", js_sys::Array::of3(&f(1.0), &f(2.0), &f(3.0)).into());
+        let nan_force = copy(&sim);
+        put(&nan_force, "mean_force_n", f(f64::NAN));
+        let canvas = make_canvas(480, 300);
+        for (kind, good, bad, names, want) in [
+            ("simulation", &sim, &empty_axis, ["force_spectrum", "force_time"], "simulation report: frequency_hz is empty"),
+            ("track", &track, &short_irf, ["moving_irf", "receptance"], "track report: moving_irf.midspan_m_per_n_s has 3 values but its axis moving_irf.time_s has"),
+            ("simulation", &sim, &nan_force, ["sound_power", "vibration"], "simulation report: mean_force_n: invalid type: null"),
+        ] {
+            let m = message(js::check_report(s(kind), bad.clone()).unwrap_err());
+            assert!(m.starts_with(want), "{m}");
+            for name in names {
+                for (report, reference) in [(bad, JsValue::NULL), (good, bad.clone())] {
+                    let m = message(js::draw_chart_js(canvas.clone().into(), s(kind), s(name), report.clone(), reference, JsValue::UNDEFINED).unwrap_err());
+                    assert!(m.starts_with(want), "{kind} {name}: {m}");
+                }
+                let m = message(js::chart_csv(s(kind), s(name), bad.clone()).unwrap_err());
+                assert!(m.starts_with(want), "{m}");
+                js::draw_chart_js(canvas.clone().into(), s(kind), s(name), good.clone(), good.clone(), JsValue::UNDEFINED).expect("the real report draws");
+            }
+            js::check_report(s(kind), good.clone()).unwrap();
+        }
+        assert!(non_white_pixels(&canvas) > 1000);
+    }
+}
