@@ -5,7 +5,7 @@
 //!
 //! Every export takes its arguments as `JsValue`s and checks them itself (type, finite, whole number,
 //! range), so that a wrong call from JS is an `Error` naming the function and the argument
-//! ("trackReport: points must be a whole number from 2 to 100000, got 4294967346") and never a trap,
+//! ("trackReport: points must be a whole number from 2 to 20000, got 4294967346") and never a trap,
 //! a silent truncation or an out-of-bounds memory access. The cached tables of the instance are
 //! borrowed with `try_borrow_mut`: a call made while another computation runs in the same instance
 //! (from a progress callback) is refused with "busy: …" instead of panicking.
@@ -160,15 +160,19 @@ fn report_from_js(func: &str, name: &str, kind: &str, v: &JsValue) -> Result<ser
 
 const KINDS: &str = "\"track\", \"simulation\" or \"wheel\"";
 
-/// The frequency grid of `trackReceptance` and `trackReport`: 0 < fmin < fmax ≤ 100 kHz, 2 … 100000
-/// points (as the command line's `--fmin/--fmax/--points`).
+/// Most points of a `trackReceptance` / `trackReport` grid: 20000 take ~10 s natively and about
+/// twice that in the browser (the page uses 400).
+pub const MAX_GRID_POINTS: usize = 20_000;
+
+/// The frequency grid of `trackReceptance` and `trackReport`: 0.01 Hz ≤ fmin < fmax ≤ 100 kHz, 2 …
+/// [`MAX_GRID_POINTS`] points. (Far smaller fmin, e.g. 1e-300 Hz, do not finish in minutes.)
 fn grid_from_js(func: &str, fmin_hz: &JsValue, fmax_hz: &JsValue, points: &JsValue) -> Result<Vec<f64>, JsError> {
-    let fmin = arg_f64(func, "fmin_hz", fmin_hz, f64::MIN_POSITIVE, 1e5, "a frequency in Hz, > 0 and below 1e5")?;
-    let fmax = arg_f64(func, "fmax_hz", fmax_hz, f64::MIN_POSITIVE, 1e5, "a frequency in Hz, > 0 and ≤ 1e5")?;
+    let fmin = arg_f64(func, "fmin_hz", fmin_hz, 0.01, 1e5, "a frequency in Hz from 0.01 to 1e5")?;
+    let fmax = arg_f64(func, "fmax_hz", fmax_hz, 0.01, 1e5, "a frequency in Hz from 0.01 to 1e5")?;
     if fmax <= fmin {
         return Err(JsError::new(&format!("{func}: fmax_hz = {} must be above fmin_hz = {}", js_number(fmax), js_number(fmin))));
     }
-    let points = arg_count(func, "points", points, 2, 100_000)?;
+    let points = arg_count(func, "points", points, 2, MAX_GRID_POINTS)?;
     Ok(log_grid(fmin, fmax, points))
 }
 
