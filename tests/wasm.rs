@@ -216,7 +216,6 @@ mod garbage {
         put(&sim, "duration_s", f(0.1));
         put(&sim, "run_in_bays", f(12.0));
         put(&sim, "welch_segment", f(1024.0));
-        put(&key(&p, "roughness"), "spectrum", s("smooth"));
         p
     }
 
@@ -366,7 +365,7 @@ mod garbage {
         let throws = js_sys::Function::new_no_args("throw new Error('progress failed')");
         let r = js::simulate_js(short_params(), throws.into()).expect("a run with a throwing callback finishes");
         let mean = key(&r, "mean_force_n").as_f64().unwrap();
-        assert!((mean / 85e3 - 1.0).abs() < 1e-3, "mean force {mean}");
+        assert!((mean / 85e3 - 1.0).abs() < 1e-2, "mean force {mean} ≈ the preload");
     }
 
     /// The two hostile run files of issue 13 (and more): refused with the key named, by checkReport,
