@@ -13,6 +13,7 @@ pub mod contact;
 pub mod damping;
 pub mod frequency_domain;
 pub mod grid;
+pub mod input;
 pub mod json;
 pub mod params;
 pub mod pipeline;

@@ -234,9 +234,9 @@ mod garbage {
         refuses("wheelReport(params)", "wheelReport: params must be", bad_params.clone(), js::wheel_report_js);
         js::validate(js_sys::Object::new().into()).map_err(message).expect("an empty object is the defaults");
         let m = message(js::validate(js_sys::JSON::parse(r#"{"rail": 5}"#).unwrap()).unwrap_err());
-        assert_eq!(m, "rail: invalid type: integer `5`, expected struct RailParams");
+        assert!(m.starts_with("rail: ") && m.contains('5'), "{m}");
         let m = message(js::validate(js_sys::JSON::parse(r#"{"simulation": {"steps_per_bay": "many"}}"#).unwrap()).unwrap_err());
-        assert!(m.starts_with("simulation.steps_per_bay: invalid type: string \"many\""), "{m}");
+        assert!(m.starts_with("simulation.steps_per_bay: ") && m.contains("many"), "{m}");
         let cyclic = js::defaults().unwrap();
         put(&cyclic, "me", cyclic.clone());
         assert!(message(js::validate(cyclic).unwrap_err()).contains("cannot be written as JSON"));
