@@ -7,7 +7,7 @@
 //   JS charts (kind js):                            {chart, caption}    → jschart.draw
 // or null when there is nothing to draw yet.
 
-import { drawChart, chartCsv } from "./pkg/rollnoise.js";
+import { drawChart, chartCsv } from "./wasm.js";
 import * as jschart from "./jschart.js";
 
 const el = (tag, props = {}, ...children) => {

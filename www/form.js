@@ -1,7 +1,7 @@
 // The parameter form in the DOM: one field per entry of params.js GROUPS (label with the unit,
 // input, message), reading it back as SI parameters, and marking invalid or changed fields.
 
-import { validate } from "./pkg/rollnoise.js";
+import { validate } from "./wasm.js";
 import * as P from "./params.js";
 import { $, el, symbolNode } from "./dom.js";
 import { messageOf } from "./protocol.js";
@@ -19,9 +19,13 @@ function fieldNode(f) {
   } else if (f.kind === "spectrum") {
     input = el("textarea", { id, name: f.key, rows: 4, spellcheck: false, placeholder: "e.g.\n100 -5\n50 -8\n25 -12" });
   } else {
-    input = el("input", { id, name: f.key, type: "number", step: f.kind === "integer" ? "1" : "any", inputMode: f.kind === "integer" ? "numeric" : "decimal", required: true });
+    input = el("input", { id, name: f.key, type: "number", step: f.kind === "integer" ? "1" : "any", inputMode: f.kind === "integer" ? "numeric" : "decimal", required: !f.auto });
+    if (f.auto) {
+      input.placeholder = "auto";
+      input.dataset.auto = "true";
+    }
   }
-  input.title = `${f.key}${f.scale && f.scale !== 1 ? " (converted to SI)" : ""}`;
+  input.title = `${f.key}${f.scale && f.scale !== 1 ? " (converted to SI)" : ""}${f.auto ? "; leave empty for automatic (chosen from the physics), or enter a value to override" : ""}`;
   input.setAttribute("aria-describedby", msg.id);
   const cls = `field ${f.kind}`;
   return f.kind === "checkbox"
@@ -57,7 +61,12 @@ export function fillForm(params) {
     if (f.kind === "spectrum") input.value = P.spectrumText(params);
     else if (f.kind === "checkbox") input.checked = !!P.getPath(params, f.key);
     else if (f.kind === "select") input.value = P.getPath(params, f.key);
-    else {
+    else if (P.getPath(params, f.key) === null) {
+      // Automatic (an optional value): an empty box with the placeholder "auto".
+      input.value = "";
+      input.dataset.shown = "";
+      input.dataset.si = "";
+    } else {
       // Remember the exact SI value shown, so that an untouched box gives it back unrounded.
       input.value = String(P.clean(P.getPath(params, f.key) / f.scale));
       input.dataset.shown = input.value;
@@ -83,6 +92,8 @@ export function readForm(defaults) {
         params.roughness.custom_wavelengths_mm = s.wavelengths;
         params.roughness.custom_levels_db = s.levels;
       }
+    } else if (P.isAuto(f, defaults) && input.value.trim() === "" && !input.validity.badInput) {
+      P.setPath(params, f.key, null); // automatic
     } else {
       const x = input.valueAsNumber;
       if (!Number.isFinite(x)) errors.push({ key: f.key, message: `${f.key}: enter a number${f.unit && f.unit !== "–" ? ` (in ${f.unit})` : ""}` });
@@ -92,6 +103,18 @@ export function readForm(defaults) {
     }
   }
   return { params, errors };
+}
+
+/**
+ * Show in the placeholder of every optional field what the last run chose automatically, from the
+ * simulation report's `grid` (e.g. "auto (last run: 128)"); plain "auto" without one.
+ */
+export function showAutoValues(grid) {
+  for (const f of P.FIELDS.filter((x) => x.auto)) {
+    const input = $(P.inputId(f.key));
+    const v = grid?.[f.key.split(".").pop()];
+    input.placeholder = typeof v === "number" && Number.isFinite(v) ? `auto (last run: ${P.clean(v / f.scale, 6)})` : "auto";
+  }
 }
 
 /** The field that a wasm message is about: the earliest dotted key named in it. */

@@ -5,7 +5,7 @@
 // State: `current` is the last completed run {params, track, wheel, simulation, timings}, `previous`
 // the one before (drawn faintly), `pending` the parts of a run in progress (drawn as they arrive).
 
-import init, { defaults, validate, chartNames, drawChart, wheelReport } from "./pkg/rollnoise.js";
+import * as W from "./wasm.js";
 import * as P from "./params.js";
 import * as F from "./form.js";
 import { TABS, UNPLACED_TAB } from "./story.js";
@@ -13,9 +13,11 @@ import { FIG7_RUNS, fig7Chart } from "./fig7.js";
 import { $, el } from "./dom.js";
 import { ChartView, Scheduler, download } from "./charts.js";
 import { Runner, RunError } from "./runner.js";
-import { renderHeadline, renderTables } from "./results.js";
+import { renderHeadline, renderTables, renderWarnings, warningProblem } from "./results.js";
 import { buildSweep } from "./sweep.js";
 import { messageOf } from "./protocol.js";
+
+const { defaults, validate, chartNames, drawChart, wheelReport, checkReport } = W;
 
 // ---- State --------------------------------------------------------------------------------------
 const state = {
@@ -37,7 +39,7 @@ let module = null;
 let views = [];
 let scheduler = null;
 let sweep = null;
-window.rollnoise = { state, get views() { return views; }, get scheduler() { return scheduler; }, get runner() { return runner; } };
+window.rollnoise = { state, wasm: W.current, get views() { return views; }, get scheduler() { return scheduler; }, get runner() { return runner; } };
 
 // ---- The form ------------------------------------------------------------------------------------
 const readForm = () => F.readForm(state.defaults);
@@ -134,8 +136,56 @@ const PART_LABELS = { track: "track", wheel: "wheel", simulation: "rolling simul
 const progressText = (m, prefix = "") =>
   `${prefix}${m.part ? `${PART_LABELS[m.part]}: ` : ""}${m.stage} … ${Math.round(m.fraction * 100)} %`;
 
+// ---- The browser's budget: the core's cost model (wasm costEstimate) ----------------------------
+// A run above the budget is never started without asking: not from a link, a preset or Run. The
+// message (which names the settings to lower) stands under Run with "Run anyway".
+
+const MB = 1024 * 1024;
+const bytesText = (b) => (b >= 1024 * MB ? `${(b / 1024 / MB).toFixed(1)} GB` : `${Math.max(1, Math.round(b / MB))} MB`);
+const secondsText = (t) => (t >= 120 ? `${(t / 60).toFixed(0)} min` : `${t.toFixed(t < 10 ? 1 : 0)} s`);
+
+/** null if `params` fit the browser's budget (or this build has no cost model), else {text}. */
+function overBudget(params) {
+  if (!W.has("costEstimate")) return null;
+  let c;
+  try {
+    c = W.costEstimate(params);
+  } catch (e) {
+    return { text: `its cost could not be estimated (${messageOf(e)})` };
+  }
+  if (c?.ok !== false) return null;
+  const numbers = [];
+  if (Number.isFinite(c.memory_bytes)) numbers.push(`about ${bytesText(c.memory_bytes)} of memory`);
+  if (Number.isFinite(c.seconds_estimate)) numbers.push(`about ${secondsText(c.seconds_estimate)}`);
+  const message = typeof c.message === "string" && c.message ? c.message : "it is above what this browser tab can compute";
+  return { text: `${message}${numbers.length ? ` (estimate: ${numbers.join(", ")})` : ""}`, cost: c };
+}
+
+let budgetConfirmed = null; // the parameters (JSON) that the user chose to run although over the budget
+const confirmedFor = (params) => budgetConfirmed === JSON.stringify(params);
+const clearBudget = () => $("budget").replaceChildren();
+
+/** Hold a run over the budget: the message and "Run anyway" (which runs `go`) under Run. */
+function holdForBudget(over, params, go, { what = "This run", focus = true } = {}) {
+  const anyway = el("button", { type: "button", id: "budget-run", textContent: "Run anyway" });
+  anyway.addEventListener("click", () => {
+    budgetConfirmed = JSON.stringify(params);
+    clearBudget();
+    go();
+  });
+  const dismiss = el("button", { type: "button", id: "budget-dismiss", className: "small", textContent: "Don't run" });
+  dismiss.addEventListener("click", () => {
+    clearBudget();
+    $("run").focus();
+  });
+  $("budget").replaceChildren(el("p", {}, `${what} was not started: ${over.text}`), el("div", { className: "actions" }, anyway, dismiss));
+  setStatus("held", "Not run: above this browser's budget (see the message under Run).", 0);
+  if (focus) anyway.focus();
+}
+
 // ---- Running ------------------------------------------------------------------------------------
-async function run() {
+/** Run the form's parameters; `auto`: not asked for by the user (the page load, a link). */
+async function run({ auto = false } = {}) {
   if (state.job || state.status === "loading") return;
   const checked = checkForm();
   if (checked.errors) {
@@ -150,6 +200,14 @@ async function run() {
     setStatus("done", "Nothing changed since the last run: the results are up to date.", 1);
     return;
   }
+  if (!confirmedFor(params)) {
+    const over = overBudget(params);
+    if (over) {
+      writeUrl(params);
+      return holdForBudget(over, params, () => run(), { focus: !auto });
+    }
+  }
+  clearBudget();
   const parts = [];
   if (!cur?.track || P.trackKey(cur.params) !== P.trackKey(params)) parts.push("track");
   if (!cur?.wheel || P.wheelKey(cur.params) !== P.wheelKey(params)) parts.push("wheel");
@@ -218,8 +276,11 @@ function failRun(e) {
   if (e instanceof RunError && e.kind === "cancelled") {
     setStatus("cancelled", "Cancelled. The previous results are kept.", 0);
   } else {
-    const what = e instanceof RunError && e.kind === "crashed" ? "The compute worker failed" : `The ${PART_LABELS[e.part] ?? "run"} failed`;
-    setError(`${what}: ${e.message}. The previous results are kept; change the parameters and run again.`);
+    const crashed = e instanceof RunError && e.kind === "crashed";
+    const what = crashed ? "The compute worker failed" : `The ${PART_LABELS[e.part] ?? "run"} failed`;
+    const fresh = crashed ? " A fresh compute worker has taken its place (the cached track tables are gone)." : "";
+    const advice = crashed ? "lower simulation.duration_s or the grid settings (or change the parameters) and run again" : "change the parameters and run again";
+    setError(`${what}: ${e.message}.${fresh} The previous results are kept; ${advice}.`);
     setStatus("failed", "Failed (see the message above the charts).", 0);
     const f = fieldOfMessage(e.message, readForm().params);
     if (f) markFields([{ key: f.key, message: e.message }]);
@@ -234,6 +295,8 @@ function cancel() {
 
 function showResults() {
   renderHeadline(state.current, state.previous, state.current?.timings?.run_ms);
+  renderWarnings(state.current);
+  F.showAutoValues(state.current?.simulation?.grid);
   renderTables($("sound-tables"), state.current, state.previous);
   $("wheel-provenance").textContent = state.current?.wheel?.provenance ?? "";
   const { params } = readForm();
@@ -289,7 +352,7 @@ function buildTabs() {
     if (tab.tables) panel.append(el("div", { id: "sound-tables", className: "tables" }));
     if (tab.id === "wheel") panel.append(el("details", { className: "provenance" }, el("summary", {}, "Where the wheel modes come from"), el("p", { id: "wheel-provenance" })));
     if (tab.sweep) {
-      sweep = buildSweep(grid, { module, readBase: (mark) => { const c = checkForm({ mark }); return c.params ? { params: c.params } : { error: c.errors.map((e) => e.message).join("; ") }; }, onChange: () => scheduler?.schedule() });
+      sweep = buildSweep(grid, { module, readBase: (mark) => { const c = checkForm({ mark }); return c.params ? { params: c.params } : { error: c.errors.map((e) => e.message).join("; ") }; }, onChange: () => scheduler?.schedule(), checkCost: overBudget });
       sweep.view.tab = tab.id;
       views.push(sweep.view);
     }
@@ -342,6 +405,11 @@ async function runFig7() {
   const checked = checkForm();
   if (checked.errors) return setStatus("invalid", "Not run: fix the marked parameters.", 0);
   const base = checked.params;
+  if (!confirmedFor(base)) {
+    const over = overBudget(base);
+    if (over) return holdForBudget(over, base, runFig7, { what: "The Fig. 7 comparison (three runs like this one)" });
+  }
+  clearBudget();
   state.job = "fig7";
   setError("");
   const t0 = performance.now();
@@ -404,18 +472,39 @@ async function importRun(file) {
   } catch (e) {
     return setError(`Import: the parameters in ${file.name} are invalid: ${messageOf(e)}`);
   }
-  const looks = (r, key) => r && Array.isArray(r[key]);
+  // The results, if any: every part checked (wasm checkReport: keys, lengths, finite axes; and the
+  // warnings' form) before it is kept, so that a damaged file is refused here, not on every redraw.
+  const parts = ["track", "wheel", "simulation"].filter((k) => doc[k] !== undefined && doc[k] !== null);
+  const problems = [];
+  for (const k of parts) {
+    try {
+      checkReport(k, doc[k]);
+      const w = warningProblem(doc[k]);
+      if (w) problems.push(`${k} report: ${w}`);
+    } catch (e) {
+      problems.push(messageOf(e));
+    }
+  }
   setError("");
   fillForm(params);
-  if (looks(doc.track, "frequency_hz") && looks(doc.simulation, "force_psd_n2_per_hz") && looks(doc.wheel, "frequency_hz")) {
+  if (parts.length === 3 && !problems.length) {
     state.previous = state.current;
-    state.current = { params, track: doc.track, wheel: doc.wheel, simulation: doc.simulation, timings: doc.timings ?? {} };
+    const timings = doc.timings && typeof doc.timings === "object" ? doc.timings : {};
+    state.current = { params, track: doc.track, wheel: doc.wheel, simulation: doc.simulation, timings };
     showResults();
     setStatus("done", `Imported ${file.name}: parameters and results restored.`, 1);
   } else {
     markChanged(params);
     updateStale(params);
-    setStatus("ready", `Imported the parameters of ${file.name} (no results in it): press Run.`, 0);
+    if (problems.length) {
+      setError(`Import: the results in ${file.name} are damaged and were not loaded: ${problems.join("; ")}. ` +
+        "Its parameters are in the form: press Run to compute them again.");
+      setStatus("ready", `Imported the parameters of ${file.name} (its results are damaged): press Run.`, 0);
+    } else if (parts.length) {
+      setStatus("ready", `Imported the parameters of ${file.name} (its results are incomplete: ${parts.join(", ")} only): press Run.`, 0);
+    } else {
+      setStatus("ready", `Imported the parameters of ${file.name} (no results in it): press Run.`, 0);
+    }
   }
   writeUrl(params);
 }
@@ -465,7 +554,7 @@ async function main() {
   const t = performance.now();
   try {
     module = await compileWasm(new URL("./pkg/rollnoise_bg.wasm", import.meta.url));
-    await init({ module_or_path: module });
+    await W.load(module);
   } catch (e) {
     setError(`Could not load the wasm module (www/pkg, built by scripts/build-wasm.sh): ${messageOf(e)}`);
     setStatus("failed", "", 0);
@@ -481,7 +570,12 @@ async function main() {
       state.drawLog.push({ chart: view.id, ms });
       state.timings.draw_ms = (state.timings.draw_ms ?? 0) + ms;
     },
-    onError: (view, e) => setError(`Drawing ${view.title} failed: ${messageOf(e)}`),
+    onError: (view, e) => setError(`Drawing ${view.title} failed: ${messageOf(e)}.`),
+  });
+  // After a trap of the page's wasm instance (wasm.js replaced it): draw every chart again.
+  W.onRestart(() => {
+    for (const v of views) v.drawn = null;
+    scheduler.schedule();
   });
   selectTab(location.hash.slice(1));
   watchPixelRatio();
@@ -518,7 +612,7 @@ async function main() {
     $("notice").append(`The link's parameters were not used; the defaults are shown instead. ${fromUrl.error}`,
       el("button", { type: "button", className: "small", textContent: "Dismiss", onclick: () => $("notice").replaceChildren() }));
   }
-  run(); // show the result straight away
+  run({ auto: true }); // show the result straight away (unless it is above the browser's budget)
 }
 
 main();

@@ -5,8 +5,13 @@
 // form holds the full state. No wasm here: `validate` is passed in where needed.
 
 // Field kinds: number | integer | select | checkbox | spectrum (the custom roughness table).
+// A numeric field whose default is null is optional ("auto": chosen from the physics by the core):
+// an empty box is null in the parameter object, a number is an explicit override. `auto: true` marks
+// the fields meant to be such (their box shows the placeholder "auto"); whether a field is optional
+// is read from the defaults (isAuto), so the form works with cores that still default them to numbers.
 const num = (key, label, symbol, unit, scale, step, extra = {}) => ({ kind: "number", key, label, symbol, unit, scale, step, ...extra });
-const int = (key, label, symbol, unit = "–") => ({ kind: "integer", key, label, symbol, unit, scale: 1, step: 1 });
+const int = (key, label, symbol, unit = "–", extra = {}) => ({ kind: "integer", key, label, symbol, unit, scale: 1, step: 1, ...extra });
+const AUTO = { auto: true };
 const select = (key, label, options) => ({ kind: "select", key, label, unit: "", options });
 
 export const GROUPS = [
@@ -90,10 +95,10 @@ export const GROUPS = [
     advanced: true,
     fields: [
       num("simulation.duration_s", "Duration", "T", "s", 1, 0.1),
-      int("simulation.steps_per_bay", "Steps per bay", ""),
-      int("simulation.irf_positions_per_bay", "IRF positions per bay", ""),
-      num("simulation.irf_length_s", "IRF length", "", "ms", 1e-3, 10),
-      num("simulation.irf_frequency_step_hz", "IRF frequency step", "Δf", "Hz", 1, 0.5),
+      int("simulation.steps_per_bay", "Steps per bay", "", "–", AUTO),
+      int("simulation.irf_positions_per_bay", "IRF positions per bay", "", "–", AUTO),
+      num("simulation.irf_length_s", "IRF length", "", "ms", 1e-3, 10, AUTO),
+      num("simulation.irf_frequency_step_hz", "IRF frequency step", "Δf", "Hz", 1, 0.5, AUTO),
       int("simulation.run_in_bays", "Run-in bays", ""),
       int("simulation.welch_segment", "Welch segment", "", "samples"),
     ],
@@ -116,6 +121,9 @@ export const GROUPS = [
 
 export const FIELDS = GROUPS.flatMap((g) => g.fields.map((f) => ({ ...f, group: g.id })));
 export const fieldByKey = (key) => FIELDS.find((f) => f.key === key);
+
+/** Whether field `f` may be left empty (null: chosen automatically): its default is null. */
+export const isAuto = (f, defaults) => (f.kind === "number" || f.kind === "integer") && getPath(defaults, f.key) === null;
 
 /** Numeric fields that a sweep may vary (not integers, not choices). */
 export const SWEEPABLE = FIELDS.filter((f) => f.kind === "number");
@@ -240,8 +248,10 @@ export function toQuery(params, defaults) {
   const out = [];
   for (const [key, value] of leaves(params)) {
     if (JSON.stringify(value) === JSON.stringify(d.get(key))) continue;
-    // Commas stay readable; URLSearchParams (which reads it back) accepts them.
-    out.push(`${key}=${encodeURIComponent(Array.isArray(value) ? value.join(",") : String(value)).replaceAll("%2C", ",")}`);
+    // Commas stay readable; URLSearchParams (which reads it back) accepts them. An optional value
+    // left automatic where the default is a number (not so with current cores) is written "auto".
+    const text = value === null ? "auto" : Array.isArray(value) ? value.join(",") : String(value);
+    out.push(`${key}=${encodeURIComponent(text).replaceAll("%2C", ",")}`);
   }
   return out.join("&");
 }
@@ -274,8 +284,14 @@ export function fromQuery(search, defaults) {
     seen.add(key);
     const def = d.get(key);
     let value;
+    const optional = def === null || fieldByKey(key)?.auto;
+    if (optional && ["", "auto"].includes(raw.trim())) {
+      // An optional numeric value (default null): empty or "auto" is automatic.
+      setPath(params, key, null);
+      continue;
+    }
     if (Array.isArray(def)) value = raw.trim() === "" ? [] : raw.split(",").map(parseNumber);
-    else if (typeof def === "number") value = parseNumber(raw);
+    else if (typeof def === "number" || def === null) value = parseNumber(raw);
     else if (typeof def === "boolean") value = raw === "true" ? true : raw === "false" ? false : null;
     else value = raw;
     const bad = value === null || (typeof value === "number" && !Number.isFinite(value)) || (Array.isArray(value) && !value.every(Number.isFinite));

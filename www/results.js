@@ -77,3 +77,55 @@ export function renderTables(box, current, previous) {
     table("Contact force band by band, 800–1800 Hz (1/3 octave, dB re 1 N)", ["band", "(c) time", "(a) freq.", "(b) local", "(c) − (a)", "(c) − (b)"], bands),
   );
 }
+
+// ---- Warnings: caveats that travel with a result (`warnings: [{code, message}]` in the simulation
+// and track reports; older exports have none) --------------------------------------------------------
+
+/** What is wrong with a report's `warnings` field, or null (absent is fine). */
+export function warningProblem(report) {
+  const w = report?.warnings;
+  if (w === undefined || w === null) return null;
+  if (!Array.isArray(w)) return "warnings must be a list of {code, message}";
+  const i = w.findIndex((x) => !x || typeof x !== "object" || typeof x.code !== "string" || typeof x.message !== "string");
+  return i < 0 ? null : `warnings[${i}] must be {code: text, message: text}`;
+}
+
+/** The warnings of a run, track first, without repeats: [{part, code, message}]. */
+export function warningsOf(current) {
+  const out = [];
+  const seen = new Set();
+  for (const part of ["track", "simulation"]) {
+    const list = current?.[part]?.warnings;
+    if (!Array.isArray(list)) continue;
+    for (const w of list) {
+      if (!w || typeof w.message !== "string") continue;
+      const code = typeof w.code === "string" ? w.code : "";
+      const key = `${code}\n${w.message}`;
+      if (seen.has(key)) continue;
+      seen.add(key);
+      out.push({ part, code, message: w.message });
+    }
+  }
+  return out;
+}
+
+/** The warnings of `current` into #warnings (a polite live region: a heading and a list, or nothing). */
+export function renderWarnings(current) {
+  const list = warningsOf(current);
+  const box = $("warnings");
+  box.dataset.count = String(list.length);
+  if (!list.length) {
+    box.replaceChildren();
+    return;
+  }
+  const title = list.length === 1 ? "1 warning about these results" : `${list.length} warnings about these results`;
+  box.replaceChildren(
+    el("h2", { id: "warnings-title", className: "warnings-title" }, title),
+    el("ul", { id: "warnings-list" }, ...list.map((w) => {
+      const li = el("li", {}, w.message);
+      li.dataset.code = w.code;
+      li.dataset.part = w.part;
+      return li;
+    })),
+  );
+}

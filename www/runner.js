@@ -25,6 +25,12 @@ export class RunError extends Error {
 
 let nextId = 1;
 
+/** What a person is told when a Worker's wasm instance trapped (its message: "unreachable", …). */
+export function trapMessage(detail) {
+  if (/^busy:/.test(detail)) return `its WebAssembly instance was left unusable by an earlier failure (${detail})`;
+  return `the computation stopped its WebAssembly instance: it ran out of memory or hit an internal error (${detail})`;
+}
+
 /** One module Worker with its own wasm instance; one run at a time. */
 export class ComputeWorker {
   constructor(module) {
@@ -82,7 +88,7 @@ export class ComputeWorker {
     else if (m.type === "part") job.handlers.onPart?.(m.part, m.report, m.ms);
     else if (m.type === "done") this.#finish((j) => j.resolve({ timings: m.timings }));
     else if (m.type === "error") {
-      if (m.fatal) this.#crash(`the computation trapped: ${m.message}`);
+      if (m.fatal) this.#crash(trapMessage(m.message));
       else this.#finish((j) => j.reject(new RunError("failed", m.message, { part: m.part })));
     }
   }
@@ -94,6 +100,7 @@ export class Runner {
     this.module = module;
     this.active = new ComputeWorker(module);
     this.spare = null;
+    this.replacements = 0; // Workers replaced after a crash or trap
   }
 
   get busy() {
@@ -102,8 +109,19 @@ export class Runner {
 
   async run(params, parts, handlers) {
     if (!this.active || this.active.dead) this.active = this.#take();
+    const worker = this.active;
     try {
-      return await this.active.run(params, parts, handlers);
+      return await worker.run(params, parts, handlers);
+    } catch (e) {
+      // A Worker that crashed or trapped is dead: put a fresh one in its place at once, so that
+      // the next run starts on a clean instance.
+      if (e instanceof RunError && e.kind === "crashed" && this.active === worker) {
+        this.replacements++;
+        this.active = this.#take();
+        this.warmSpare();
+        e.replaced = true;
+      }
+      throw e;
     } finally {
       if (this.active?.dead) this.active = null;
     }

@@ -1,7 +1,7 @@
 // The sweep: one numeric parameter from lo to hi in n steps (linear or log), simulated in parallel
 // in several Workers (runner.runPool), and L_WA of each model plotted against the parameter.
 
-import { sweepRange, validate } from "./pkg/rollnoise.js";
+import { sweepRange, validate } from "./wasm.js";
 import { el } from "./dom.js";
 import { ChartView, fmt } from "./charts.js";
 import { runPool } from "./runner.js";
@@ -21,9 +21,12 @@ export const WORKERS = Math.max(1, Math.min(4, navigator.hardwareConcurrency || 
  * Build the sweep form and chart into `box`. `readBase(mark)` returns {params} (the form's current,
  * valid parameters) or {error} (marking the invalid fields if `mark`). Returns {view, state,
  * refresh} (refresh: fill from/to around the form's value); `onChange()` after the chart changes.
+ * `checkCost(params)` returns null for a run within the browser's budget, else {text} to show: a
+ * sweep with such a value starts only after "Run the sweep anyway".
  */
-export function buildSweep(box, { module, readBase, onChange }) {
+export function buildSweep(box, { module, readBase, onChange, checkCost = null }) {
   const state = { running: null, key: null, values: [], results: [], error: null, chart: null, ms: 0 };
+  let confirmed = null; // the jobs (JSON) that the user chose to run although over the budget
   const loUnit = el("span", { className: "unit" });
   const hiUnit = el("span", { className: "unit" });
   const field = (labelText, input, unit = null) =>
@@ -67,10 +70,15 @@ export function buildSweep(box, { module, readBase, onChange }) {
     loUnit.textContent = ` (${f.unit})`;
     hiUnit.textContent = ` (${f.unit})`;
     const base = readBase(false).params;
-    if (base) {
-      const v = getPath(base, f.key) / f.scale;
+    const si = base ? getPath(base, f.key) : null;
+    if (typeof si === "number") {
+      const v = si / f.scale;
       lo.value = String(clean(v / 2, 6));
       hi.value = String(clean(v * 2, 6));
+    } else if (base) {
+      // An automatic value (null): no centre to sweep around.
+      lo.value = "";
+      hi.value = "";
     }
   }
   select.addEventListener("change", setUnits);
@@ -167,6 +175,23 @@ export function buildSweep(box, { module, readBase, onChange }) {
       error.textContent = plan.error;
       return;
     }
+    const planKey = JSON.stringify(plan.jobs);
+    if (checkCost && confirmed !== planKey) {
+      const f = fieldByKey(plan.key);
+      for (const [i, p] of plan.jobs.entries()) {
+        const cost = checkCost(p);
+        if (!cost) continue;
+        const anyway = el("button", { type: "button", id: "sweep-anyway", className: "small", textContent: "Run the sweep anyway" });
+        anyway.addEventListener("click", () => {
+          confirmed = planKey;
+          form.requestSubmit();
+        });
+        error.replaceChildren(`Not started: at ${f.label} = ${fmt(plan.values[i] / f.scale)} ${f.unit} ${cost.text} `, anyway);
+        anyway.focus();
+        return;
+      }
+    }
+    confirmed = null;
     Object.assign(state, { key: plan.key, values: plan.values, log: plan.log, results: plan.values.map(() => null) });
     rebuild();
     const t0 = performance.now();

@@ -19,6 +19,14 @@ function load(moduleOrPath) {
   return ready;
 }
 
+/**
+ * Whether `e` left this Worker's wasm instance unusable: a trap (a Rust panic or out of memory, a
+ * WebAssembly.RuntimeError such as "unreachable"), or "busy" (runs here are sequential, so only a
+ * cache that a trap left borrowed refuses a run). The page then replaces the Worker.
+ */
+const fatal = (e) =>
+  e instanceof WebAssembly.RuntimeError || /RuntimeError|unreachable|memory access out of bounds|^busy:/.test(msg.messageOf(e));
+
 /** The computation of each part: (params, grid, progress) → report. */
 const COMPUTE = {
   track: (params, grid, progress) => trackReport(params, grid.fmin_hz, grid.fmax_hz, grid.points, progress),
@@ -46,7 +54,7 @@ async function handleRun({ id, params, parts, grid }) {
     try {
       result = COMPUTE[part](params, grid, report);
     } catch (e) {
-      throw Object.assign(new Error(msg.messageOf(e)), { part, fatal: e instanceof WebAssembly.RuntimeError });
+      throw Object.assign(new Error(msg.messageOf(e)), { part, fatal: fatal(e) });
     }
     const ms = performance.now() - t;
     timings[`${part}_ms`] = ms;
@@ -73,7 +81,7 @@ self.onmessage = (event) => {
     try {
       await handleRun(m);
     } catch (e) {
-      postMessage(msg.error(m.id, e?.part ?? null, msg.messageOf(e), e?.fatal ?? e instanceof WebAssembly.RuntimeError));
+      postMessage(msg.error(m.id, e?.part ?? null, msg.messageOf(e), e?.fatal ?? fatal(e)));
     }
   });
 };
