@@ -570,7 +570,10 @@ async function main() {
       state.drawLog.push({ chart: view.id, ms });
       state.timings.draw_ms = (state.timings.draw_ms ?? 0) + ms;
     },
-    onError: (view, e) => setError(`Drawing ${view.title} failed: ${messageOf(e)}.`),
+    onError: (view, e) => {
+      // While wasm.js replaces a trapped instance, drawings wait for it (onRestart draws them).
+      if (!e?.restarting) setError(`Drawing ${view.title} failed: ${messageOf(e)}.`);
+    },
   });
   // After a trap of the page's wasm instance (wasm.js replaced it): draw every chart again.
   W.onRestart(() => {

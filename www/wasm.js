@@ -73,7 +73,9 @@ function restart() {
 function call(name, args) {
   const api = current.api;
   if (!api) {
-    throw new WasmTrap("The page's WebAssembly module is restarting after an internal error; try again in a moment.");
+    const e = new WasmTrap("the page's WebAssembly module is restarting after an internal error; try again in a moment");
+    e.restarting = true;
+    throw e;
   }
   if (typeof api[name] !== "function") throw new Error(`the wasm module has no function ${name} (rebuild www/pkg)`);
   try {

@@ -1,0 +1,243 @@
+// End-to-end tests of the page's side of issue 13 ("every accepted input finishes in bounded time
+// and memory, or is refused with a message a person understands"): hostile run files refused at
+// import (and the page still works), warnings shown next to the headline and kept in exports,
+// the optional ("auto") grid fields in the form, the URL and exports, a trapped compute Worker or
+// main-thread wasm instance replaced with a clear message, and runs above the browser's budget held.
+
+import { test, before, after } from "node:test";
+import assert from "node:assert/strict";
+import { readFileSync, writeFileSync } from "node:fs";
+import { join } from "node:path";
+import { open, settled, runs, ink, showTab, TARGET } from "./helpers.mjs";
+
+let b;
+let page;
+const SHORT = "simulation.duration_s=0.2";
+const current = (expr) => page.evaluate(`(() => { const s = window.rollnoise.state; return ${expr}; })()`);
+const text = (id) => page.textContent(`#${id}`);
+
+before(async () => {
+  b = await open();
+  page = b.page;
+});
+after(async () => b?.close());
+
+/** Export the current run and return the parsed file. */
+async function exportRun(name) {
+  const [dl] = await Promise.all([page.waitForEvent("download"), page.click("#export")]);
+  const path = join(TARGET, name);
+  await dl.saveAs(path);
+  return JSON.parse(readFileSync(path, "utf8"));
+}
+
+function writeRun(name, doc) {
+  const path = join(TARGET, name);
+  writeFileSync(path, JSON.stringify(doc));
+  return path;
+}
+
+async function importFile(path) {
+  await page.evaluate(() => {
+    document.getElementById("stage").textContent = "";
+    document.getElementById("error").textContent = "";
+  });
+  await page.setInputFiles("#import-file", path);
+  await page.waitForFunction(() => /Import/.test(document.getElementById("stage").textContent + document.getElementById("error").textContent));
+}
+
+test("hostile run files are refused at import with a clear message; the page keeps working", async () => {
+  await page.goto(`${b.server.url}?${SHORT}`);
+  const s = await settled(page);
+  assert.equal(s.status, "done", `${s.stage} ${s.error}`);
+  const doc = await exportRun("e2e-boundary-run.json");
+  const lwa = await text("h-lwa-time");
+  const before = await ink(page, "chart-receptance");
+
+  const cases = [
+    ["e2e-hostile-empty-frequency.json", (d) => (d.simulation.frequency_hz = []), /simulation report: frequency_hz is empty/],
+    ["e2e-hostile-short-irf.json", (d) => (d.track.moving_irf.midspan_m_per_n_s = d.track.moving_irf.midspan_m_per_n_s.slice(0, 7)),
+      /track report: moving_irf\.midspan_m_per_n_s has 7 values but its axis moving_irf\.time_s has \d+/],
+    ["e2e-hostile-null-number.json", (d) => (d.simulation.mean_force_n = null), /simulation report: mean_force_n: invalid type: null/],
+    ["e2e-hostile-warnings.json", (d) => (d.simulation.warnings = "none"), /simulation report: warnings/],
+  ];
+  for (const [name, spoil, message] of cases) {
+    const bad = structuredClone(doc);
+    spoil(bad);
+    bad.params.roughness.offset_db = -3; // to see that the parameters (only) were imported
+    await importFile(writeRun(name, bad));
+    const error = await text("error");
+    assert.match(error, /^Import: the results in e2e-hostile-.*\.json are damaged and were not loaded: /, error);
+    assert.match(error, message, error);
+    assert.match(error, /Its parameters are in the form: press Run/);
+    assert.equal(await page.inputValue("#f-roughness-offset_db"), "-3", "the parameters were imported");
+    assert.equal(await text("h-lwa-time"), lwa, "the results on screen are the last good ones");
+    assert.equal(await current("s.current.simulation.frequency_hz.length > 0"), true);
+    assert.equal(await page.getAttribute("body", "data-stale"), "true");
+    // Every chart still draws (the damaged report is not the faint reference).
+    for (const tab of ["track", "moving", "force"]) await showTab(page, tab);
+    assert.doesNotMatch(await text("error"), /Drawing/);
+    await page.fill("#f-roughness-offset_db", "0");
+  }
+  await showTab(page, "track");
+  const after = await ink(page, "chart-receptance");
+  assert.ok(after.visible && after.count > 3000);
+  assert.equal(after.hash, before.hash, "the receptance chart is the last good run's");
+
+  // The page still works: a run succeeds, and the good export still imports.
+  await page.fill("#f-roughness-offset_db", "-2");
+  await runs(page, () => page.click("#run"));
+  assert.equal(await current("s.current.params.roughness.offset_db"), -2);
+  assert.equal(await text("error"), "");
+  await importFile(join(TARGET, "e2e-boundary-run.json"));
+  assert.match(await text("stage"), /parameters and results restored/);
+  assert.deepEqual(b.problems, [], "no console errors (no panic in the wasm)");
+});
+
+test("warnings are shown next to the headline, kept in exports, and absent from older exports", async () => {
+  // A rough rail at the default load: the wheel loses contact (the core's warnings).
+  await page.goto(`${b.server.url}?roughness.offset_db=15&${SHORT}`);
+  const s = await settled(page);
+  assert.equal(s.status, "done", `${s.stage} ${s.error}`);
+  const box = page.locator("#warnings");
+  assert.equal(await box.getAttribute("role"), "status");
+  assert.match(await page.textContent("#warnings-title"), /^\d+ warnings? about these results$/);
+  const items = await page.locator("#warnings-list li").evaluateAll((lis) => lis.map((li) => ({ code: li.dataset.code, text: li.textContent })));
+  const codes = items.map((w) => w.code);
+  assert.ok(codes.includes("contact_loss"), JSON.stringify(items));
+  assert.match(items.find((w) => w.code === "contact_loss").text, /lost contact/);
+  assert.equal(await box.isVisible(), true);
+  const headline = await page.locator("#headline").boundingBox();
+  const warnings = await box.boundingBox();
+  assert.ok(warnings.y >= headline.y + headline.height - 1 && warnings.y - (headline.y + headline.height) < 40, "right under the headline");
+  await page.screenshot({ path: join(TARGET, "screenshot-warnings.png") });
+
+  const doc = await exportRun("e2e-warnings-run.json");
+  assert.deepEqual(doc.simulation.warnings.map((w) => w.code), codes, "kept in the export");
+
+  // A calm run clears them.
+  await page.fill("#f-roughness-offset_db", "0");
+  await runs(page, () => page.click("#run"));
+  assert.equal(await current("s.current.simulation.warnings.length"), 0);
+  assert.equal(await page.textContent("#warnings"), "");
+
+  // Importing the export brings them back; an older export without the field shows none.
+  await importFile(join(TARGET, "e2e-warnings-run.json"));
+  assert.match(await text("stage"), /parameters and results restored/);
+  assert.equal(await page.locator("#warnings-list li").count(), items.length);
+  const old = structuredClone(doc);
+  delete old.simulation.warnings;
+  delete old.track.warnings;
+  await importFile(writeRun("e2e-old-run.json", old));
+  assert.match(await text("stage"), /parameters and results restored/, await text("error"));
+  assert.equal(await page.textContent("#warnings"), "");
+  // A made-up warning in a file is shown as such.
+  const made = structuredClone(old);
+  made.simulation.warnings = [{ code: "peak_force", message: "the contact force peaks at 999 kN (made up)" }];
+  await importFile(writeRun("e2e-made-up-warning.json", made));
+  assert.equal(await page.textContent("#warnings-title"), "1 warning about these results");
+  assert.equal(await page.textContent("#warnings-list li"), "the contact force peaks at 999 kN (made up)");
+  assert.deepEqual(b.problems, [], "no console errors");
+});
+
+test("optional grid fields: empty means automatic, a value overrides, in the form, the link and exports", async () => {
+  const d = await page.evaluate(() => window.rollnoise.state.defaults.simulation);
+  for (const k of ["steps_per_bay", "irf_positions_per_bay", "irf_length_s", "irf_frequency_step_hz"]) {
+    assert.equal(d[k], null, `the core defaults simulation.${k} to null (automatic)`);
+  }
+  await page.goto(`${b.server.url}?simulation.steps_per_bay=256&${SHORT}`);
+  const s = await settled(page);
+  assert.equal(s.status, "done", `${s.stage} ${s.error}`);
+  await page.click("#group-simulation summary");
+  assert.equal(await page.inputValue("#f-simulation-steps_per_bay"), "256");
+  assert.equal(await page.inputValue("#f-simulation-irf_length_s"), "", "automatic: an empty box");
+  assert.match(await page.getAttribute("#f-simulation-irf_length_s", "placeholder"), /^auto \(last run: [\d.]+\)$/);
+  assert.equal(await current("s.current.params.simulation.steps_per_bay"), 256);
+  assert.equal(await current("s.current.params.simulation.irf_length_s"), null);
+  assert.equal(await current("s.current.simulation.grid.steps_per_bay"), 256, "the override was used");
+
+  // Clearing the box makes it automatic again: the link drops the key.
+  await page.fill("#f-simulation-steps_per_bay", "");
+  await page.waitForFunction(() => !location.search.includes("steps_per_bay"));
+  assert.equal(await page.getAttribute("#f-simulation-steps_per_bay", "aria-invalid"), null);
+  await runs(page, () => page.click("#run"));
+  assert.equal(await current("s.current.params.simulation.steps_per_bay"), null);
+  const auto = await current("s.current.simulation.grid.steps_per_bay");
+  assert.ok(Number.isInteger(auto) && auto > 0);
+  assert.equal(await page.getAttribute("#f-simulation-steps_per_bay", "placeholder"), `auto (last run: ${auto})`);
+
+  // An override of the IRF length in ms; the link holds it in SI, and "auto" in a link is automatic.
+  await page.fill("#f-simulation-irf_length_s", "80");
+  await page.waitForFunction(() => location.search.includes("simulation.irf_length_s=0.08"));
+  const doc = await exportRun("e2e-auto-run.json");
+  assert.equal(doc.params.simulation.steps_per_bay, null, "null in the export");
+  await page.goto(`${b.server.url}?simulation.steps_per_bay=auto&simulation.irf_length_s=0.08&${SHORT}`);
+  await settled(page);
+  await page.click("#group-simulation summary");
+  assert.equal(await current("s.current.params.simulation.steps_per_bay"), null);
+  assert.equal(await current("s.current.params.simulation.irf_length_s"), 0.08);
+  assert.equal(await page.inputValue("#f-simulation-irf_length_s"), "80");
+  // An import restores nulls and overrides alike.
+  await page.fill("#f-simulation-irf_length_s", "");
+  await importFile(join(TARGET, "e2e-auto-run.json"));
+  assert.equal(await page.inputValue("#f-simulation-steps_per_bay"), "");
+  assert.equal(await current("s.current.params.simulation.steps_per_bay"), null);
+  assert.deepEqual(b.problems, [], "no console errors");
+});
+
+test("a trapped compute Worker is replaced by a fresh one, with a message a person understands", async () => {
+  await page.goto(`${b.server.url}?${SHORT}`);
+  await settled(page);
+  for (const [message, want] of [
+    ["unreachable", /The compute worker failed: the computation stopped its WebAssembly instance: it ran out of memory or hit an internal error \(unreachable\)\. A fresh compute worker has taken its place/],
+    ["busy: another computation is running in this instance", /was left unusable by an earlier failure/],
+  ]) {
+    const lwa = await text("h-lwa-time");
+    await page.fill("#f-roughness-offset_db", String(-1 - Math.random()));
+    const replaced = await page.evaluate(() => window.rollnoise.runner.replacements);
+    await page.click("#run");
+    await page.waitForFunction(() => window.rollnoise.state.job === "run" && window.rollnoise.runner.active.job);
+    // What worker.js posts when the wasm trapped (a RuntimeError, or a cache a trap left borrowed).
+    await page.evaluate((message) => {
+      const w = window.rollnoise.runner.active;
+      w.worker.dispatchEvent(new MessageEvent("message", { data: { type: "error", id: w.job.id, part: "simulation", message, fatal: true } }));
+    }, message);
+    await page.waitForFunction(() => window.rollnoise.state.status === "failed");
+    const error = await text("error");
+    assert.match(error, want, error);
+    assert.doesNotMatch(error, /trapped/);
+    assert.equal(await page.evaluate(() => window.rollnoise.runner.replacements), replaced + 1);
+    assert.equal(await page.evaluate(() => window.rollnoise.runner.active?.dead), false, "a live Worker is in place");
+    assert.equal(await text("h-lwa-time"), lwa, "the previous results stay");
+    await runs(page, () => page.click("#run"));
+    assert.equal(await text("error"), "");
+  }
+  assert.deepEqual(b.problems, [], "no console errors");
+});
+
+test("a trap of the page's own wasm instance: a clear message, a fresh instance, the charts drawn again", async () => {
+  await showTab(page, "track");
+  const before = await ink(page, "chart-receptance");
+  assert.equal(await page.evaluate(() => window.rollnoise.wasm.generation), 1);
+  // Stand in for a drawing that traps (a Rust panic or out of memory inside drawChart).
+  await page.evaluate(() => {
+    window.rollnoise.wasm.api.drawChart = () => {
+      throw new WebAssembly.RuntimeError("unreachable");
+    };
+  });
+  await page.setViewportSize({ width: 1200, height: 720 }); // every visible chart is drawn again
+  await page.waitForFunction(() => /Drawing/.test(document.getElementById("error").textContent));
+  const error = await text("error");
+  assert.match(error, /^Drawing .* failed: the page's WebAssembly module stopped \(it ran out of memory or hit an internal error: unreachable\); it has been restarted and the charts are drawn again\.$/, error);
+  await page.waitForFunction(() => window.rollnoise.wasm.generation === 2);
+  await settled(page);
+  const after = await ink(page, "chart-receptance");
+  assert.ok(after.visible && after.count > 3000, "drawn by the new instance");
+  assert.ok(after.width < before.width, "at the new size");
+  await page.setViewportSize({ width: 1280, height: 720 });
+  await settled(page);
+  // The new instance validates and draws; a run works.
+  await page.fill("#f-roughness-offset_db", "-6");
+  await runs(page, () => page.click("#run"));
+  assert.equal(await current("s.current.params.roughness.offset_db"), -6);
+  assert.deepEqual(b.problems, [], "no console errors");
+});
