@@ -32,7 +32,9 @@
 //   {type: "error", id, part, message, fatal}
 //       part: the part that failed (or null before any part, e.g. invalid parameters);
 //       fatal: true if the wasm instance trapped (a Rust panic or out of memory: a
-//              WebAssembly.RuntimeError); the page then replaces the Worker, whose wasm state is lost;
+//              WebAssembly.RuntimeError such as "unreachable"), or refused the run as "busy: …"
+//              (runs are sequential, so only a cache that a trap left borrowed does that); the page
+//              then replaces the Worker at once, whose wasm state is lost;
 //       message: the text of the wasm Error. For invalid parameters it names the dotted key, its
 //                unit and the allowed range ("support.pad_stiffness_n_m = -1 N/m is out of range:
 //                allowed > 0 … 1e12 N/m"); for a failed simulation it says what failed
