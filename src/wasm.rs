@@ -130,21 +130,52 @@ fn arg_object(func: &str, name: &str, v: &JsValue, want: &str) -> Result<(), JsE
     }
 }
 
+// JSON text of a JS value, refusing cycles and deep nesting first: Chromium's JSON.stringify finds a
+// cycle only after writing the object over and over (seconds and gigabytes for a report), and
+// serde-wasm-bindgen would recurse through a cycle until the wasm stack overflows.
+#[wasm_bindgen(inline_js = r#"
+export function json_text_checked(value, maxDepth) {
+  const path = new Set();
+  const walk = (v, depth) => {
+    if (v === null || typeof v !== "object" || ArrayBuffer.isView(v)) return;
+    if (depth > maxDepth) throw new Error(`it is nested deeper than ${maxDepth} levels`);
+    if (path.has(v)) throw new Error("it contains a cycle (an object inside itself)");
+    path.add(v);
+    const items = Array.isArray(v) ? v : Object.keys(v).map((k) => v[k]);
+    for (const x of items) if (x !== null && typeof x === "object") walk(x, depth + 1);
+    path.delete(v);
+  };
+  walk(value, 0);
+  return JSON.stringify(value);
+}
+"#)]
+extern "C" {
+    #[wasm_bindgen(catch)]
+    fn json_text_checked(value: &JsValue, max_depth: u32) -> Result<String, JsValue>;
+}
+
+/// JSON text of an argument; an Error naming it if it cannot be written (a cycle, nesting deeper
+/// than 32 levels, a BigInt, a getter that throws).
+fn json_text(func: &str, name: &str, v: &JsValue) -> Result<String, JsError> {
+    json_text_checked(v, 32).map_err(|e| {
+        let why = e.dyn_ref::<js_sys::Error>().map_or_else(|| describe(&e), |e| String::from(e.message()));
+        JsError::new(&format!("{func}: {name} cannot be read as JSON: {why}"))
+    })
+}
+
 fn params_from_js(func: &str, params: &JsValue) -> Result<Params, JsError> {
     arg_object(func, "params", params, "a parameter object (as returned by defaults())")?;
     // Through JSON text, so that unknown keys are rejected exactly as on the command line
     // (serde-wasm-bindgen would ignore them). Positions in that text mean nothing to the page's user.
-    let text = js_sys::JSON::stringify(params)
-        .map_err(|_| JsError::new(&format!("{func}: params cannot be written as JSON (a cycle, a BigInt, or a getter that throws)")))?
-        .as_string()
-        .unwrap_or_default();
+    let text = json_text(func, "params", params)?;
     Params::from_json(&text).map_err(|e| JsError::new(&e.without_position().to_string()))
 }
 
 /// A report object as JSON (NaN and ±Infinity become null, as in an exported file).
 fn report_from_js(func: &str, name: &str, kind: &str, v: &JsValue) -> Result<serde_json::Value, JsError> {
     arg_object(func, name, v, &format!("a {kind} report object"))?;
-    serde_wasm_bindgen::from_value(v.clone()).map_err(|e| JsError::new(&format!("{func}: {name}: {e}")))
+    let text = json_text(func, name, v)?;
+    serde_json::from_str(&text).map_err(|e| JsError::new(&format!("{func}: {name}: {e}")))
 }
 
 const KINDS: &str = "\"track\", \"simulation\" or \"wheel\"";

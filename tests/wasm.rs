@@ -199,7 +199,15 @@ mod garbage {
     /// `call(arg)` fails for every value, with a message that starts with `prefix`.
     fn refuses(what: &str, prefix: &str, values: Vec<JsValue>, call: impl Fn(JsValue) -> Result<JsValue, JsError>) {
         for v in values {
-            let shown = format!("{v:?}");
+            // Not `{v:?}` for objects: wasm-bindgen's Debug calls JSON.stringify, which Chromium
+            // takes seconds and gigabytes over before it notices a cycle.
+            let shown = if js_sys::Array::is_array(&v) {
+                "an array".to_string()
+            } else if v.is_object() {
+                "an object".to_string()
+            } else {
+                format!("{v:?}")
+            };
             match call(v) {
                 Ok(out) => panic!("{what}: {shown} was accepted ({out:?})"),
                 Err(e) => {
@@ -239,7 +247,7 @@ mod garbage {
         assert!(m.starts_with("simulation.steps_per_bay: ") && m.contains("many"), "{m}");
         let cyclic = js::defaults().unwrap();
         put(&cyclic, "me", cyclic.clone());
-        assert!(message(js::validate(cyclic).unwrap_err()).contains("cannot be written as JSON"));
+        assert_eq!(message(js::validate(cyclic).unwrap_err()), "validate: params cannot be read as JSON: it contains a cycle (an object inside itself)");
 
         // trackReceptance / trackReport grids: 0.01 Hz ≤ fmin < fmax ≤ 1e5 Hz, 2 … 20000 points.
         let grid = |fmin: JsValue, fmax: JsValue, points: JsValue| js::track_receptance(ok(), fmin, fmax, points);
@@ -293,6 +301,20 @@ mod garbage {
         });
         refuses("checkReport({})", "wheel report: missing field", vec![js_sys::Object::new().into()], |v| js::check_report(s("wheel"), v).map(|_| JsValue::NULL));
         js::check_report(s("wheel"), wheel.clone()).unwrap();
+        // A cycle, and nesting deeper than any report: Errors, not a recursion through the wasm stack.
+        let cyclic = copy(&wheel);
+        put(&cyclic, "self", cyclic.clone());
+        let deep = js_sys::Function::new_no_args("let o = {}; for (let i = 0; i < 100000; i++) o = {o}; return o;").call0(&JsValue::NULL).unwrap();
+        let t0 = js_sys::Date::now();
+        let cycle = "cannot be read as JSON: it contains a cycle (an object inside itself)";
+        refuses("checkReport(cyclic)", &format!("checkReport: report {cycle}"), vec![cyclic.clone()], |v| js::check_report(s("wheel"), v).map(|_| JsValue::NULL));
+        refuses("drawChart(cyclic)", &format!("drawChart: report {cycle}"), vec![cyclic.clone()], |v| js::draw_chart_js(make_canvas(100, 100).into(), s("wheel"), s("wheel_irf"), v, JsValue::NULL, JsValue::UNDEFINED));
+        let params = js::defaults().unwrap();
+        put(&key(&params, "rail"), "me", params.clone());
+        refuses("validate(cyclic)", &format!("validate: params {cycle}"), vec![params], |v| js::validate(v).map(|_| JsValue::NULL));
+        refuses("checkReport(deep)", "checkReport: report cannot be read as JSON: it is nested deeper than 32 levels", vec![deep], |v| js::check_report(s("wheel"), v).map(|_| JsValue::NULL));
+        let ms = js_sys::Date::now() - t0;
+        assert!(ms < 2000.0, "refusing cycles and deep nesting took {ms} ms");
         refuses("chartCsv(kind)", "chartCsv: kind must be", kinds.clone(), |v| js::chart_csv(v, s("wheel_irf"), wheel.clone()).map(JsValue::from));
         refuses("chartCsv(name)", "chartCsv: name must be a chart name", with(junk(), vec![f(5.0)]), |v| js::chart_csv(s("wheel"), v, wheel.clone()).map(JsValue::from));
         refuses("chartCsv(unknown name)", "no wheel chart nope", vec![s("nope")], |v| js::chart_csv(s("wheel"), v, wheel.clone()).map(JsValue::from));

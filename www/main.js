@@ -497,9 +497,9 @@ async function importRun(file) {
     markChanged(params);
     updateStale(params);
     if (problems.length) {
-      setError(`Import: the results in ${file.name} are damaged and were not loaded: ${problems.join("; ")}. ` +
+      setError(`Import: the results in ${file.name} cannot be shown (the file is damaged, or from another version) and were not loaded: ${problems.join("; ")}. ` +
         "Its parameters are in the form: press Run to compute them again.");
-      setStatus("ready", `Imported the parameters of ${file.name} (its results are damaged): press Run.`, 0);
+      setStatus("ready", `Imported the parameters of ${file.name} (its results cannot be shown): press Run.`, 0);
     } else if (parts.length) {
       setStatus("ready", `Imported the parameters of ${file.name} (its results are incomplete: ${parts.join(", ")} only): press Run.`, 0);
     } else {

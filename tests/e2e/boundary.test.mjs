@@ -66,7 +66,7 @@ test("hostile run files are refused at import with a clear message; the page kee
     bad.params.roughness.offset_db = -3; // to see that the parameters (only) were imported
     await importFile(writeRun(name, bad));
     const error = await text("error");
-    assert.match(error, /^Import: the results in e2e-hostile-.*\.json are damaged and were not loaded: /, error);
+    assert.match(error, /^Import: the results in e2e-hostile-.*\.json cannot be shown \(the file is damaged, or from another version\) and were not loaded: /, error);
     assert.match(error, message, error);
     assert.match(error, /Its parameters are in the form: press Run/);
     assert.equal(await page.inputValue("#f-roughness-offset_db"), "-3", "the parameters were imported");
@@ -192,15 +192,20 @@ test("a trapped compute Worker is replaced by a fresh one, with a message a pers
     ["busy: another computation is running in this instance", /was left unusable by an earlier failure/],
   ]) {
     const lwa = await text("h-lwa-time");
-    await page.fill("#f-roughness-offset_db", String(-1 - Math.random()));
+    await page.fill("#f-support-pad_stiffness_n_m", String(700 + Math.round(200 * Math.random()))); // a new track: seconds
     const replaced = await page.evaluate(() => window.rollnoise.runner.replacements);
     await page.click("#run");
-    await page.waitForFunction(() => window.rollnoise.state.job === "run" && window.rollnoise.runner.active.job);
-    // What worker.js posts when the wasm trapped (a RuntimeError, or a cache a trap left borrowed).
-    await page.evaluate((message) => {
-      const w = window.rollnoise.runner.active;
-      w.worker.dispatchEvent(new MessageEvent("message", { data: { type: "error", id: w.job.id, part: "simulation", message, fatal: true } }));
-    }, message);
+    // What worker.js posts when the wasm trapped (a RuntimeError, or a cache a trap left borrowed),
+    // as soon as the run is in the Worker.
+    await page.evaluate((message) => new Promise((resolve) => {
+      const tick = () => {
+        const w = window.rollnoise.runner.active;
+        if (!w?.job) return setTimeout(tick, 5);
+        w.worker.dispatchEvent(new MessageEvent("message", { data: { type: "error", id: w.job.id, part: "simulation", message, fatal: true } }));
+        resolve();
+      };
+      tick();
+    }), message);
     await page.waitForFunction(() => window.rollnoise.state.status === "failed");
     const error = await text("error");
     assert.match(error, want, error);
