@@ -180,9 +180,9 @@ fn report_from_js(func: &str, name: &str, kind: &str, v: &JsValue) -> Result<ser
 
 const KINDS: &str = "\"track\", \"simulation\" or \"wheel\"";
 
-/// Most points of a `trackReceptance` / `trackReport` grid: 20000 take ~10 s natively and about
-/// twice that in the browser (the page uses 400).
-pub const MAX_GRID_POINTS: usize = 20_000;
+/// Most points of a `trackReceptance` / `trackReport` grid (the cost model's limit): 20000 take
+/// ~10 s natively and about twice that in the browser (the page uses 400).
+pub const MAX_GRID_POINTS: usize = crate::cost::MAX_TRACK_POINTS;
 
 /// The frequency grid of `trackReceptance` and `trackReport`: 0.01 Hz ≤ fmin < fmax ≤ 100 kHz, 2 …
 /// [`MAX_GRID_POINTS`] points. (Far smaller fmin, e.g. 1e-300 Hz, do not finish in minutes.)
@@ -296,7 +296,7 @@ pub mod js {
         let progress = arg_progress(f, &progress)?;
         let report = TABLES.with(|t| {
             let mut tables = t.try_borrow_mut().map_err(|_| JsError::new(BUSY))?;
-            track_report(&p, &grid, &mut tables, &mut progress_fn(progress.as_ref())).map_err(|_| JsError::new("cancelled"))
+            track_report(&p, &grid, &mut tables, &mut progress_fn(progress.as_ref())).map_err(|e| JsError::new(&e.to_string()))
         })?;
         to_js(&report)
     }
@@ -317,6 +317,16 @@ pub mod js {
             })
         })?;
         to_js(&report)
+    }
+
+    /// The estimated cost of a simulation run of `params` against this platform's budget (in the
+    /// browser 30 s and 400 MB): `{ok, message, memory_bytes, seconds_estimate, operations,
+    /// budget}`. `message` is empty when `ok`, else it says what is over and which settings to
+    /// lower; `simulate` refuses such a run with the same message. Throws for invalid parameters.
+    #[wasm_bindgen(js_name = costEstimate)]
+    pub fn cost_estimate(params: JsValue) -> Result<JsValue, JsError> {
+        let p = params_from_js("costEstimate", &params)?;
+        to_js(&crate::cost::estimate_run(&p, crate::cost::Budget::this_platform()))
     }
 
     /// The wheel curves (stationary and rotating receptance, impulse responses) of a parameter set.
@@ -489,4 +499,4 @@ pub fn sweep_range(spec: &str, log: bool) -> Result<JsValue, JsError> {
     js::sweep_range(spec.into(), log.into())
 }
 
-pub use js::{check_report, defaults, validate, wheel_report_js};
+pub use js::{check_report, cost_estimate, defaults, validate, wheel_report_js};
