@@ -267,6 +267,20 @@ mod garbage {
         refuses("simulate(progress)", "simulate: progress must be a function", not_functions, |v| js::simulate_js(short_params(), v));
         refuses("simulate(params)", "simulate: params must be", bad_params, |v| js::simulate_js(v, JsValue::NULL));
 
+        // costEstimate: the same parameter checks; the defaults fit the browser's budget, a 0.4 s
+        // IRF does not (and simulate refuses it with the same message).
+        refuses("costEstimate(params)", "costEstimate: params must be", junk().into_iter().filter(|v| !v.is_object() || js_sys::Array::is_array(v) || v.is_function()).collect(), js::cost_estimate);
+        let est = js::cost_estimate(ok()).unwrap();
+        assert_eq!(key(&est, "ok"), JsValue::TRUE);
+        assert!(key(&est, "seconds_estimate").as_f64().unwrap() > 0.0 && key(&est, "memory_bytes").as_f64().unwrap() > 0.0);
+        let big = ok();
+        put(&key(&big, "simulation"), "irf_length_s", f(0.4));
+        let est = js::cost_estimate(big.clone()).unwrap();
+        assert_eq!(key(&est, "ok"), JsValue::FALSE);
+        let why = key(&est, "message").as_string().unwrap();
+        assert!(why.contains("simulation.irf_length_s"), "{why}");
+        assert_eq!(message(js::simulate_js(big, JsValue::NULL).unwrap_err()), why);
+
         // And then valid calls work (with and without a progress callback).
         let out = grid(f(20.0), f(5000.0), f(10.0)).unwrap();
         assert_eq!(js_sys::Array::from(&key(&out, "frequency_hz")).length(), 10);

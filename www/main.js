@@ -58,6 +58,8 @@ function onEdit() {
     markChanged(params);
     updateStale(checked.params ?? null);
     if (checked.params) writeUrl(checked.params);
+    // A run held for the budget: the message goes once the parameters fit.
+    if ($("budget").childElementCount && checked.params && !overBudget(checked.params)) clearBudget();
   }, 120);
 }
 
@@ -137,14 +139,11 @@ const progressText = (m, prefix = "") =>
   `${prefix}${m.part ? `${PART_LABELS[m.part]}: ` : ""}${m.stage} … ${Math.round(m.fraction * 100)} %`;
 
 // ---- The browser's budget: the core's cost model (wasm costEstimate) ----------------------------
-// A run above the budget is never started without asking: not from a link, a preset or Run. The
-// message (which names the settings to lower) stands under Run with "Run anyway".
+// A run above the budget is never started: not from a link, a preset, Run, Fig. 7 or a sweep (the
+// core would refuse it with the same message). The message, which names the settings to lower,
+// stands under Run until the parameters fit or it is dismissed.
 
-const MB = 1024 * 1024;
-const bytesText = (b) => (b >= 1024 * MB ? `${(b / 1024 / MB).toFixed(1)} GB` : `${Math.max(1, Math.round(b / MB))} MB`);
-const secondsText = (t) => (t >= 120 ? `${(t / 60).toFixed(0)} min` : `${t.toFixed(t < 10 ? 1 : 0)} s`);
-
-/** null if `params` fit the browser's budget (or this build has no cost model), else {text}. */
+/** null if `params` fit the browser's budget (or this build has no cost model), else {text, cost}. */
 function overBudget(params) {
   if (!W.has("costEstimate")) return null;
   let c;
@@ -154,38 +153,26 @@ function overBudget(params) {
     return { text: `its cost could not be estimated (${messageOf(e)})` };
   }
   if (c?.ok !== false) return null;
-  const numbers = [];
-  if (Number.isFinite(c.memory_bytes)) numbers.push(`about ${bytesText(c.memory_bytes)} of memory`);
-  if (Number.isFinite(c.seconds_estimate)) numbers.push(`about ${secondsText(c.seconds_estimate)}`);
-  const message = typeof c.message === "string" && c.message ? c.message : "it is above what this browser tab can compute";
-  return { text: `${message}${numbers.length ? ` (estimate: ${numbers.join(", ")})` : ""}`, cost: c };
+  // The core's message says what is over (time or memory, and the budget) and which settings to lower.
+  return { text: typeof c.message === "string" && c.message ? c.message : "it is above what this browser tab may compute", cost: c };
 }
 
-let budgetConfirmed = null; // the parameters (JSON) that the user chose to run although over the budget
-const confirmedFor = (params) => budgetConfirmed === JSON.stringify(params);
 const clearBudget = () => $("budget").replaceChildren();
 
-/** Hold a run over the budget: the message and "Run anyway" (which runs `go`) under Run. */
-function holdForBudget(over, params, go, { what = "This run", focus = true } = {}) {
-  const anyway = el("button", { type: "button", id: "budget-run", textContent: "Run anyway" });
-  anyway.addEventListener("click", () => {
-    budgetConfirmed = JSON.stringify(params);
-    clearBudget();
-    go();
-  });
-  const dismiss = el("button", { type: "button", id: "budget-dismiss", className: "small", textContent: "Don't run" });
+/** Refuse a run above the budget: the message under Run, the status line says so. */
+function holdForBudget(over, { what = "This run" } = {}) {
+  const dismiss = el("button", { type: "button", id: "budget-dismiss", className: "small", textContent: "Dismiss" });
   dismiss.addEventListener("click", () => {
     clearBudget();
     $("run").focus();
   });
-  $("budget").replaceChildren(el("p", {}, `${what} was not started: ${over.text}`), el("div", { className: "actions" }, anyway, dismiss));
-  setStatus("held", "Not run: above this browser's budget (see the message under Run).", 0);
-  if (focus) anyway.focus();
+  $("budget").replaceChildren(el("p", {}, `${what} was not started: ${over.text}.`), dismiss);
+  setStatus("held", "Not run: above this browser's budget; lower the settings named under Run.", 0);
 }
 
 // ---- Running ------------------------------------------------------------------------------------
-/** Run the form's parameters; `auto`: not asked for by the user (the page load, a link). */
-async function run({ auto = false } = {}) {
+/** Run the form's parameters (not if they are above the browser's budget). */
+async function run() {
   if (state.job || state.status === "loading") return;
   const checked = checkForm();
   if (checked.errors) {
@@ -200,12 +187,10 @@ async function run({ auto = false } = {}) {
     setStatus("done", "Nothing changed since the last run: the results are up to date.", 1);
     return;
   }
-  if (!confirmedFor(params)) {
-    const over = overBudget(params);
-    if (over) {
-      writeUrl(params);
-      return holdForBudget(over, params, () => run(), { focus: !auto });
-    }
+  const over = overBudget(params);
+  if (over) {
+    writeUrl(params);
+    return holdForBudget(over);
   }
   clearBudget();
   const parts = [];
@@ -405,10 +390,8 @@ async function runFig7() {
   const checked = checkForm();
   if (checked.errors) return setStatus("invalid", "Not run: fix the marked parameters.", 0);
   const base = checked.params;
-  if (!confirmedFor(base)) {
-    const over = overBudget(base);
-    if (over) return holdForBudget(over, base, runFig7, { what: "The Fig. 7 comparison (three runs like this one)" });
-  }
+  const over = overBudget(base);
+  if (over) return holdForBudget(over, { what: "The Fig. 7 comparison (three runs like this one)" });
   clearBudget();
   state.job = "fig7";
   setError("");
@@ -615,7 +598,7 @@ async function main() {
     $("notice").append(`The link's parameters were not used; the defaults are shown instead. ${fromUrl.error}`,
       el("button", { type: "button", className: "small", textContent: "Dismiss", onclick: () => $("notice").replaceChildren() }));
   }
-  run({ auto: true }); // show the result straight away (unless it is above the browser's budget)
+  run(); // show the result straight away (unless it is above the browser's budget)
 }
 
 main();

@@ -22,11 +22,10 @@ export const WORKERS = Math.max(1, Math.min(4, navigator.hardwareConcurrency || 
  * valid parameters) or {error} (marking the invalid fields if `mark`). Returns {view, state,
  * refresh} (refresh: fill from/to around the form's value); `onChange()` after the chart changes.
  * `checkCost(params)` returns null for a run within the browser's budget, else {text} to show: a
- * sweep with such a value starts only after "Run the sweep anyway".
+ * sweep with such a value is not started.
  */
 export function buildSweep(box, { module, readBase, onChange, checkCost = null }) {
   const state = { running: null, key: null, values: [], results: [], error: null, chart: null, ms: 0 };
-  let confirmed = null; // the jobs (JSON) that the user chose to run although over the budget
   const loUnit = el("span", { className: "unit" });
   const hiUnit = el("span", { className: "unit" });
   const field = (labelText, input, unit = null) =>
@@ -175,23 +174,14 @@ export function buildSweep(box, { module, readBase, onChange, checkCost = null }
       error.textContent = plan.error;
       return;
     }
-    const planKey = JSON.stringify(plan.jobs);
-    if (checkCost && confirmed !== planKey) {
+    if (checkCost) {
       const f = fieldByKey(plan.key);
-      for (const [i, p] of plan.jobs.entries()) {
-        const cost = checkCost(p);
-        if (!cost) continue;
-        const anyway = el("button", { type: "button", id: "sweep-anyway", className: "small", textContent: "Run the sweep anyway" });
-        anyway.addEventListener("click", () => {
-          confirmed = planKey;
-          form.requestSubmit();
-        });
-        error.replaceChildren(`Not started: at ${f.label} = ${fmt(plan.values[i] / f.scale)} ${f.unit} ${cost.text} `, anyway);
-        anyway.focus();
+      const i = plan.jobs.findIndex((p) => checkCost(p));
+      if (i >= 0) {
+        error.textContent = `Not started: at ${f.label} = ${fmt(plan.values[i] / f.scale)} ${f.unit} ${checkCost(plan.jobs[i]).text}.`;
         return;
       }
     }
-    confirmed = null;
     Object.assign(state, { key: plan.key, values: plan.values, log: plan.log, results: plan.values.map(() => null) });
     rebuild();
     const t0 = performance.now();

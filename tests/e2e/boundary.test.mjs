@@ -247,83 +247,62 @@ test("a trap of the page's own wasm instance: a clear message, a fresh instance,
   assert.deepEqual(b.problems, [], "no console errors");
 });
 
-// The core's cost model (wasm costEstimate(params) → {ok, message, memory_bytes, seconds_estimate}).
-// This stand-in, appended to the generated bindings when they have no costEstimate of their own,
-// puts every run longer than 0.3 s above the budget, so that the page's side is tested here
-// whatever the real budget is.
-const STAND_IN = `
-export function costEstimate(params) {
-  const t = params.simulation.duration_s;
-  return t > 0.3
-    ? { ok: false, message: "this run is above the browser's budget: lower simulation.duration_s (now " + t + " s)", memory_bytes: 3.2e9, seconds_estimate: 140 }
-    : { ok: true, message: "", memory_bytes: 1e8, seconds_estimate: 2 };
-}`;
+// The core's cost model (wasm costEstimate(params) → {ok, message, memory_bytes, seconds_estimate}):
+// in the browser 30 s and 400 MB; a 0.4 s IRF is about 130 s of computing.
+const EXPENSIVE = "simulation.irf_length_s=0.4";
 
-test("a run above the browser's budget is never started without asking: not from a link, not by Run", async () => {
-  let standIn = false;
-  await b.context.route(/\/www\/pkg\/rollnoise\.js(\?.*)?$/, async (route) => {
-    const response = await route.fetch();
-    let body = await response.text();
-    if (!/export function costEstimate\b/.test(body)) {
-      body += STAND_IN;
-      standIn = true;
-    }
-    await route.fulfill({ response, body });
+test("a run above the browser's budget is never started: not from a link, Run, a preset, Fig. 7 or a sweep", async () => {
+  await page.goto(`${b.server.url}?${EXPENSIVE}&${SHORT}`);
+  const s = await settled(page);
+  assert.equal(s.status, "held", `${s.stage} ${s.error}`);
+  assert.equal(s.runs, 0, "nothing ran");
+  assert.equal(await current("s.current"), null);
+  const held = await text("budget");
+  assert.match(held, /^This run was not started: this run would need about [\d.]+ s of computing \(budget 30 s\); lower simulation\.irf_length_s, /, held);
+  assert.match(held, /simulation\.duration_s/);
+  assert.equal(await page.getAttribute("#budget", "role"), "alert");
+  assert.match(await text("stage"), /Not run: above this browser's budget/);
+  assert.equal(await page.inputValue("#f-simulation-irf_length_s"), "400", "the link's parameters are in the form");
+  const est = await page.evaluate(() => window.rollnoise.wasm.api.costEstimate(window.rollnoise.state.defaults));
+  assert.equal(est.ok, true, "the defaults fit");
+  assert.ok(est.seconds_estimate > 0 && est.memory_bytes > 0 && est.budget.max_memory_bytes === 4e8, JSON.stringify(est));
+
+  // Run (by keyboard too) does not start it either; the message stays until the parameters fit.
+  await page.focus("#run");
+  await page.keyboard.press("Enter");
+  await page.waitForFunction(() => window.rollnoise.state.status === "held");
+  assert.equal(await current("s.job"), null);
+  await page.click("#budget-dismiss");
+  assert.equal(await text("budget"), "");
+  assert.equal(await page.evaluate(() => document.activeElement.id), "run");
+  await page.click("#preset-tsi-10");
+  await page.waitForFunction(() => window.rollnoise.state.status === "held" && document.getElementById("budget").textContent.length > 0);
+  await showTab(page, "force");
+  await page.click("#fig7-run");
+  await page.waitForFunction(() => /^The Fig\. 7 comparison \(three runs like this one\) was not started: /.test(document.getElementById("budget").textContent));
+  assert.equal(await current("s.job"), null);
+
+  // The sweep: a value above the budget holds the whole sweep.
+  await page.click("#group-simulation summary");
+  await page.fill("#f-simulation-irf_length_s", "");
+  await page.waitForFunction(() => document.getElementById("budget").textContent === "", null, { timeout: 5000 });
+  await showTab(page, "sweep");
+  await page.selectOption("#sweep-key", "simulation.irf_length_s");
+  await page.fill("#sweep-lo", "50");
+  await page.fill("#sweep-hi", "400");
+  await page.fill("#sweep-n", "2");
+  await page.click("#sweep-run");
+  await page.waitForFunction(() => /^Not started: at IRF length = 400 ms this run would need about/.test(document.getElementById("sweep-error").textContent));
+  assert.equal(await page.evaluate(() => document.querySelector("[data-sweep]").dataset.sweep), "idle");
+
+  // Within the budget it runs; the core refuses what the page would not start, with the same message.
+  await runs(page, () => page.click("#run"));
+  assert.equal(await current("s.current.params.simulation.irf_length_s"), null);
+  const refused = await page.evaluate(() => {
+    const p = structuredClone(window.rollnoise.state.current.params);
+    p.simulation.irf_length_s = 0.4;
+    return window.rollnoise.runner.active.run(p, ["simulation"]).then(() => "ran", (e) => e.message);
   });
-  try {
-    await page.goto(`${b.server.url}?simulation.duration_s=0.4`);
-    await page.waitForFunction(() => window.rollnoise?.state?.status === "held" || window.rollnoise?.state?.runs > 0, null, { timeout: 30_000 });
-    if (!standIn) return; // the real cost model is tested with its own budget (below)
-    const s = await settled(page);
-    assert.equal(s.status, "held", `${s.stage} ${s.error}`);
-    assert.equal(s.runs, 0, "nothing ran");
-    assert.equal(await current("s.current"), null);
-    const held = await text("budget");
-    assert.match(held, /^This run was not started: this run is above the browser's budget: lower simulation\.duration_s \(now 0\.4 s\) \(estimate: about 3\.0 GB of memory, about 2 min\)/, held);
-    assert.equal(await page.getAttribute("#budget", "role"), "alert");
-    assert.match(await text("stage"), /Not run: above this browser's budget/);
-    assert.equal(await page.evaluate(() => document.activeElement?.id ?? ""), "", "a page load does not move the focus");
-
-    // "Don't run" clears it; Run asks again, with the focus on "Run anyway"; Enter confirms.
-    await page.click("#budget-dismiss");
-    assert.equal(await text("budget"), "");
-    assert.equal(await page.evaluate(() => document.activeElement.id), "run");
-    await page.click("#run");
-    await page.waitForFunction(() => window.rollnoise.state.status === "held");
-    assert.equal(await page.evaluate(() => document.activeElement.id), "budget-run");
-    await runs(page, () => page.keyboard.press("Enter"));
-    assert.equal(await current("s.current.params.simulation.duration_s"), 0.4);
-    assert.equal(await text("budget"), "");
-    // Within the budget: no question.
-    await page.click("#group-simulation summary");
-    await page.fill("#f-simulation-duration_s", "0.2");
-    await runs(page, () => page.click("#run"));
-
-    // Presets and the Fig. 7 comparison ask too.
-    await page.fill("#f-simulation-duration_s", "0.5");
-    await page.click("#preset-tsi-10");
-    await page.waitForFunction(() => window.rollnoise.state.status === "held");
-    assert.equal(await current("s.current.params.simulation.duration_s"), 0.2, "the last run stays");
-    await showTab(page, "force");
-    await page.click("#fig7-run");
-    await page.waitForFunction(() => /^The Fig\. 7 comparison \(three runs like this one\) was not started: /.test(document.getElementById("budget").textContent));
-    assert.equal(await current("s.job"), null);
-
-    // The sweep: a value above the budget holds the whole sweep until "Run the sweep anyway".
-    await page.fill("#f-simulation-duration_s", "0.2");
-    await showTab(page, "sweep");
-    await page.selectOption("#sweep-key", "simulation.duration_s");
-    await page.fill("#sweep-lo", "0.1");
-    await page.fill("#sweep-hi", "0.4");
-    await page.fill("#sweep-n", "2");
-    await page.click("#sweep-run");
-    await page.waitForFunction(() => /Not started: at Duration = 0\.4 s this run is above the browser's budget/.test(document.getElementById("sweep-error").textContent));
-    assert.equal(await page.evaluate(() => document.querySelector("[data-sweep]").dataset.sweep), "idle");
-    assert.equal(await page.evaluate(() => document.activeElement.id), "sweep-anyway");
-    await page.click("#sweep-anyway");
-    await page.waitForFunction(() => /Sweep done: 2 values/.test(document.getElementById("sweep-status").textContent), null, { timeout: 90_000 });
-    assert.deepEqual(b.problems, [], "no console errors");
-  } finally {
-    await b.context.unroute(/\/www\/pkg\/rollnoise\.js(\?.*)?$/);
-  }
+  assert.match(refused, /^this run would need about [\d.]+ s of computing \(budget 30 s\)/);
+  assert.deepEqual(b.problems, [], "no console errors");
 });
