@@ -130,11 +130,11 @@ fn arg_object(func: &str, name: &str, v: &JsValue, want: &str) -> Result<(), JsE
     }
 }
 
-// JSON text of a JS value, refusing cycles and deep nesting first: Chromium's JSON.stringify finds a
+// Cycles and deep nesting are refused before a JS value is read: Chromium's JSON.stringify finds a
 // cycle only after writing the object over and over (seconds and gigabytes for a report), and
 // serde-wasm-bindgen would recurse through a cycle until the wasm stack overflows.
 #[wasm_bindgen(inline_js = r#"
-export function json_text_checked(value, maxDepth) {
+export function check_tree(value, maxDepth) {
   const path = new Set();
   const walk = (v, depth) => {
     if (v === null || typeof v !== "object" || ArrayBuffer.isView(v)) return;
@@ -146,21 +146,26 @@ export function json_text_checked(value, maxDepth) {
     path.delete(v);
   };
   walk(value, 0);
-  return JSON.stringify(value);
 }
 "#)]
 extern "C" {
     #[wasm_bindgen(catch)]
-    fn json_text_checked(value: &JsValue, max_depth: u32) -> Result<String, JsValue>;
+    fn check_tree(value: &JsValue, max_depth: u32) -> Result<(), JsValue>;
+}
+
+const MAX_DEPTH: u32 = 32;
+
+fn unreadable(func: &str, name: &str, e: &JsValue) -> JsError {
+    let why = e.dyn_ref::<js_sys::Error>().map_or_else(|| describe(e), |e| String::from(e.message()));
+    JsError::new(&format!("{func}: {name} cannot be read as JSON: {why}"))
 }
 
 /// JSON text of an argument; an Error naming it if it cannot be written (a cycle, nesting deeper
 /// than 32 levels, a BigInt, a getter that throws).
 fn json_text(func: &str, name: &str, v: &JsValue) -> Result<String, JsError> {
-    json_text_checked(v, 32).map_err(|e| {
-        let why = e.dyn_ref::<js_sys::Error>().map_or_else(|| describe(&e), |e| String::from(e.message()));
-        JsError::new(&format!("{func}: {name} cannot be read as JSON: {why}"))
-    })
+    check_tree(v, MAX_DEPTH).map_err(|e| unreadable(func, name, &e))?;
+    let text = js_sys::JSON::stringify(v).map_err(|e| unreadable(func, name, &e))?;
+    Ok(text.as_string().unwrap_or_default())
 }
 
 fn params_from_js(func: &str, params: &JsValue) -> Result<Params, JsError> {
@@ -174,8 +179,9 @@ fn params_from_js(func: &str, params: &JsValue) -> Result<Params, JsError> {
 /// A report object as JSON (NaN and ±Infinity become null, as in an exported file).
 fn report_from_js(func: &str, name: &str, kind: &str, v: &JsValue) -> Result<serde_json::Value, JsError> {
     arg_object(func, name, v, &format!("a {kind} report object"))?;
-    let text = json_text(func, name, v)?;
-    serde_json::from_str(&text).map_err(|e| JsError::new(&format!("{func}: {name}: {e}")))
+    // Checked first, so serde-wasm-bindgen's recursion is bounded (it reads NaN and ±Infinity as null).
+    check_tree(v, MAX_DEPTH).map_err(|e| unreadable(func, name, &e))?;
+    serde_wasm_bindgen::from_value(v.clone()).map_err(|e| JsError::new(&format!("{func}: {name}: {e}")))
 }
 
 const KINDS: &str = "\"track\", \"simulation\" or \"wheel\"";

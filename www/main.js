@@ -34,6 +34,16 @@ const state = {
   drawLog: [], // {chart, ms} of every drawing
   longTasks: [], // main-thread tasks > 50 ms while a run goes on: {start, duration, during}
 };
+/** When the page's Worker was busy: [{name, start, end}] (performance.now(); end null while busy). */
+const jobLog = [];
+function setJob(name) {
+  const now = performance.now();
+  const last = jobLog.at(-1);
+  if (last && last.end === null) last.end = now;
+  state.job = name;
+  if (name) jobLog.push({ name, start: now, end: null });
+}
+
 let runner = null;
 let module = null;
 let views = [];
@@ -200,7 +210,7 @@ async function run() {
   setError("");
   writeUrl(params);
   const t0 = performance.now();
-  state.job = "run";
+  setJob("run");
   state.pending = { params, parts };
   state.runDrawMs = 0;
   setStatus("running", parts.includes("track") ? "starting …" : "track unchanged: reusing it; starting …", 0);
@@ -236,7 +246,7 @@ function finishRun(params, timings, runMs) {
     timings: { ...timings, run_ms: runMs, parts: p.parts },
   };
   state.pending = null;
-  state.job = null;
+  setJob(null);
   state.runs++;
   Object.assign(state.timings, {
     worker_wasm_load_ms: timings.wasm_load_ms || state.timings.worker_wasm_load_ms,
@@ -256,7 +266,7 @@ function finishRun(params, timings, runMs) {
 
 function failRun(e) {
   state.pending = null;
-  state.job = null;
+  setJob(null);
   scheduler.schedule(); // charts of parts that arrived go back to the last completed run
   if (e instanceof RunError && e.kind === "cancelled") {
     setStatus("cancelled", "Cancelled. The previous results are kept.", 0);
@@ -393,7 +403,7 @@ async function runFig7() {
   const over = overBudget(base);
   if (over) return holdForBudget(over, { what: "The Fig. 7 comparison (three runs like this one)" });
   clearBudget();
-  state.job = "fig7";
+  setJob("fig7");
   setError("");
   const t0 = performance.now();
   startElapsed(t0);
@@ -410,14 +420,14 @@ async function runFig7() {
       });
     }
     state.fig7 = fig7Chart(base, reports);
-    state.job = null;
+    setJob(null);
     const ms = performance.now() - t0;
     state.timings.fig7_ms = ms;
     setStatus("done", `Fig. 7 comparison done in ${(ms / 1000).toFixed(1)} s.`, 1);
     $("fig7-status").textContent = `Computed for the parameters of the form at ${new Date().toLocaleTimeString()}.`;
     scheduler.schedule();
   } catch (e) {
-    state.job = null;
+    setJob(null);
     if (e instanceof RunError && e.kind === "cancelled") setStatus("cancelled", "Fig. 7 comparison cancelled.", 0);
     else {
       setError(`The Fig. 7 comparison failed: ${e.message}`);
@@ -496,7 +506,14 @@ async function importRun(file) {
 function watchLongTasks() {
   if (!("PerformanceObserver" in window) || !PerformanceObserver.supportedEntryTypes?.includes("longtask")) return;
   new PerformanceObserver((list) => {
-    for (const e of list.getEntries()) state.longTasks.push({ start: e.startTime, duration: e.duration, during: state.job ?? (sweep?.state.running ? "sweep" : null) });
+    // A task is "during" a job if it blocked the main thread for 50 ms or more while the job went on
+    // (the observer reports it later, so state.job alone would blame the start-up task on the first run).
+    const during = (e) => {
+      const end = e.startTime + e.duration;
+      const job = jobLog.find((j) => Math.min(end, j.end ?? Infinity) - Math.max(e.startTime, j.start) >= 50);
+      return job?.name ?? (sweep?.state.running ? "sweep" : null);
+    };
+    for (const e of list.getEntries()) state.longTasks.push({ start: e.startTime, duration: e.duration, during: during(e) });
   }).observe({ type: "longtask" });
 }
 

@@ -106,9 +106,12 @@ test("an invalid value is marked in place; the previous results stay", async () 
   await page.fill("#f-simulation-steps_per_bay", "12.5");
   await page.waitForFunction(() => /whole number/.test(document.getElementById("f-simulation-steps_per_bay-msg").textContent));
   assert.equal(await page.getAttribute(PAD, "aria-invalid"), null, "the fixed field is no longer marked");
-  await page.fill("#f-simulation-steps_per_bay", "100"); // the default IRF positions per bay (a power of two) do not divide 100
-  await page.waitForFunction(() => /must divide simulation\.steps_per_bay/.test(document.getElementById("f-simulation-irf_positions_per_bay-msg").textContent));
-  await page.fill("#f-simulation-steps_per_bay", "128");
+  await page.fill("#f-simulation-irf_positions_per_bay", "32");
+  await page.fill("#f-simulation-steps_per_bay", "100"); // 32 IRF positions per bay do not divide 100 steps
+  await page.waitForFunction(() => /must be at least 4 and divide the 100 time steps per bay/.test(document.getElementById("f-simulation-irf_positions_per_bay-msg").textContent));
+  // Both back to automatic (empty boxes): the parameters of the results shown.
+  await page.fill("#f-simulation-steps_per_bay", "");
+  await page.fill("#f-simulation-irf_positions_per_bay", "");
   await page.waitForFunction(() => !document.querySelector("[aria-invalid=true]"));
   assert.equal(await page.getAttribute("body", "data-stale"), "false", "back to the shown parameters");
   assert.deepEqual(b.problems, [], "no console errors");
@@ -158,7 +161,9 @@ test("Cancel stops a run at once, keeps the results, and the next run works (off
 
 test("a failed run says what happened and keeps the previous results", async () => {
   const lwa = await page.textContent("#h-lwa-time");
-  await page.fill("#f-wheel-preload_n", "0.001"); // 1 N: the wheel lifts off for the whole run
+  const offset = await page.inputValue("#f-roughness-offset_db");
+  await page.fill("#f-wheel-preload_n", "1"); // 1 kN (the least allowed) on a rail 30 dB rougher than TSI:
+  await page.fill("#f-roughness-offset_db", "30"); // the wheel lifts off for the whole run
   await runs(page, () => page.click("#run"), "failed");
   const error = await page.textContent("#error");
   assert.match(error, /lost contact for the whole run/, error);
@@ -166,6 +171,7 @@ test("a failed run says what happened and keeps the previous results", async () 
   assert.equal(await page.textContent("#h-lwa-time"), lwa);
   assert.equal((await ink(page, "chart-receptance")).visible, true);
   await page.fill("#f-wheel-preload_n", "85");
+  await page.fill("#f-roughness-offset_db", offset);
   await page.waitForFunction(() => document.body.dataset.stale === "false");
   assert.deepEqual(b.problems, [], "no console errors");
 });
