@@ -99,7 +99,7 @@ export function readForm(defaults) {
       if (!Number.isFinite(x)) errors.push({ key: f.key, message: `${f.key}: enter a number${f.unit && f.unit !== "–" ? ` (in ${f.unit})` : ""}` });
       else if (f.kind === "integer" && !(Number.isInteger(x) && x >= 0)) errors.push({ key: f.key, message: `${f.key}: enter a whole number ≥ 0` });
       else if (input.value === input.dataset.shown) P.setPath(params, f.key, Number(input.dataset.si));
-      else P.setPath(params, f.key, f.kind === "integer" ? x : P.clean(x * f.scale, 15));
+      else P.setPath(params, f.key, f.kind === "integer" ? x : P.toSI(f, x));
     }
   }
   return { params, errors };

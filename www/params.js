@@ -73,7 +73,7 @@ export const GROUPS = [
   {
     id: "speed",
     legend: "Speed",
-    fields: [num("speed_m_s", "Train speed", "v", "km/h", 1 / 3.6, 10)],
+    fields: [num("speed_m_s", "Train speed", "v", "km/h", 1 / 3.6, 10, { divisor: 3.6 })],
   },
   {
     id: "damping",
@@ -145,6 +145,13 @@ export function setPath(obj, key, value) {
   parts.reduce((o, k) => o[k], obj)[last] = value;
 }
 export const clean = (x, digits = 12) => Number(Number(x).toPrecision(digits));
+
+/**
+ * The SI value of display value `x` of field `f`: × scale, rounded to 15 digits so that 300 MN/m is
+ * exactly 3e8 N/m; a unit given as a divisor (km/h: m/s × 3.6) divides instead, so that 150 km/h is
+ * 150/3.6 m/s to the last bit, as in a link written `speed_m_s=${150 / 3.6}`.
+ */
+export const toSI = (f, x) => (f.divisor ? x / f.divisor : clean(x * f.scale, 15));
 
 /** JSON's number syntax, as the command line reads `--set` values and numeric flags. */
 const JSON_NUMBER = /^-?(0|[1-9][0-9]*)(\.[0-9]+)?([eE][+-]?[0-9]+)?$/;

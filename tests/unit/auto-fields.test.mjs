@@ -53,3 +53,11 @@ test("imports keep nulls and overrides", () => {
   assert.equal(m.params.simulation.irf_length_s, 0.1);
   assert.equal(merged({ simulation: { steps_per_bay: 512 } }, DEFAULTS).params.simulation.steps_per_bay, 512);
 });
+
+test("display values convert to SI as a link writes them: 150 km/h is 150/3.6 m/s to the last bit", async () => {
+  const { toSI } = await import("../../www/params.js");
+  assert.equal(toSI(fieldByKey("speed_m_s"), 150), 150 / 3.6);
+  assert.equal(toSI(fieldByKey("speed_m_s"), 300), 300 / 3.6);
+  assert.equal(toSI(fieldByKey("support.pad_stiffness_n_m"), 300), 3e8);
+  assert.equal(toSI(fieldByKey("simulation.irf_length_s"), 80), 0.08);
+});
