@@ -106,6 +106,11 @@ pub struct SimulationReport {
     #[serde(deserialize_with = "crate::json::nullable")]
     pub lwa_freq_per_metre_db: f64,
     pub mean_force_n: f64,
+    /// `M_w Δv / T − (f_N − f_0)/(2N)` (N): the wheel's momentum change over the record T (N steps),
+    /// with the end term of the trapezoidal rule that the stepper integrates `P − f` by; the momentum
+    /// balance makes `mean_force_n = P − wheel_momentum_force_n` exactly (to round-off).
+    #[serde(default)]
+    pub wheel_momentum_force_n: f64,
     pub max_force_n: f64,
     pub min_force_n: f64,
     pub contact_loss_fraction: f64,
@@ -128,17 +133,14 @@ pub struct SimulationReport {
     pub timings_s: SimulationTimings,
 }
 
-/// The grid of a run as reported (`grid` in the JSON).
-#[derive(Clone, Debug, Default, Serialize, Deserialize)]
+/// The grid of a run as reported (`grid` in the JSON): the grid the kernels were built on (after the
+/// automatic IRF lengthening) and what the run derived from it.
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct GridReport {
-    pub time_step_s: f64,
-    pub sampling_rate_hz: f64,
-    pub steps_per_bay: usize,
-    pub irf_positions_per_bay: usize,
-    pub irf_length_s: f64,
-    pub irf_lags: usize,
-    /// Transform step actually used, `1/(NΔt)` (Hz).
-    pub irf_frequency_step_hz: f64,
+    #[serde(flatten)]
+    pub grid: crate::grid::SimulationGrid,
+    /// Transform step actually used, `1/(NΔt)` (Hz), ≤ `irf_frequency_step_hz`.
+    pub irf_transform_step_hz: f64,
     /// Relative change that the IRF's last quarter makes ([`crate::track::moving::MovingIrfTable::tail_fraction`]).
     pub irf_tail_fraction: f64,
     /// Time step of the frequency-domain model's stationary kernel (s): Δt or a fraction of it.
@@ -280,9 +282,12 @@ pub fn simulate(
 pub const CONTACT_LOSS_WARNING_FRACTION: f64 = 0.0;
 /// Peak force over the preload above which a warning is given.
 pub const PEAK_FORCE_WARNING_RATIO: f64 = 3.0;
-/// The mean contact force must equal the preload within this fraction (the wheel's mean acceleration
-/// vanishes over a steady run); beyond it the run is numerically broken.
+/// Over a long record the mean contact force equals the preload (the wheel's mean acceleration
+/// vanishes); beyond this fraction a warning says the record is too short.
 pub const MEAN_FORCE_TOLERANCE: f64 = 0.02;
+/// The momentum balance `mean f + wheel_momentum_force = P` holds for any record to round-off;
+/// beyond this fraction of P the step is broken.
+pub const MOMENTUM_TOLERANCE: f64 = 1e-6;
 /// A-weighted sound power per wheel above which a result is refused as implausible (dB(A) re 1 pW):
 /// far above any measured rolling noise (about 100–120 dB(A) per wheel at 300 km/h).
 pub const MAX_PLAUSIBLE_LWA_DB: f64 = 150.0;
@@ -304,7 +309,7 @@ fn plausibility(params: &Params, r: &SimulationReport, table: &crate::track::mov
             sig(params.speed_m_s * 3.6),
             sig(params.support.pad_stiffness_n_m / 1e6),
             sig(params.support.spacing_m),
-            r.grid.steps_per_bay
+            r.grid.grid.steps_per_bay
         )))
     };
     // Levels may be −∞ (no excitation at all: a smooth rail in the linear models); NaN and +∞ never.
@@ -313,12 +318,15 @@ fn plausibility(params: &Params, r: &SimulationReport, table: &crate::track::mov
     if !all_finite {
         return implausible("the spectra contain non-finite values".into());
     }
-    if (r.mean_force_n / p - 1.0).abs() > MEAN_FORCE_TOLERANCE {
+    // The momentum balance holds for any record; a violation is a broken step, not physics.
+    let balance = r.mean_force_n + r.wheel_momentum_force_n - p;
+    if balance.abs() > MOMENTUM_TOLERANCE * p {
         return implausible(format!(
-            "the mean contact force {} N differs from the preload {} N by more than {} %",
+            "the mean contact force {} N and the wheel's momentum change ({} N over the record) do not add up to \
+             the preload {} N",
             sig(r.mean_force_n),
-            sig(p),
-            100.0 * MEAN_FORCE_TOLERANCE
+            sig(r.wheel_momentum_force_n),
+            sig(p)
         ));
     }
     if r.lwa_time_db > MAX_PLAUSIBLE_LWA_DB || r.lwa_smooth_db > MAX_PLAUSIBLE_LWA_DB {
@@ -337,6 +345,19 @@ fn plausibility(params: &Params, r: &SimulationReport, table: &crate::track::mov
         ));
     }
     let mut w = Vec::new();
+    if (r.mean_force_n / p - 1.0).abs() > MEAN_FORCE_TOLERANCE {
+        w.push(Warning::new(
+            warnings::SHORT_RECORD,
+            format!(
+                "the mean contact force {} N differs from the static load {} N by {} %: over this short record the \
+                 wheel's vertical momentum changed ({} N of the difference); simulate longer for steady levels",
+                sig(r.mean_force_n),
+                sig(p),
+                sig(100.0 * (r.mean_force_n / p - 1.0)),
+                sig(r.wheel_momentum_force_n)
+            ),
+        ));
+    }
     if r.contact_loss_fraction > CONTACT_LOSS_WARNING_FRACTION {
         w.push(Warning::new(
             warnings::CONTACT_LOSS,
@@ -528,6 +549,8 @@ fn assemble(
         sound_power_local_w_per_hz: w_local,
         sound_power_smooth_w_per_hz: w_smooth,
         mean_force_n: h.force_n.iter().sum::<f64>() / n,
+        wheel_momentum_force_n: params.wheel.mass_kg * h.wheel_velocity_change_m_s / (n * h.time_step_s)
+            - (h.force_n.last().copied().unwrap_or(h.force_before_record_n) - h.force_before_record_n) / (2.0 * n),
         max_force_n: h.force_n.iter().cloned().fold(f64::NEG_INFINITY, f64::max),
         min_force_n: h.force_n.iter().cloned().fold(f64::INFINITY, f64::min),
         contact_loss_fraction: h.contact_loss_steps as f64 / n,
@@ -540,13 +563,8 @@ fn assemble(
         recorded_steps: recorded,
         sleeper_passing_hz: params.speed_m_s / params.support.spacing_m,
         grid: GridReport {
-            time_step_s: h.time_step_s,
-            sampling_rate_hz: fs,
-            steps_per_bay: table.key.steps_per_bay,
-            irf_positions_per_bay: table.key.positions_per_bay,
-            irf_length_s: table.key.lags as f64 * table.key.time_step_s,
-            irf_lags: table.key.lags,
-            irf_frequency_step_hz: table.key.effective_frequency_step_hz(),
+            grid: crate::grid::SimulationGrid::of_key(&table.key, params.simulation.irf_length_s.is_none()),
+            irf_transform_step_hz: table.key.effective_frequency_step_hz(),
             irf_tail_fraction: table.tail_fraction(crate::track::report::DECAY_CHECK_CONTACT_COMPLIANCE_M_PER_N),
             frequency_domain_time_step_s: stationary.key.time_step_s,
             esd1_max_frequency_hz: esd.max_frequency_hz(),
