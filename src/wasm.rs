@@ -130,58 +130,112 @@ fn arg_object(func: &str, name: &str, v: &JsValue, want: &str) -> Result<(), JsE
     }
 }
 
-// Cycles and deep nesting are refused before a JS value is read: Chromium's JSON.stringify finds a
-// cycle only after writing the object over and over (seconds and gigabytes for a report), and
-// serde-wasm-bindgen would recurse through a cycle until the wasm stack overflows.
-#[wasm_bindgen(inline_js = r#"
-export function check_tree(value, maxDepth) {
-  const path = new Set();
-  const walk = (v, depth) => {
-    if (v === null || typeof v !== "object" || ArrayBuffer.isView(v)) return;
-    if (depth > maxDepth) throw new Error(`it is nested deeper than ${maxDepth} levels`);
-    if (path.has(v)) throw new Error("it contains a cycle (an object inside itself)");
-    path.add(v);
-    const items = Array.isArray(v) ? v : Object.keys(v).map((k) => v[k]);
-    for (const x of items) if (x !== null && typeof x === "object") walk(x, depth + 1);
-    path.delete(v);
-  };
-  walk(value, 0);
-}
-"#)]
-extern "C" {
-    #[wasm_bindgen(catch)]
-    fn check_tree(value: &JsValue, max_depth: u32) -> Result<(), JsValue>;
-}
+// ---- JS values as JSON ----------------------------------------------------------------------------
+// Parameters and reports arrive as JS objects. They are read here, value by value, with a depth
+// limit, a check for cycles (an object inside itself) and a limit on the number of values: neither
+// JSON.stringify (Chromium writes a cyclic object over and over, seconds and gigabytes, before it
+// notices) nor serde-wasm-bindgen (which recurses through a cycle until the wasm stack overflows) is
+// given a value they cannot finish. NaN and ±Infinity become null, as JSON.stringify writes them.
 
-const MAX_DEPTH: u32 = 32;
+/// Deepest nesting read (a report is 3 levels deep).
+const MAX_DEPTH: usize = 32;
+/// Most values read from one argument (a simulation report has about 10⁵).
+const MAX_VALUES: usize = 5_000_000;
 
-fn unreadable(func: &str, name: &str, e: &JsValue) -> JsError {
-    let why = e.dyn_ref::<js_sys::Error>().map_or_else(|| describe(e), |e| String::from(e.message()));
-    JsError::new(&format!("{func}: {name} cannot be read as JSON: {why}"))
+/// A JS number as JSON.stringify writes it: whole numbers (below 2⁵³) as integers, NaN and ±Infinity
+/// as null.
+fn json_number(x: f64) -> serde_json::Value {
+    if x == x.trunc() && x.abs() < 9_007_199_254_740_992.0 {
+        serde_json::Value::Number((x as i64).into())
+    } else {
+        serde_json::Number::from_f64(x).map_or(serde_json::Value::Null, serde_json::Value::Number)
+    }
 }
 
-/// JSON text of an argument; an Error naming it if it cannot be written (a cycle, nesting deeper
-/// than 32 levels, a BigInt, a getter that throws).
-fn json_text(func: &str, name: &str, v: &JsValue) -> Result<String, JsError> {
-    check_tree(v, MAX_DEPTH).map_err(|e| unreadable(func, name, &e))?;
-    let text = js_sys::JSON::stringify(v).map_err(|e| unreadable(func, name, &e))?;
-    Ok(text.as_string().unwrap_or_default())
+fn js_to_json(v: &JsValue, path: &mut Vec<JsValue>, budget: &mut usize) -> Result<serde_json::Value, String> {
+    use serde_json::Value;
+    if *budget == 0 {
+        return Err(format!("it holds more than {MAX_VALUES} values"));
+    }
+    *budget -= 1;
+    if let Some(x) = v.as_f64() {
+        return Ok(json_number(x));
+    }
+    if v.is_null() || v.is_undefined() || v.is_function() || v.is_symbol() {
+        return Ok(Value::Null);
+    }
+    if let Some(b) = v.as_bool() {
+        return Ok(Value::Bool(b));
+    }
+    if let Some(s) = v.as_string() {
+        return Ok(Value::String(s));
+    }
+    if v.is_bigint() {
+        return Err("it holds a BigInt".into());
+    }
+    if path.len() >= MAX_DEPTH {
+        return Err(format!("it is nested deeper than {MAX_DEPTH} levels"));
+    }
+    if path.iter().any(|p| js_sys::Object::is(p, v)) {
+        return Err("it contains a cycle (an object inside itself)".into());
+    }
+    path.push(v.clone());
+    let out = (|| {
+        if let Some(a) = v.dyn_ref::<js_sys::Array>() {
+            let n = a.length() as usize;
+            if n > *budget {
+                return Err(format!("it holds more than {MAX_VALUES} values"));
+            }
+            let mut items = Vec::with_capacity(n);
+            for i in 0..n as u32 {
+                items.push(js_to_json(&a.get(i), path, budget)?);
+            }
+            return Ok(Value::Array(items));
+        }
+        if let Some(t) = v.dyn_ref::<js_sys::Float64Array>() {
+            let n = t.length() as usize;
+            if n > *budget {
+                return Err(format!("it holds more than {MAX_VALUES} values"));
+            }
+            *budget -= n;
+            return Ok(Value::Array(t.to_vec().into_iter().map(json_number).collect()));
+        }
+        let obj: &js_sys::Object = v.unchecked_ref();
+        let mut map = serde_json::Map::new();
+        for key in js_sys::Object::keys(obj).iter() {
+            let name = key.as_string().unwrap_or_default();
+            let x = js_sys::Reflect::get(obj, &key).map_err(|_| format!("reading its key {name:?} throws"))?;
+            // As JSON.stringify: keys holding undefined, a function or a Symbol are left out.
+            if x.is_undefined() || x.is_function() || x.is_symbol() {
+                continue;
+            }
+            map.insert(name, js_to_json(&x, path, budget)?);
+        }
+        Ok(Value::Object(map))
+    })();
+    path.pop();
+    out
+}
+
+/// An argument as JSON; an Error naming it if it cannot be read (a cycle, nesting deeper than 32
+/// levels, more than 5·10⁶ values, a BigInt, a getter that throws).
+fn json_of(func: &str, name: &str, v: &JsValue) -> Result<serde_json::Value, JsError> {
+    js_to_json(v, &mut Vec::new(), &mut MAX_VALUES.clone())
+        .map_err(|why| JsError::new(&format!("{func}: {name} cannot be read as JSON: {why}")))
 }
 
 fn params_from_js(func: &str, params: &JsValue) -> Result<Params, JsError> {
     arg_object(func, "params", params, "a parameter object (as returned by defaults())")?;
     // Through JSON text, so that unknown keys are rejected exactly as on the command line
     // (serde-wasm-bindgen would ignore them). Positions in that text mean nothing to the page's user.
-    let text = json_text(func, "params", params)?;
+    let text = json_of(func, "params", params)?.to_string();
     Params::from_json(&text).map_err(|e| JsError::new(&e.without_position().to_string()))
 }
 
 /// A report object as JSON (NaN and ±Infinity become null, as in an exported file).
 fn report_from_js(func: &str, name: &str, kind: &str, v: &JsValue) -> Result<serde_json::Value, JsError> {
     arg_object(func, name, v, &format!("a {kind} report object"))?;
-    // Checked first, so serde-wasm-bindgen's recursion is bounded (it reads NaN and ±Infinity as null).
-    check_tree(v, MAX_DEPTH).map_err(|e| unreadable(func, name, &e))?;
-    serde_wasm_bindgen::from_value(v.clone()).map_err(|e| JsError::new(&format!("{func}: {name}: {e}")))
+    json_of(func, name, v)
 }
 
 const KINDS: &str = "\"track\", \"simulation\" or \"wheel\"";

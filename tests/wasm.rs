@@ -609,8 +609,12 @@ mod garbage {
         put(&key(&params, "rail"), "me", params.clone());
         refuses("validate(cyclic)", &format!("validate: params {cycle}"), vec![params], |v| js::validate(v).map(|_| JsValue::NULL));
         refuses("checkReport(deep)", "checkReport: report cannot be read as JSON: it is nested deeper than 32 levels", vec![deep], |v| js::check_report(s("wheel"), v).map(|_| JsValue::NULL));
+        // A shared array referenced twice per level, 28 levels (no cycle, 2²⁸ paths): refused by the
+        // limit on values read instead of being expanded (JSON.stringify would take minutes).
+        let dag = js_sys::Function::new_no_args("let o = [1, 2, 3]; for (let i = 0; i < 28; i++) o = [o, o]; return {frequency_hz: o};").call0(&JsValue::NULL).unwrap();
+        refuses("checkReport(dag)", "checkReport: report cannot be read as JSON: it holds more than 5000000 values", vec![dag], |v| js::check_report(s("wheel"), v).map(|_| JsValue::NULL));
         let ms = js_sys::Date::now() - t0;
-        assert!(ms < 2000.0, "refusing cycles and deep nesting took {ms} ms");
+        assert!(ms < 3000.0, "refusing cycles, deep nesting and a huge shared tree took {ms} ms");
         refuses("chartCsv(kind)", "chartCsv: kind must be", kinds.clone(), |v| js::chart_csv(v, s("wheel_irf"), wheel.clone()).map(JsValue::from));
         refuses("chartCsv(name)", "chartCsv: name must be a chart name", with(junk(), vec![f(5.0)]), |v| js::chart_csv(s("wheel"), v, wheel.clone()).map(JsValue::from));
         refuses("chartCsv(unknown name)", "no wheel chart nope", vec![s("nope")], |v| js::chart_csv(s("wheel"), v, wheel.clone()).map(JsValue::from));
