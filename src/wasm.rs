@@ -244,11 +244,12 @@ const KINDS: &str = "\"track\", \"simulation\" or \"wheel\"";
 /// ~10 s natively and about twice that in the browser (the page uses 400).
 pub const MAX_GRID_POINTS: usize = crate::cost::MAX_TRACK_POINTS;
 
-/// The frequency grid of `trackReceptance` and `trackReport`: 0.01 Hz ≤ fmin < fmax ≤ 100 kHz, 2 …
-/// [`MAX_GRID_POINTS`] points. (Far smaller fmin, e.g. 1e-300 Hz, do not finish in minutes.)
+/// The frequency grid of `trackReceptance` and `trackReport`, as the command line's: 1 Hz ≤ fmin <
+/// fmax ≤ 100 kHz, 2 … [`MAX_GRID_POINTS`] points. (Far smaller fmin, e.g. 1e-300 Hz, did not
+/// finish in minutes.)
 fn grid_from_js(func: &str, fmin_hz: &JsValue, fmax_hz: &JsValue, points: &JsValue) -> Result<Vec<f64>, JsError> {
-    let fmin = arg_f64(func, "fmin_hz", fmin_hz, 0.01, 1e5, "a frequency in Hz from 0.01 to 1e5")?;
-    let fmax = arg_f64(func, "fmax_hz", fmax_hz, 0.01, 1e5, "a frequency in Hz from 0.01 to 1e5")?;
+    let fmin = arg_f64(func, "fmin_hz", fmin_hz, 1.0, 1e5, "a frequency in Hz from 1 to 1e5")?;
+    let fmax = arg_f64(func, "fmax_hz", fmax_hz, 1.0, 1e5, "a frequency in Hz from 1 to 1e5")?;
     if fmax <= fmin {
         return Err(JsError::new(&format!("{func}: fmax_hz = {} must be above fmin_hz = {}", js_number(fmax), js_number(fmin))));
     }

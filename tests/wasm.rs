@@ -531,18 +531,18 @@ mod garbage {
         put(&cyclic, "me", cyclic.clone());
         assert_eq!(message(js::validate(cyclic).unwrap_err()), "validate: params cannot be read as JSON: it contains a cycle (an object inside itself)");
 
-        // trackReceptance / trackReport grids: 0.01 Hz ≤ fmin < fmax ≤ 1e5 Hz, 2 … 20000 points.
+        // trackReceptance / trackReport grids: 1 Hz ≤ fmin < fmax ≤ 1e5 Hz, 2 … 20000 points.
         let grid = |fmin: JsValue, fmax: JsValue, points: JsValue| js::track_receptance(ok(), fmin, fmax, points);
         refuses("trackReceptance(params)", "trackReceptance: params must be", bad_params.clone(), |v| js::track_receptance(v, f(20.0), f(5000.0), f(10.0)));
-        refuses("fmin_hz", "trackReceptance: fmin_hz must be a frequency in Hz from 0.01 to 1e5", with(junk(), vec![f(f64::NAN), f(-1.0), f(0.0), f(1e-300), f(0.001), f(f64::INFINITY), s("20")]), |v| grid(v, f(5000.0), f(10.0)));
-        refuses("fmax_hz", "trackReceptance: fmax_hz must be a frequency in Hz from 0.01 to 1e5", with(junk(), vec![f(f64::INFINITY), f(f64::NAN), f(1e6), s("5000")]), |v| grid(f(20.0), v, f(10.0)));
+        refuses("fmin_hz", "trackReceptance: fmin_hz must be a frequency in Hz from 1 to 1e5", with(junk(), vec![f(f64::NAN), f(-1.0), f(0.0), f(1e-300), f(0.5), f(f64::INFINITY), s("20")]), |v| grid(v, f(5000.0), f(10.0)));
+        refuses("fmax_hz", "trackReceptance: fmax_hz must be a frequency in Hz from 1 to 1e5", with(junk(), vec![f(f64::INFINITY), f(f64::NAN), f(1e6), s("5000")]), |v| grid(f(20.0), v, f(10.0)));
         refuses("fmax ≤ fmin", "trackReceptance: fmax_hz = 20 must be above fmin_hz = 20", vec![f(20.0)], |v| grid(f(20.0), v, f(10.0)));
         let points = with(junk(), vec![f(4294967346.0), f(4294967296.0), f(1.5), f(-1.0), f(1.0), f(20001.0), f(100000.0), f(f64::NAN), f(f64::INFINITY), s("50")]);
         refuses("points", "trackReceptance: points must be a whole number from 2 to 20000", points.clone(), |v| grid(f(20.0), f(5000.0), v));
         let m = message(grid(f(20.0), f(5000.0), f(4294967346.0)).unwrap_err());
         assert!(m.ends_with("got the number 4294967346"), "{m}");
         let m = message(js::track_report_js(ok(), f(20.0), f(f64::INFINITY), f(50.0), JsValue::NULL).unwrap_err());
-        assert_eq!(m, "trackReport: fmax_hz must be a frequency in Hz from 0.01 to 1e5, got the number Infinity");
+        assert_eq!(m, "trackReport: fmax_hz must be a frequency in Hz from 1 to 1e5, got the number Infinity");
         refuses("trackReport(points)", "trackReport: points must be a whole number", points, |v| js::track_report_js(ok(), f(20.0), f(5000.0), v, JsValue::NULL));
         let not_functions = vec![f(5.0), s("progress"), js_sys::Object::new().into(), JsValue::TRUE];
         refuses("trackReport(progress)", "trackReport: progress must be a function", not_functions.clone(), |v| js::track_report_js(ok(), f(20.0), f(5000.0), f(10.0), v));
