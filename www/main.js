@@ -440,6 +440,7 @@ async function runFig7() {
 
 // ---- Export / import ----------------------------------------------------------------------------
 const FORMAT = "rollnoise-run";
+const MAX_IMPORT_BYTES = 100e6;
 
 function exportRun() {
   const c = state.current;
@@ -450,6 +451,10 @@ function exportRun() {
 
 async function importRun(file) {
   if (state.job) return setError("Import: a run is going on; wait for it or cancel it first.");
+  // A run export is a few MB; a file far larger is not read (it would only hold the tab's memory).
+  if (file.size > MAX_IMPORT_BYTES) {
+    return setError(`Import: ${file.name} is ${(file.size / 1e6).toFixed(0)} MB; a run export is a few MB, at most ${MAX_IMPORT_BYTES / 1e6} MB are read.`);
+  }
   let doc;
   try {
     doc = JSON.parse(await file.text());
