@@ -3,6 +3,10 @@
 //! an imported run with `simulation.frequency_hz = []`, or a moving IRF shorter than its time axis,
 //! used to panic on every redraw).
 
+// Native only: for wasm32 (`wasm-pack test`, scripts/test-wasm.sh) this file compiles to nothing;
+// the browser tests are tests/wasm.rs.
+#![cfg(not(target_arch = "wasm32"))]
+
 use rollnoise::charts::{chart_from_json, check, check_report, simulation, to_csv, to_svg, track, wheel};
 use rollnoise::params::Params;
 use rollnoise::pipeline::{simulate, SimulationReport};
