@@ -46,7 +46,11 @@ export async function open({ width = 1280, height = 720 } = {}) {
     if (m.type() === "error") problems.push(`console: ${m.text()} @ ${JSON.stringify(m.location())}`);
   });
   page.on("pageerror", (e) => problems.push(`pageerror: ${e.message}`));
-  page.on("requestfailed", (r) => problems.push(`requestfailed: ${r.url()} ${r.failure()?.errorText}`));
+  // An aborted request is one the browser dropped on purpose: a navigation (page.goto) or a Worker
+  // terminated while it still fetched its modules (the warm spare, Cancel). Network errors count.
+  page.on("requestfailed", (r) => {
+    if (r.failure()?.errorText !== "net::ERR_ABORTED") problems.push(`requestfailed: ${r.url()} ${r.failure()?.errorText}`);
+  });
   context.on("request", (r) => {
     if (!r.url().startsWith(server.url) && !r.url().startsWith("blob:") && !r.url().startsWith("data:")) foreign.push(r.url());
   });
