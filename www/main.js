@@ -5,7 +5,7 @@
 // State: `current` is the last completed run {params, track, wheel, simulation, timings}, `previous`
 // the one before (drawn faintly), `pending` the parts of a run in progress (drawn as they arrive).
 
-import init, { defaults, validate, chartNames, drawChart, wheelReport } from "./pkg/rollnoise.js";
+import * as W from "./wasm.js";
 import * as P from "./params.js";
 import * as F from "./form.js";
 import { TABS, UNPLACED_TAB } from "./story.js";
@@ -13,9 +13,11 @@ import { FIG7_RUNS, fig7Chart } from "./fig7.js";
 import { $, el } from "./dom.js";
 import { ChartView, Scheduler, download } from "./charts.js";
 import { Runner, RunError } from "./runner.js";
-import { renderHeadline, renderTables } from "./results.js";
+import { renderHeadline, renderTables, renderWarnings, warningProblem } from "./results.js";
 import { buildSweep } from "./sweep.js";
 import { messageOf } from "./protocol.js";
+
+const { defaults, validate, chartNames, drawChart, wheelReport, checkReport } = W;
 
 // ---- State --------------------------------------------------------------------------------------
 const state = {
@@ -32,12 +34,22 @@ const state = {
   drawLog: [], // {chart, ms} of every drawing
   longTasks: [], // main-thread tasks > 50 ms while a run goes on: {start, duration, during}
 };
+/** When the page's Worker was busy: [{name, start, end}] (performance.now(); end null while busy). */
+const jobLog = [];
+function setJob(name) {
+  const now = performance.now();
+  const last = jobLog.at(-1);
+  if (last && last.end === null) last.end = now;
+  state.job = name;
+  if (name) jobLog.push({ name, start: now, end: null });
+}
+
 let runner = null;
 let module = null;
 let views = [];
 let scheduler = null;
 let sweep = null;
-window.rollnoise = { state, get views() { return views; }, get scheduler() { return scheduler; }, get runner() { return runner; } };
+window.rollnoise = { state, wasm: W.current, get views() { return views; }, get scheduler() { return scheduler; }, get runner() { return runner; } };
 
 // ---- The form ------------------------------------------------------------------------------------
 const readForm = () => F.readForm(state.defaults);
@@ -56,6 +68,8 @@ function onEdit() {
     markChanged(params);
     updateStale(checked.params ?? null);
     if (checked.params) writeUrl(checked.params);
+    // A run held for the budget: the message goes once the parameters fit.
+    if ($("budget").childElementCount && checked.params && !overBudget(checked.params)) clearBudget();
   }, 120);
 }
 
@@ -134,7 +148,40 @@ const PART_LABELS = { track: "track", wheel: "wheel", simulation: "rolling simul
 const progressText = (m, prefix = "") =>
   `${prefix}${m.part ? `${PART_LABELS[m.part]}: ` : ""}${m.stage} … ${Math.round(m.fraction * 100)} %`;
 
+// ---- The browser's budget: the core's cost model (wasm costEstimate) ----------------------------
+// A run above the budget is never started: not from a link, a preset, Run, Fig. 7 or a sweep (the
+// core would refuse it with the same message). The message, which names the settings to lower,
+// stands under Run until the parameters fit or it is dismissed.
+
+/** null if `params` fit the browser's budget (or this build has no cost model), else {text, cost}. */
+function overBudget(params) {
+  if (!W.has("costEstimate")) return null;
+  let c;
+  try {
+    c = W.costEstimate(params);
+  } catch (e) {
+    return { text: `its cost could not be estimated (${messageOf(e)})` };
+  }
+  if (c?.ok !== false) return null;
+  // The core's message says what is over (time or memory, and the budget) and which settings to lower.
+  return { text: typeof c.message === "string" && c.message ? c.message : "it is above what this browser tab may compute", cost: c };
+}
+
+const clearBudget = () => $("budget").replaceChildren();
+
+/** Refuse a run above the budget: the message under Run, the status line says so. */
+function holdForBudget(over, { what = "This run" } = {}) {
+  const dismiss = el("button", { type: "button", id: "budget-dismiss", className: "small", textContent: "Dismiss" });
+  dismiss.addEventListener("click", () => {
+    clearBudget();
+    $("run").focus();
+  });
+  $("budget").replaceChildren(el("p", {}, `${what} was not started: ${over.text}.`), dismiss);
+  setStatus("held", "Not run: above this browser's budget; lower the settings named under Run.", 0);
+}
+
 // ---- Running ------------------------------------------------------------------------------------
+/** Run the form's parameters (not if they are above the browser's budget). */
 async function run() {
   if (state.job || state.status === "loading") return;
   const checked = checkForm();
@@ -150,6 +197,12 @@ async function run() {
     setStatus("done", "Nothing changed since the last run: the results are up to date.", 1);
     return;
   }
+  const over = overBudget(params);
+  if (over) {
+    writeUrl(params);
+    return holdForBudget(over);
+  }
+  clearBudget();
   const parts = [];
   if (!cur?.track || P.trackKey(cur.params) !== P.trackKey(params)) parts.push("track");
   if (!cur?.wheel || P.wheelKey(cur.params) !== P.wheelKey(params)) parts.push("wheel");
@@ -157,7 +210,7 @@ async function run() {
   setError("");
   writeUrl(params);
   const t0 = performance.now();
-  state.job = "run";
+  setJob("run");
   state.pending = { params, parts };
   state.runDrawMs = 0;
   setStatus("running", parts.includes("track") ? "starting …" : "track unchanged: reusing it; starting …", 0);
@@ -193,7 +246,7 @@ function finishRun(params, timings, runMs) {
     timings: { ...timings, run_ms: runMs, parts: p.parts },
   };
   state.pending = null;
-  state.job = null;
+  setJob(null);
   state.runs++;
   Object.assign(state.timings, {
     worker_wasm_load_ms: timings.wasm_load_ms || state.timings.worker_wasm_load_ms,
@@ -213,13 +266,16 @@ function finishRun(params, timings, runMs) {
 
 function failRun(e) {
   state.pending = null;
-  state.job = null;
+  setJob(null);
   scheduler.schedule(); // charts of parts that arrived go back to the last completed run
   if (e instanceof RunError && e.kind === "cancelled") {
     setStatus("cancelled", "Cancelled. The previous results are kept.", 0);
   } else {
-    const what = e instanceof RunError && e.kind === "crashed" ? "The compute worker failed" : `The ${PART_LABELS[e.part] ?? "run"} failed`;
-    setError(`${what}: ${e.message}. The previous results are kept; change the parameters and run again.`);
+    const crashed = e instanceof RunError && e.kind === "crashed";
+    const what = crashed ? "The compute worker failed" : `The ${PART_LABELS[e.part] ?? "run"} failed`;
+    const fresh = crashed ? " A fresh compute worker has taken its place (the cached track tables are gone)." : "";
+    const advice = crashed ? "lower simulation.duration_s or the grid settings (or change the parameters) and run again" : "change the parameters and run again";
+    setError(`${what}: ${e.message}.${fresh} The previous results are kept; ${advice}.`);
     setStatus("failed", "Failed (see the message above the charts).", 0);
     const f = fieldOfMessage(e.message, readForm().params);
     if (f) markFields([{ key: f.key, message: e.message }]);
@@ -234,6 +290,8 @@ function cancel() {
 
 function showResults() {
   renderHeadline(state.current, state.previous, state.current?.timings?.run_ms);
+  renderWarnings(state.current);
+  F.showAutoValues(state.current?.simulation?.grid);
   renderTables($("sound-tables"), state.current, state.previous);
   $("wheel-provenance").textContent = state.current?.wheel?.provenance ?? "";
   const { params } = readForm();
@@ -289,7 +347,7 @@ function buildTabs() {
     if (tab.tables) panel.append(el("div", { id: "sound-tables", className: "tables" }));
     if (tab.id === "wheel") panel.append(el("details", { className: "provenance" }, el("summary", {}, "Where the wheel modes come from"), el("p", { id: "wheel-provenance" })));
     if (tab.sweep) {
-      sweep = buildSweep(grid, { module, readBase: (mark) => { const c = checkForm({ mark }); return c.params ? { params: c.params } : { error: c.errors.map((e) => e.message).join("; ") }; }, onChange: () => scheduler?.schedule() });
+      sweep = buildSweep(grid, { module, readBase: (mark) => { const c = checkForm({ mark }); return c.params ? { params: c.params } : { error: c.errors.map((e) => e.message).join("; ") }; }, onChange: () => scheduler?.schedule(), checkCost: overBudget });
       sweep.view.tab = tab.id;
       views.push(sweep.view);
     }
@@ -342,7 +400,10 @@ async function runFig7() {
   const checked = checkForm();
   if (checked.errors) return setStatus("invalid", "Not run: fix the marked parameters.", 0);
   const base = checked.params;
-  state.job = "fig7";
+  const over = overBudget(base);
+  if (over) return holdForBudget(over, { what: "The Fig. 7 comparison (three runs like this one)" });
+  clearBudget();
+  setJob("fig7");
   setError("");
   const t0 = performance.now();
   startElapsed(t0);
@@ -359,14 +420,14 @@ async function runFig7() {
       });
     }
     state.fig7 = fig7Chart(base, reports);
-    state.job = null;
+    setJob(null);
     const ms = performance.now() - t0;
     state.timings.fig7_ms = ms;
     setStatus("done", `Fig. 7 comparison done in ${(ms / 1000).toFixed(1)} s.`, 1);
     $("fig7-status").textContent = `Computed for the parameters of the form at ${new Date().toLocaleTimeString()}.`;
     scheduler.schedule();
   } catch (e) {
-    state.job = null;
+    setJob(null);
     if (e instanceof RunError && e.kind === "cancelled") setStatus("cancelled", "Fig. 7 comparison cancelled.", 0);
     else {
       setError(`The Fig. 7 comparison failed: ${e.message}`);
@@ -379,6 +440,7 @@ async function runFig7() {
 
 // ---- Export / import ----------------------------------------------------------------------------
 const FORMAT = "rollnoise-run";
+const MAX_IMPORT_BYTES = 100e6;
 
 function exportRun() {
   const c = state.current;
@@ -389,6 +451,10 @@ function exportRun() {
 
 async function importRun(file) {
   if (state.job) return setError("Import: a run is going on; wait for it or cancel it first.");
+  // A run export is a few MB; a file far larger is not read (it would only hold the tab's memory).
+  if (file.size > MAX_IMPORT_BYTES) {
+    return setError(`Import: ${file.name} is ${(file.size / 1e6).toFixed(0)} MB; a run export is a few MB, at most ${MAX_IMPORT_BYTES / 1e6} MB are read.`);
+  }
   let doc;
   try {
     doc = JSON.parse(await file.text());
@@ -404,18 +470,39 @@ async function importRun(file) {
   } catch (e) {
     return setError(`Import: the parameters in ${file.name} are invalid: ${messageOf(e)}`);
   }
-  const looks = (r, key) => r && Array.isArray(r[key]);
+  // The results, if any: every part checked (wasm checkReport: keys, lengths, finite axes; and the
+  // warnings' form) before it is kept, so that a damaged file is refused here, not on every redraw.
+  const parts = ["track", "wheel", "simulation"].filter((k) => doc[k] !== undefined && doc[k] !== null);
+  const problems = [];
+  for (const k of parts) {
+    try {
+      checkReport(k, doc[k]);
+      const w = warningProblem(doc[k]);
+      if (w) problems.push(`${k} report: ${w}`);
+    } catch (e) {
+      problems.push(messageOf(e));
+    }
+  }
   setError("");
   fillForm(params);
-  if (looks(doc.track, "frequency_hz") && looks(doc.simulation, "force_psd_n2_per_hz") && looks(doc.wheel, "frequency_hz")) {
+  if (parts.length === 3 && !problems.length) {
     state.previous = state.current;
-    state.current = { params, track: doc.track, wheel: doc.wheel, simulation: doc.simulation, timings: doc.timings ?? {} };
+    const timings = doc.timings && typeof doc.timings === "object" ? doc.timings : {};
+    state.current = { params, track: doc.track, wheel: doc.wheel, simulation: doc.simulation, timings };
     showResults();
     setStatus("done", `Imported ${file.name}: parameters and results restored.`, 1);
   } else {
     markChanged(params);
     updateStale(params);
-    setStatus("ready", `Imported the parameters of ${file.name} (no results in it): press Run.`, 0);
+    if (problems.length) {
+      setError(`Import: the results in ${file.name} cannot be shown (the file is damaged, or from another version) and were not loaded: ${problems.join("; ")}. ` +
+        "Its parameters are in the form: press Run to compute them again.");
+      setStatus("ready", `Imported the parameters of ${file.name} (its results cannot be shown): press Run.`, 0);
+    } else if (parts.length) {
+      setStatus("ready", `Imported the parameters of ${file.name} (its results are incomplete: ${parts.join(", ")} only): press Run.`, 0);
+    } else {
+      setStatus("ready", `Imported the parameters of ${file.name} (no results in it): press Run.`, 0);
+    }
   }
   writeUrl(params);
 }
@@ -424,7 +511,14 @@ async function importRun(file) {
 function watchLongTasks() {
   if (!("PerformanceObserver" in window) || !PerformanceObserver.supportedEntryTypes?.includes("longtask")) return;
   new PerformanceObserver((list) => {
-    for (const e of list.getEntries()) state.longTasks.push({ start: e.startTime, duration: e.duration, during: state.job ?? (sweep?.state.running ? "sweep" : null) });
+    // A task is "during" a job if it blocked the main thread for 50 ms or more while the job went on
+    // (the observer reports it later, so state.job alone would blame the start-up task on the first run).
+    const during = (e) => {
+      const end = e.startTime + e.duration;
+      const job = jobLog.find((j) => Math.min(end, j.end ?? Infinity) - Math.max(e.startTime, j.start) >= 50);
+      return job?.name ?? (sweep?.state.running ? "sweep" : null);
+    };
+    for (const e of list.getEntries()) state.longTasks.push({ start: e.startTime, duration: e.duration, during: during(e) });
   }).observe({ type: "longtask" });
 }
 
@@ -465,7 +559,7 @@ async function main() {
   const t = performance.now();
   try {
     module = await compileWasm(new URL("./pkg/rollnoise_bg.wasm", import.meta.url));
-    await init({ module_or_path: module });
+    await W.load(module);
   } catch (e) {
     setError(`Could not load the wasm module (www/pkg, built by scripts/build-wasm.sh): ${messageOf(e)}`);
     setStatus("failed", "", 0);
@@ -481,7 +575,15 @@ async function main() {
       state.drawLog.push({ chart: view.id, ms });
       state.timings.draw_ms = (state.timings.draw_ms ?? 0) + ms;
     },
-    onError: (view, e) => setError(`Drawing ${view.title} failed: ${messageOf(e)}`),
+    onError: (view, e) => {
+      // While wasm.js replaces a trapped instance, drawings wait for it (onRestart draws them).
+      if (!e?.restarting) setError(`Drawing ${view.title} failed: ${messageOf(e)}.`);
+    },
+  });
+  // After a trap of the page's wasm instance (wasm.js replaced it): draw every chart again.
+  W.onRestart(() => {
+    for (const v of views) v.drawn = null;
+    scheduler.schedule();
   });
   selectTab(location.hash.slice(1));
   watchPixelRatio();
@@ -518,7 +620,7 @@ async function main() {
     $("notice").append(`The link's parameters were not used; the defaults are shown instead. ${fromUrl.error}`,
       el("button", { type: "button", className: "small", textContent: "Dismiss", onclick: () => $("notice").replaceChildren() }));
   }
-  run(); // show the result straight away
+  run(); // show the result straight away (unless it is above the browser's budget)
 }
 
 main();
