@@ -43,7 +43,7 @@ pub fn top_band_upper_edge_hz() -> f64 {
 }
 
 /// The grid of one run (all SI).
-#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct SimulationGrid {
     /// Time step Δt (s).
     pub time_step_s: f64,

@@ -124,7 +124,9 @@ pub struct SimulationReport {
     pub time_step_s: f64,
     pub recorded_steps: usize,
     pub sleeper_passing_hz: f64,
-    /// The grid the run used (automatic or overridden; the IRF length after its decay check).
+    /// The grid the run used (automatic or overridden; the IRF length after its decay check); absent
+    /// (all zeros) in a run saved before the grid was reported.
+    #[serde(default)]
     pub grid: GridReport,
     /// Caveats on this result (contact loss, peak force, numerical limits): `{code, message}`.
     #[serde(default)]
@@ -135,7 +137,7 @@ pub struct SimulationReport {
 
 /// The grid of a run as reported (`grid` in the JSON): the grid the kernels were built on (after the
 /// automatic IRF lengthening) and what the run derived from it.
-#[derive(Clone, Debug, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
 pub struct GridReport {
     #[serde(flatten)]
     pub grid: crate::grid::SimulationGrid,
