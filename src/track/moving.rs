@@ -66,6 +66,8 @@ pub struct MovingIrfTable {
     pub noncausal_energy_fraction: f64,
     /// Largest number of θ samples used by the Floquet transforms.
     pub max_floquet_samples: usize,
+    /// [`MovingIrfTable::tail_fraction`] once computed, with the compliance it was computed for.
+    tail_cache: std::sync::OnceLock<(f64, f64)>,
 }
 
 /// Reported when a build was cancelled through the progress callback.
@@ -292,7 +294,13 @@ impl MovingIrfTable {
         for ((w, a0), t) in acc.iter_mut().zip(&lag0).zip(&tail) {
             w[0] = a0 + t;
         }
-        Ok(MovingIrfTable { key: key.clone(), weights: acc, noncausal_energy_fraction: frac, max_floquet_samples: max_samples })
+        Ok(MovingIrfTable {
+            key: key.clone(),
+            weights: acc,
+            noncausal_energy_fraction: frac,
+            max_floquet_samples: max_samples,
+            tail_cache: Default::default(),
+        })
     }
 
     /// The stationary kernel (v = 0): the receiver stays at the load, so each position's weights are
@@ -341,7 +349,13 @@ impl MovingIrfTable {
             weights.push(w);
         }
         progress(1.0);
-        Ok(MovingIrfTable { key: key.clone(), weights, noncausal_energy_fraction: frac, max_floquet_samples: max_samples })
+        Ok(MovingIrfTable {
+            key: key.clone(),
+            weights,
+            noncausal_energy_fraction: frac,
+            max_floquet_samples: max_samples,
+            tail_cache: Default::default(),
+        })
     }
 
     /// Receptance of the causal kernel at load position `ξ_q` with the hold removed:
@@ -403,6 +417,17 @@ impl MovingIrfTable {
     /// decays within a quarter of the IRF this bounds the error of ending the IRF where it ends; a
     /// much slower decay is underestimated (docs/theory.md §8.3 says when that happens).
     pub fn tail_fraction(&self, contact_compliance_m_per_n: f64) -> f64 {
+        if let Some(&(c, v)) = self.tail_cache.get() {
+            if c == contact_compliance_m_per_n {
+                return v;
+            }
+        }
+        let v = self.compute_tail_fraction(contact_compliance_m_per_n);
+        let _ = self.tail_cache.set((contact_compliance_m_per_n, v));
+        v
+    }
+
+    fn compute_tail_fraction(&self, contact_compliance_m_per_n: f64) -> f64 {
         let dt = self.key.time_step_s;
         let mut worst = 0.0f64;
         for band in -17..=7 {
