@@ -452,6 +452,8 @@ fn fuzz(sets: u64, first_seed: u64, duration_s: f64, threads: Option<usize>) -> 
     let next = AtomicU64::new(0);
     let done = AtomicU64::new(0);
     let failed = AtomicU64::new(0);
+    let refused = AtomicU64::new(0);
+    let reported = AtomicU64::new(0);
     let t0 = std::time::Instant::now();
     let results: Vec<(u64, Outcome)> = std::thread::scope(|s| {
         let handles: Vec<_> = (0..threads)
@@ -465,15 +467,26 @@ fn fuzz(sets: u64, first_seed: u64, duration_s: f64, threads: Option<usize>) -> 
                         }
                         let seed = first_seed + i;
                         let o = run_one(&random_params(seed, duration_s));
-                        if let Outcome::Failed(m) = &o {
-                            failed.fetch_add(1, Ordering::Relaxed);
-                            eprintln!("rollnoise fuzz: seed {seed} failed: {m}");
+                        match &o {
+                            Outcome::Failed(m) => {
+                                failed.fetch_add(1, Ordering::Relaxed);
+                                eprintln!("rollnoise fuzz: seed {seed} failed: {m}");
+                            }
+                            Outcome::Refused(_) => {
+                                refused.fetch_add(1, Ordering::Relaxed);
+                            }
+                            Outcome::Reported(_) => {
+                                reported.fetch_add(1, Ordering::Relaxed);
+                            }
+                            Outcome::Passed { .. } => {}
                         }
                         out.push((seed, o));
                         let n = done.fetch_add(1, Ordering::Relaxed) + 1;
-                        if n % 250 == 0 {
+                        if n % 100 == 0 {
                             eprintln!(
-                                "rollnoise fuzz: {n} of {sets} sets, {} failed, {:.0} s",
+                                "rollnoise fuzz: {n} of {sets} sets: {} refused, {} reported, {} failed, {:.0} s",
+                                refused.load(Ordering::Relaxed),
+                                reported.load(Ordering::Relaxed),
                                 failed.load(Ordering::Relaxed),
                                 t0.elapsed().as_secs_f64()
                             );
