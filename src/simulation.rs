@@ -251,7 +251,7 @@ pub fn run(
     // dwarfs its instantaneous one.
     let alpha_fixed = -mass.instantaneous_coefficient() + elastic.as_ref().map_or(0.0, |e| e.instantaneous_compliance()) + residual;
     let worst = kernel.lag0.iter().fold(f64::INFINITY, |a, &w| a.min(w + alpha_fixed));
-    if !(worst > 0.0) {
+    if worst.is_nan() || worst <= 0.0 {
         return Err(SimulationError::ModelLimit(format!(
             "the rail kernel's instantaneous compliance at the contact comes out negative ({} m/N), so the contact \
              equation has no unique solution. With the {} damping law, rail.loss_factor = {}, support.pad_loss_factor = \

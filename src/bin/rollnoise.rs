@@ -482,7 +482,7 @@ fn fuzz(sets: u64, first_seed: u64, duration_s: f64, threads: Option<usize>) -> 
                         }
                         out.push((seed, o));
                         let n = done.fetch_add(1, Ordering::Relaxed) + 1;
-                        if n % 100 == 0 {
+                        if n.is_multiple_of(100) {
                             eprintln!(
                                 "rollnoise fuzz: {n} of {sets} sets: {} refused, {} reported, {} failed, {:.0} s",
                                 refused.load(Ordering::Relaxed),

@@ -65,7 +65,7 @@ impl Checker {
         }
         if let Some(i) = v.iter().position(|x| !x.is_finite()) {
             self.push(format!("{name}[{i}] is not a finite number"));
-        } else if let Some(i) = v.windows(2).position(|w| !(w[1] > w[0])) {
+        } else if let Some(i) = v.windows(2).position(|w| w[1].partial_cmp(&w[0]) != Some(std::cmp::Ordering::Greater)) {
             self.push(format!("{name} is not increasing ({name}[{}] = {} after {})", i + 1, v[i + 1], v[i]));
         } else if let (Some(lo), Some(&first)) = (lower, v.first()) {
             if first < lo {
