@@ -1,5 +1,5 @@
 #![cfg(not(target_arch = "wasm32"))]
-//! The command line refuses bad input with a message a person understands (issue 13): each input
+//! The command line refuses bad input with a message a person understands: each input
 //! of the audit, run through the `rollnoise` binary. Refusals exit with 2 and name the key, the
 //! option or the line of the user's file; accepted input still runs.
 

@@ -2,7 +2,7 @@
 //! The frequency-domain model (a) of `rollnoise::pipeline::simulate` (`force_level_third_octave_freq_db`;
 //! `src/frequency_domain.rs`, reading A: `F = R/(α_r + α_w + 1/k_H)` with α_r the bay-averaged causal
 //! receptance of the stationary kernel) against the same formula with α_r from an independent finite
-//! track (issue 9).
+//! track.
 //!
 //! # Reference
 //! - α_r: the complex point receptance of the finite-element track of `tests/common` (400 bays, 16

@@ -17,7 +17,7 @@ fn parallel<T: Sync, R: Send>(items: &[T], f: impl Fn(&T) -> R + Sync) -> Vec<R>
     })
 }
 
-/// Issue 9's sweep: every speed from 40 to 400 km/h at every spacing from 0.5 to 0.8 m, both wheels
+/// The sweep: every speed from 40 to 400 km/h at every spacing from 0.5 to 0.8 m, both wheels
 /// and both damping laws. Every run finishes with finite output, the mean force equals P within
 /// 0.1 %, every band 50 Hz–5 kHz is present, and a smooth rail under a rigid wheel never loses
 /// contact. The tables are built once per (speed, spacing, damping) and shared by the two wheels.
