@@ -1,5 +1,5 @@
 //! Reports read back from JSON (an imported run file) that are malformed: the chart path refuses
-//! them with a message naming the key, and no chart builder panics on them even unchecked (issue 13:
+//! them with a message naming the key, and no chart builder panics on them even unchecked (
 //! an imported run with `simulation.frequency_hz = []`, or a moving IRF shorter than its time axis,
 //! used to panic on every redraw).
 
