@@ -385,10 +385,10 @@ fn plausibility(params: &Params, r: &SimulationReport, table: &crate::track::mov
             format!(
                 "the mean contact force {} N differs from the static load {} N by {} %: over this short record the \
                  wheel's vertical momentum changed ({} N of the difference); simulate longer for steady levels",
-                sig(r.mean_force_n),
-                sig(p),
-                sig(100.0 * (r.mean_force_n / p - 1.0)),
-                sig(r.wheel_momentum_force_n)
+                warnings::approx(r.mean_force_n),
+                warnings::approx(p),
+                warnings::approx(100.0 * (r.mean_force_n / p - 1.0)),
+                warnings::approx(r.wheel_momentum_force_n)
             ),
         ));
     }
@@ -398,7 +398,7 @@ fn plausibility(params: &Params, r: &SimulationReport, table: &crate::track::mov
             format!(
                 "the wheel lost contact in {} % of the steps: the roughness is large for this load, and the \
                  linear frequency-domain model does not apply there",
-                sig(100.0 * r.contact_loss_fraction)
+                warnings::approx(100.0 * r.contact_loss_fraction)
             ),
         ));
     }
@@ -407,16 +407,16 @@ fn plausibility(params: &Params, r: &SimulationReport, table: &crate::track::mov
             warnings::PEAK_FORCE,
             format!(
                 "the contact force peaks at {} kN, {} times the static load {} kN",
-                sig(r.max_force_n / 1e3),
-                sig(r.max_force_n / p),
-                sig(p / 1e3)
+                warnings::approx(r.max_force_n / 1e3),
+                warnings::approx(r.max_force_n / p),
+                warnings::approx(p / 1e3)
             ),
         ));
     }
     if excess > EXCESS_WARNING_DB {
         w.push(Warning::new(
             warnings::LARGE_TIME_DOMAIN_EXCESS,
-            format!("the time-domain L_WA exceeds the frequency-domain model by {} dB(A), more than parametric excitation usually adds", sig(excess)),
+            format!("the time-domain L_WA exceeds the frequency-domain model by {} dB(A), more than parametric excitation usually adds", warnings::approx(excess)),
         ));
     }
     if let Some(m) = roughness_coverage(params) {
@@ -440,16 +440,15 @@ pub fn roughness_frequency_range_hz(params: &Params) -> Option<(f64, f64)> {
 /// this speed: their frequency-domain levels are then −∞ (`null`), which is the data's limit, not
 /// the grid's.
 fn roughness_coverage(params: &Params) -> Option<String> {
-    use crate::params::sig;
-    let (lo, hi) = roughness_frequency_range_hz(params)?;
+        let (lo, hi) = roughness_frequency_range_hz(params)?;
     let (band_lo, band_hi) = (50.0 * 10f64.powf(-0.05), crate::grid::top_band_upper_edge_hz());
     (lo > band_lo || hi < band_hi).then(|| {
         format!(
             "the roughness spectrum spans wavelengths that, at {} km/h, excite {} Hz … {} Hz only: bands outside have no \
              roughness excitation (their frequency-domain levels are empty), only the parametric part",
-            sig(params.speed_m_s * 3.6),
-            sig(lo),
-            sig(hi)
+            warnings::approx(params.speed_m_s * 3.6),
+            warnings::approx(lo),
+            warnings::approx(hi)
         )
     })
 }

@@ -12,6 +12,19 @@ pub struct Warning {
     pub message: String,
 }
 
+/// A number for a sentence: 3 significant digits (`11.97 %` reads as `12 %`, `3.55354` as `3.55`).
+pub fn approx(v: f64) -> String {
+    if !v.is_finite() || v == 0.0 {
+        return crate::input::display_number(v);
+    }
+    let r: f64 = format!("{v:.2e}").parse().unwrap_or(v);
+    if (1e-3..1e6).contains(&r.abs()) {
+        format!("{r}")
+    } else {
+        format!("{r:e}")
+    }
+}
+
 impl Warning {
     pub fn new(code: &str, message: impl Into<String>) -> Warning {
         Warning { code: code.to_string(), message: message.into() }
