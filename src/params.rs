@@ -117,7 +117,7 @@ pub struct SimulationParams {
     /// Bays discarded at the start (35 by default; `tests/simulation.rs` shows the result does not
     /// depend on it to 1e-4 P).
     pub run_in_bays: usize,
-    /// Welch segment length (samples): 4096 (≈ 4.1 Hz at the automatic sampling rate).
+    /// Welch segment length (samples): 4096 (4.1–4.3 Hz resolution at the automatic sampling rates).
     pub welch_segment: usize,
     /// Frequency step of the inverse transform that builds the IRFs (Hz): its period 1/Δf must be at
     /// least twice the IRF length (≤ 1/(2·irf_length_s)). `null`: exactly 1/(2·irf_length_s).
