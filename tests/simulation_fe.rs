@@ -36,7 +36,7 @@
 //! - The kernel exactly as built (128 positions): ≤ 0.034 dB (asserted 0.1 dB, 1°).
 //! - rollnoise's defaults (32 load positions per bay, trigonometric interpolation): ≤ 0.05 dB at all
 //!   eight harmonics (asserted 0.2 dB).
-//! - Other operating points (issue 9), rollnoise's automatic grid as the pipeline builds it
+//! - Other operating points, rollnoise's automatic grid as the pipeline builds it
 //!   (`TrackTables::ensure`) against the FE at a fixed 512 steps per bay, 0.25 s of run-in, 10
 //!   recorded bays: 80, 140 and 350 km/h on 0.6 m, and 300 km/h on 0.65 and 0.8 m sleeper spacing.
 //!   Harmonics 1–3 asserted within 0.1 dB and 1° (measured ≤ 0.02 dB and ≤ 0.12° except 0.8 m:
@@ -844,7 +844,7 @@ fn default_loop_matches_fe_time_integration() {
 }
 
 // ---------------------------------------------------------------------------------------------------
-// Other speeds and sleeper spacings (issue 9)
+// Other speeds and sleeper spacings
 // ---------------------------------------------------------------------------------------------------
 
 /// The operating points beyond Table 1's 300 km/h / 0.6 m: (speed km/h, sleeper spacing m).

@@ -422,7 +422,7 @@ fn receptance_is_finite_and_pinned_pinned_peak_shows() {
     assert!(n > 1000, "only {n} non-white pixels after drawing");
 }
 
-// ---- Issue 13: every export refuses garbage arguments with an Error naming them, and then works ----
+// ---- Hostile input: every export refuses garbage arguments with an Error naming them, and then works ----
 // (src/wasm.rs `js::*`, the functions as JS sees them: every argument a JsValue.)
 
 mod garbage {
@@ -690,7 +690,7 @@ mod garbage {
         assert!((mean / 85e3 - 1.0).abs() < 1e-2, "mean force {mean} ≈ the preload");
     }
 
-    /// The two hostile run files of issue 13 (and more): refused with the key named, by checkReport,
+    /// The two hostile run files that once panicked in drawing (and more): refused with the key named, by checkReport,
     /// drawChart (as report or as the faint reference) and chartCsv; then the real report draws.
     #[wasm_bindgen_test]
     fn hostile_reports_are_refused_not_drawn() {

@@ -1,4 +1,4 @@
-// End-to-end tests of the page's side of issue 13 ("every accepted input finishes in bounded time
+// End-to-end tests of the page against hostile input ("every accepted input finishes in bounded time
 // and memory, or is refused with a message a person understands"): hostile run files refused at
 // import (and the page still works), warnings shown next to the headline and kept in exports,
 // the optional ("auto") grid fields in the form, the URL and exports, a trapped compute Worker or
