@@ -614,7 +614,10 @@ mod garbage {
         let dag = js_sys::Function::new_no_args("let o = [1, 2, 3]; for (let i = 0; i < 28; i++) o = [o, o]; return {frequency_hz: o};").call0(&JsValue::NULL).unwrap();
         refuses("checkReport(dag)", "checkReport: report cannot be read as JSON: it holds more than 5000000 values", vec![dag], |v| js::check_report(s("wheel"), v).map(|_| JsValue::NULL));
         let ms = js_sys::Date::now() - t0;
-        assert!(ms < 3000.0, "refusing cycles, deep nesting and a huge shared tree took {ms} ms");
+        // Expanding the shared tree would take minutes; refusing it takes about a second here (3.3 s
+        // on a busy machine once failed a 3 s bound): the bound tells the two apart without timing
+        // the machine.
+        assert!(ms < 60_000.0, "refusing cycles, deep nesting and a huge shared tree took {ms} ms");
         refuses("chartCsv(kind)", "chartCsv: kind must be", kinds.clone(), |v| js::chart_csv(v, s("wheel_irf"), wheel.clone()).map(JsValue::from));
         refuses("chartCsv(name)", "chartCsv: name must be a chart name", with(junk(), vec![f(5.0)]), |v| js::chart_csv(s("wheel"), v, wheel.clone()).map(JsValue::from));
         refuses("chartCsv(unknown name)", "no wheel chart nope", vec![s("nope")], |v| js::chart_csv(s("wheel"), v, wheel.clone()).map(JsValue::from));
