@@ -1,4 +1,4 @@
-//! Hertzian wheel/rail contact (model.md §2, §6; paper §2.3).
+//! Hertzian wheel/rail contact (docs/theory.md §0.3, §4; paper §2.3).
 //!
 //! The wheel (rolling radius `R_w` in the rolling plane, flat across) meets a rail head that is
 //! straight along the rail and has transverse radius `R_r`. Their principal planes coincide, so the
@@ -19,7 +19,7 @@
 //! of the first and second kind of modulus e, computed by the arithmetic–geometric mean
 //! ([`complete_elliptic_integrals`]).
 //!
-//! Sign convention (model.md §6): the compression δ is positive when wheel and rail overlap, and
+//! Sign convention (docs/theory.md §4): the compression δ is positive when wheel and rail overlap, and
 //! the contact force f ≥ 0 presses them together; δ ≤ 0 is loss of contact, f = 0.
 
 use std::f64::consts::PI;
@@ -148,7 +148,7 @@ pub struct ContactEllipse {
     pub compression_m: f64,
 }
 
-/// Hertz contact of a wheel on a rail head, `f = C_H δ^{3/2}` (model.md §2).
+/// Hertz contact of a wheel on a rail head, `f = C_H δ^{3/2}` (docs/theory.md §0.3).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct HertzContact {
     c_h: f64,
@@ -165,7 +165,7 @@ impl HertzContact {
     /// The Hertz constant of a wheel of rolling radius `wheel_radius_m` (flat transverse profile) on a
     /// rail head of transverse radius `rail_head_radius_m`, both of steel with Young's modulus
     /// `youngs_modulus_pa` (Pa) and Poisson's ratio `poisson_ratio` (–), by Johnson's elliptic
-    /// solution (module docs). Defaults of model.md §2 (210 GPa, 0.3, 0.46 m, 0.30 m) give
+    /// solution (module docs). Defaults of docs/theory.md §0.3 (210 GPa, 0.3, 0.46 m, 0.30 m) give
     /// `C_H ≈ 9.44e10 N/m^1.5`.
     ///
     /// # Errors
@@ -273,7 +273,7 @@ impl HertzContact {
     }
 
     /// Linearised contact stiffness at load P: `k_H = df/dδ = 1.5 C_H^{2/3} P^{1/3}` (N/m)
-    /// (model.md §2; ≈ 1.37 GN/m at 85 kN for the defaults). 0 for P ≤ 0.
+    /// (docs/theory.md §0.3; ≈ 1.37 GN/m at 85 kN for the defaults). 0 for P ≤ 0.
     pub fn linear_stiffness(&self, load_n: f64) -> f64 {
         if load_n > 0.0 {
             1.5 * self.c_h.powf(2.0 / 3.0) * load_n.cbrt()
@@ -304,7 +304,7 @@ impl HertzContact {
         }
     }
 
-    /// Solve the contact force of one time step (model.md §6).
+    /// Solve the contact force of one time step (docs/theory.md §4).
     ///
     /// The compression depends on the unknown current force through the instantaneous compliances
     /// of rail and wheel: `δ = δ_free − α0 f`, where `δ_free` (m) is the compression if the current
@@ -322,7 +322,7 @@ impl HertzContact {
     /// `δ_free`. Iteration stops when, between iterates, the force changes by at most
     /// `max(tolerance_n, 4ε f)` (N; the ε floor keeps a tolerance below round-off from failing) and
     /// the compression by at most `1e-12 δ_free` (so that a force far below `tolerance_n`, as in
-    /// near-loss of contact, is still solved, not just bounded); model.md suggests
+    /// near-loss of contact, is still solved, not just bounded); docs/theory.md suggests
     /// `tolerance_n = 1e-9 · P`.
     ///
     /// # Errors

@@ -20,7 +20,7 @@
 
 use crate::grid::SimulationGrid;
 use crate::params::{sig, Params};
-use crate::track::report::FD_MIN_SAMPLING_RATE_HZ;
+use crate::workspace::FD_MIN_SAMPLING_RATE_HZ;
 
 /// Estimated operations and memory of one run.
 #[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]

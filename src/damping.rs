@@ -1,11 +1,11 @@
-//! Damping laws: how a loss factor η enters a complex stiffness (model.md §2).
+//! Damping laws: how a loss factor η enters a complex stiffness (docs/theory.md §0.3).
 //!
 //! - `hysteretic`: `K* = K(1 + iη)` for ω > 0, extended to ω < 0 by Hermitian symmetry
 //!   (`K*(−ω) = conj K*(ω)`) so that impulse responses are real.
 //! - `viscous`: `K* = K(1 + iη f/f_ref)`, a dashpot `c = ηK/(2π f_ref)` in parallel with K: exactly
 //!   causal, and equal to the hysteretic value at `f = f_ref`.
 //!
-//! Time dependence `e^{iωt}` throughout (model.md §1).
+//! Time dependence `e^{iωt}` throughout (docs/theory.md §0.1).
 
 use crate::params::DampingModel;
 use num_complex::Complex64;

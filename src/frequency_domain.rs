@@ -1,4 +1,4 @@
-//! The frequency-domain reference model (Nordborg & Koh 2016, as in paper §3.1; model.md §8).
+//! The frequency-domain reference model (Nordborg & Koh 2016, as in paper §3.1; docs/theory.md §6).
 //!
 //! Linear system, linearised contact stiffness `k_H = 1.5 C_H^{2/3} P^{1/3}`, no speed effects:
 //! `F(ω) = R(ω)/(α_r + α_w + 1/k_H)`, hence `S_FF = S_rr/|α_r + α_w + 1/k_H|²`, with
@@ -9,15 +9,13 @@
 //! The rail receptance α_r is the receptance of the *same causal kernel* the time-domain loop uses
 //! (the stationary, v = 0, kernel of [`crate::track::moving`], hold removed), so a time-minus-
 //! frequency difference contains no damping-construction artefact. It varies along the bay; two
-//! readings are offered (model.md §8):
+//! readings are offered (docs/theory.md §6):
 //! - reading A ("freq", mechanism (a)): α_r is the bay average of the complex receptance;
 //! - reading B ("local", mechanism (b), quasi-static parametric): the force PSD is averaged over
 //!   load positions, each with its own α_r(ξ).
 
-use crate::params::Params;
-use crate::simulation::{contact_law, roughness_psd, wheel_modes, SimulationError};
+use crate::model::Model;
 use crate::track::moving::MovingIrfTable;
-use crate::wheel::point_receptance;
 use num_complex::Complex64;
 use std::f64::consts::PI;
 
@@ -46,21 +44,15 @@ pub fn local_receptances(stationary: &MovingIrfTable, frequency_hz: &[f64]) -> V
 /// `local[q][i]` the stationary causal rail receptance of load position q at `frequency_hz[i]`
 /// ([`local_receptances`]).
 ///
-/// # Errors
-/// An invalid contact geometry or roughness spectrum.
-pub fn frequency_domain(
-    params: &Params,
-    local: &[Vec<Complex64>],
-    frequency_hz: &[f64],
-) -> Result<FrequencyDomainSpectra, SimulationError> {
-    let k_h = contact_law(params)?.linear_stiffness(params.wheel.preload_n);
-    let psd = roughness_psd(params)?;
-    let modes = wheel_modes(params);
+pub fn frequency_domain(model: &Model, local: &[Vec<Complex64>], frequency_hz: &[f64]) -> FrequencyDomainSpectra {
+    let k_h = model.contact_stiffness_n_per_m();
+    let psd = &model.roughness;
+    let speed = model.speed_m_s();
     let q_count = local.len();
     let mut out = FrequencyDomainSpectra::default();
     for (i, &f) in frequency_hz.iter().enumerate() {
         let s_rr = match (&psd, f > 0.0) {
-            (Some(p), true) => p.frequency_density(f, params.speed_m_s),
+            (Some(p), true) => p.frequency_density(f, speed),
             _ => 0.0,
         };
         if f <= 0.0 {
@@ -79,7 +71,7 @@ pub fn frequency_domain(
         }
         let omega = 2.0 * PI * f;
         let w2 = omega * omega;
-        let alpha_w = point_receptance(params.wheel.mass_kg, &modes, omega);
+        let alpha_w = model.wheel.point_receptance(omega);
         let alpha_c = Complex64::new(1.0 / k_h, 0.0);
         let at_f: Vec<Complex64> = local.iter().map(|row| row[i]).collect();
         let mean = at_f.iter().sum::<Complex64>() / q_count as f64;
@@ -100,5 +92,5 @@ pub fn frequency_domain(
         out.wheel_velocity_psd_local_m2_s2_per_hz.push(wl / n);
         out.roughness_psd_m2_per_hz.push(s_rr);
     }
-    Ok(out)
+    out
 }

@@ -12,8 +12,8 @@ use crate::params::{DampingModel, Params};
 use crate::pipeline::{simulate, SimulationReport};
 use crate::roughness::{ContactFilterKind, RoughnessSpectrumKind, SplitMix64};
 
-use crate::simulation::SimulationError;
-use crate::track::report::TrackTables;
+use crate::error::Error;
+use crate::workspace::Workspace;
 
 /// What happened to one random set.
 #[derive(Clone, Debug, PartialEq)]
@@ -158,7 +158,7 @@ pub fn run_one(p: &Params) -> Outcome {
         return Outcome::Refused(estimate.message);
     }
     let t0 = std::time::Instant::now();
-    let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| simulate(p, &mut TrackTables::default(), &mut None, &mut |_, _| true)));
+    let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| simulate(p, &mut Workspace::new(), &mut |_, _| true)));
     let elapsed = t0.elapsed().as_secs_f64();
     let bound = HANG_FACTOR * estimate.seconds_estimate + HANG_SLACK_S;
     if elapsed > bound {
@@ -166,11 +166,11 @@ pub fn run_one(p: &Params) -> Outcome {
     }
     match result {
         Err(_) => Outcome::Failed("panicked".into()),
-        Ok(Ok(r)) => match check_report(p, &r) {
+        Ok(Ok((r, _))) => match check_report(p, &r) {
             Ok(()) => Outcome::Passed { warnings: r.warnings.iter().map(|w| w.code.clone()).collect() },
             Err(e) => Outcome::Failed(e),
         },
-        Ok(Err(e @ (SimulationError::Implausible(_) | SimulationError::ContactLostForWholeRun | SimulationError::ModelLimit(_)))) => {
+        Ok(Err(e @ (Error::Implausible(_) | Error::ContactLostForWholeRun | Error::ModelLimit(_)))) => {
             Outcome::Reported(e.to_string())
         }
         Ok(Err(e)) => Outcome::Failed(e.to_string()),

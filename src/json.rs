@@ -31,3 +31,13 @@ mod tests {
         assert!(t.v[1].is_nan() && t.x.is_nan());
     }
 }
+
+/// A report with the stage timings of the computation beside it, serialised as the report's own keys
+/// plus `timings_s` (the form the CLI prints and the page receives). The report itself holds no
+/// timings, so two equal runs give byte-identical reports.
+#[derive(Debug, serde::Serialize)]
+pub struct WithTimings<'a, R: serde::Serialize, T: serde::Serialize> {
+    #[serde(flatten)]
+    pub report: &'a R,
+    pub timings_s: &'a T,
+}

@@ -12,11 +12,13 @@ pub mod charts;
 pub mod contact;
 pub mod cost;
 pub mod damping;
+pub mod error;
 pub mod frequency_domain;
 pub mod fuzz;
 pub mod grid;
 pub mod input;
 pub mod json;
+pub mod model;
 pub mod params;
 pub mod pipeline;
 pub mod radiation;
@@ -27,10 +29,12 @@ pub mod spectrum;
 pub mod track;
 pub mod warnings;
 pub mod wheel;
+pub mod workspace;
 
 #[cfg(target_arch = "wasm32")]
 pub mod wasm;
 
+pub use error::Error;
 pub use params::{ParamError, Params};
 
 /// Wall-clock time in seconds, for the stage timings of reports (the browser's clock in wasm).

@@ -1,7 +1,7 @@
 //! The one parameter set of the calculator, SI units throughout.
 //!
 //! Defaults are Table 1 of Nordborg (2020) and, where the paper is silent, the documented choices of
-//! `shared/model.md` §2 (each field's doc says where its default comes from). Parameters are validated
+//! `shared/docs/theory.md §0.3 (each field's doc says where its default comes from). Parameters are validated
 //! once, at the boundary ([`Params::validate`]); everything downstream takes validated parameters.
 //!
 //! Field names are part of the command-line and JSON contract (`rail.youngs_modulus_pa`, …): add, never
@@ -54,13 +54,13 @@ pub struct WheelParams {
     pub mass_kg: f64,
     /// Static wheel load P (N), includes the wheel's weight. Table 1: 85 kN.
     pub preload_n: f64,
-    /// Rolling radius R_w (m). model.md §2: 0.46 (a 920 mm wheel).
+    /// Rolling radius R_w (m). docs/theory.md §0.3: 0.46 (a 920 mm wheel).
     pub radius_m: f64,
     /// Use the rigid mass only (no elastic radial modes): the lumped-mass comparison.
     pub rigid: bool,
 }
 
-/// How loss factors enter the frequency-domain stiffnesses (model.md §2).
+/// How loss factors enter the frequency-domain stiffnesses (docs/theory.md §0.3).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum DampingModel {
@@ -76,23 +76,23 @@ pub enum DampingModel {
 pub struct DampingParams {
     /// `hysteretic` (default) or `viscous`.
     pub model: DampingModel,
-    /// Frequency at which the viscous rail damping equals η_r (Hz). model.md §2: 1000.
+    /// Frequency at which the viscous rail damping equals η_r (Hz). docs/theory.md §0.3: 1000.
     pub rail_reference_hz: f64,
-    /// Frequency at which the viscous pad damping equals η_p (Hz). model.md §2: 1000.
+    /// Frequency at which the viscous pad damping equals η_p (Hz). docs/theory.md §0.3: 1000.
     pub pad_reference_hz: f64,
-    /// Frequency at which the viscous ballast damping equals η_b (Hz). model.md §2: 100.
+    /// Frequency at which the viscous ballast damping equals η_b (Hz). docs/theory.md §0.3: 100.
     pub ballast_reference_hz: f64,
 }
 
-/// Hertzian wheel/rail contact (model.md §2, Johnson's elliptical contact).
+/// Hertzian wheel/rail contact (docs/theory.md §0.3, Johnson's elliptical contact).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct ContactParams {
-    /// Young's modulus of wheel and rail steel (Pa). model.md §2: 210 GPa.
+    /// Young's modulus of wheel and rail steel (Pa). docs/theory.md §0.3: 210 GPa.
     pub youngs_modulus_pa: f64,
-    /// Poisson's ratio of wheel and rail steel (–). model.md §2: 0.3.
+    /// Poisson's ratio of wheel and rail steel (–). docs/theory.md §0.3: 0.3.
     pub poisson_ratio: f64,
-    /// Transverse radius of the rail head (m). model.md §2: 0.30.
+    /// Transverse radius of the rail head (m). docs/theory.md §0.3: 0.30.
     pub rail_head_radius_m: f64,
 }
 
@@ -134,9 +134,9 @@ pub struct Params {
     pub damping: DampingParams,
     pub contact: ContactParams,
     pub simulation: SimulationParams,
-    /// Roughness spectrum, contact filter and random seed (model.md §2, §7).
+    /// Roughness spectrum, contact filter and random seed (docs/theory.md §0.3, §5).
     pub roughness: crate::roughness::RoughnessParams,
-    /// Sound radiation: efficiency model, air, train length (model.md §2, §9).
+    /// Sound radiation: efficiency model, air, train length (docs/theory.md §0.3, §7).
     pub radiation: crate::radiation::RadiationParams,
     /// Train speed v (m/s). Table 1: 300 km/h.
     pub speed_m_s: f64,

@@ -1,22 +1,24 @@
 //! The whole calculation chain of one run: rail kernels (cached), roughness, the time-domain loop,
 //! the frequency-domain reference model, the mechanism breakdown and the radiated sound power
-//! (issues 4 and 5). What `rollnoise simulate` prints and the page's Worker returns.
+//! (docs/theory.md §4–§7, §11). What `rollnoise simulate` prints and the page's Worker returns.
 //!
-//! Mechanisms, each on the same Welch frequency grid (model.md §8–9):
+//! Mechanisms, each on the same Welch frequency grid (docs/theory.md §6–7):
 //! - (a) `freq`: linear frequency-domain model, bay-averaged complex receptance (reading A);
 //! - (b) `local`: linear model with the receptance of each load position, force PSD averaged over
 //!   the bay (reading B, "quasi-static parametric");
 //! - (c) `time`: the full time-domain model (Hertz nonlinearity, feedback, speed, rotation);
 //! - (d) `smooth`: the time-domain model on a perfectly smooth rail (pure parametric excitation).
 
+use crate::error::Error;
 use crate::frequency_domain::{frequency_domain, FrequencyDomainSpectra};
+use crate::model::Model;
 use crate::params::Params;
 use crate::radiation::sound_power_density;
-use crate::simulation::{roughness_profile, run, step_counts, wheel_modes, History, SimulationError};
+use crate::simulation::{run, History};
 use crate::spectrum::{a_weighted_total_db, band_mean_squares, level_db, third_octave_bands, welch_psd, Quantity, ThirdOctaveBand};
-use crate::track::log_grid;
-use crate::track::report::TrackTables;
-use crate::track::Track;
+use crate::track::energy::Esd1Table;
+use crate::track::moving::MovingIrfTable;
+use crate::workspace::{Tables, Workspace, DECAY_CHECK_CONTACT_COMPLIANCE_M_PER_N, MAX_TAIL_FRACTION};
 use crate::warnings::{self, Warning};
 use serde::{Deserialize, Serialize};
 
@@ -44,7 +46,7 @@ pub struct TimeExcerpt {
     pub wheel_displacement_m: Vec<f64>,
 }
 
-/// What `rollnoise simulate` prints (fixed JSON keys: issues 4 and 5). PSDs are one-sided Welch
+/// What `rollnoise simulate` prints (its JSON keys are a fixed contract; the CLI adds `timings_s` beside them). PSDs are one-sided Welch
 /// estimates (Hann, 50 % overlap, mean removed) on `frequency_hz`; velocity PSDs are `(2πf)²` times
 /// the displacement PSDs; sound powers are per wheel (W/Hz, eq. 9 without the pass-by average).
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -132,7 +134,6 @@ pub struct SimulationReport {
     #[serde(default)]
     pub warnings: Vec<Warning>,
     pub excerpt: TimeExcerpt,
-    pub timings_s: SimulationTimings,
 }
 
 /// The grid of a run as reported (`grid` in the JSON): the grid the kernels were built on (after the
@@ -154,63 +155,9 @@ pub struct GridReport {
 }
 
 
-/// Upper frequency of the ESD1 table (Hz): just above the top band's upper edge (5.62 kHz), the same
-/// for every time grid, so ESD1 depends on the track alone (docs/theory.md §8.5). Above it (the
-/// Welch grid reaches f_s/2 ≥ 8.4 kHz) ESD1 is extrapolated log–log; no band level uses that part.
-pub const ESD1_MAX_FREQUENCY_HZ: f64 = 6_000.0;
-
-/// Bay-averaged ESD1 (8 load positions) on a log grid of 480 points from 10 Hz to `fmax_hz` (1.6 %
-/// steps) refined around the pinned–pinned peaks n² f_pp, and its values at any frequency by linear
-/// interpolation of log ESD1 in log f (constant below 10 Hz, log–log extrapolation above the grid);
-/// `tests/pipeline.rs` checks the interpolation against direct evaluation (≤ 0.1 dB).
-#[derive(Clone, Debug, PartialEq)]
-pub struct Esd1Table {
-    pub track: Track,
-    pub frequency_hz: Vec<f64>,
-    pub esd1_m3_per_n2: Vec<f64>,
-}
-
-impl Esd1Table {
-    pub fn build(track: &Track, fmax_hz: f64) -> Esd1Table {
-        let mut f = log_grid(10.0, fmax_hz.max(20.0), 480);
-        // ESD1 peaks sharply at the pinned–pinned frequencies n² f_pp: 160 more points across
-        // 0.85–1.2 of each below fmax.
-        let fpp = track.pinned_pinned_estimate_hz();
-        for n in 1..=3 {
-            let centre = (n * n) as f64 * fpp;
-            if 0.9 * centre < fmax_hz {
-                f.extend(log_grid(0.85 * centre, (1.2 * centre).min(fmax_hz), 160));
-            }
-        }
-        f.sort_by(f64::total_cmp);
-        // Points within rounding of each other (a refinement range ending at fmax) would make the
-        // interpolation divide 0/0: keep one of each cluster.
-        f.dedup_by(|b, a| (*b - *a).abs() <= 1e-9 * a.abs());
-        let v = f.iter().map(|&f| track.esd1_mean(f, 8)).collect();
-        Esd1Table { track: track.clone(), frequency_hz: f, esd1_m3_per_n2: v }
-    }
-
-    /// The upper frequency of the table (Hz).
-    pub fn max_frequency_hz(&self) -> f64 {
-        *self.frequency_hz.last().unwrap_or(&0.0)
-    }
-
-    /// ESD1 at `f` (Hz) by log–log interpolation (extrapolation beyond the last point).
-    pub fn at(&self, f: f64) -> f64 {
-        let g = &self.frequency_hz;
-        let v = &self.esd1_m3_per_n2;
-        if f <= g[0] || g.len() < 2 {
-            return v[0];
-        }
-        let i = g.partition_point(|&x| x <= f).min(g.len() - 1).max(1);
-        let t = (f.ln() - g[i - 1].ln()) / (g[i].ln() - g[i - 1].ln());
-        (v[i - 1].ln() * (1.0 - t) + v[i].ln() * t).exp()
-    }
-}
-
-fn band_levels(freqs: &[f64], psd: &[f64], bands: &[ThirdOctaveBand], q: Quantity) -> Result<Vec<f64>, SimulationError> {
+fn band_levels(freqs: &[f64], psd: &[f64], bands: &[ThirdOctaveBand], q: Quantity) -> Result<Vec<f64>, Error> {
     Ok(band_mean_squares(freqs, psd, bands)
-        .map_err(|e| SimulationError::Setup(e.to_string()))?
+        .map_err(|e| Error::Setup(e.to_string()))?
         .into_iter()
         .map(|ms| level_db(q, ms))
         .collect())
@@ -223,62 +170,52 @@ fn lwa(levels: &[f64], bands: &[ThirdOctaveBand]) -> f64 {
     a_weighted_total_db(&l, &b).unwrap_or(f64::NEG_INFINITY)
 }
 
-/// The chain of one run (module docs), reusing the cached track tables. `esd1` caches ESD1 per
-/// track. `progress(stage, fraction)` may cancel by returning false.
+/// The chain of one run (module docs) and the time each stage took, reusing the tables cached in
+/// `workspace`. `progress(stage, fraction)` may cancel by returning false.
 ///
 /// # Errors
-/// [`SimulationError`]: invalid parameters, cancellation, numerical trouble, or a result that is
-/// physically implausible ([`SimulationError::Implausible`]).
+/// [`Error`]: invalid parameters, cancellation, numerical trouble, or a result that is
+/// physically implausible ([`Error::Implausible`]).
 pub fn simulate(
     params: &Params,
-    tables: &mut TrackTables,
-    esd1: &mut Option<Esd1Table>,
+    workspace: &mut Workspace,
     progress: &mut dyn FnMut(&str, f64) -> bool,
-) -> Result<SimulationReport, SimulationError> {
-    params.validate().map_err(|e| SimulationError::Setup(e.to_string()))?;
+) -> Result<(SimulationReport, SimulationTimings), Error> {
+    let model = Model::new(params)?;
     let cost = crate::cost::estimate_run(params, crate::cost::Budget::this_platform());
     if !cost.ok {
-        return Err(SimulationError::TooExpensive(cost.message));
+        return Err(Error::TooExpensive(cost.message));
     }
     let t0 = crate::wall_clock_s();
     let mut timings = SimulationTimings::default();
-    let (table, stationary) = tables.ensure(params, progress)?;
+    workspace.kernel_tables(params, progress)?;
     timings.track_tables = crate::wall_clock_s() - t0;
+    let t = crate::wall_clock_s();
+    workspace.esd1(&model.track, progress)?;
+    timings.esd1 = crate::wall_clock_s() - t;
+    let Some(Tables { moving: table, stationary, esd1: esd }) = workspace.cached(params) else {
+        return Err(Error::Setup("the workspace lost its tables".into()));
+    };
     check_kernel_decayed(params, table)?;
 
     let t = crate::wall_clock_s();
-    let dt = table.key.time_step_s;
-    let (run_in, recorded) = step_counts(params, table.key.steps_per_bay);
-    let rough = roughness_profile(params, dt, run_in + recorded)?;
-    let modes = wheel_modes(params);
+    let (run_in, recorded) = model.step_counts();
+    let rough = model.roughness_profile(run_in + recorded)?;
     timings.roughness = crate::wall_clock_s() - t;
 
     let t = crate::wall_clock_s();
-    let h = run(params, table, &modes, &rough, run_in, recorded, &mut |x| progress("rolling", 0.9 * x))?;
+    let h = run(&model, table, &rough, run_in, recorded, &mut |x| progress("rolling", 0.9 * x))?;
     let smooth_rail = vec![0.0; run_in + recorded];
-    let hs = run(params, table, &modes, &smooth_rail, run_in, recorded, &mut |x| progress("rolling, smooth rail", 0.9 + 0.1 * x))?;
+    let hs = run(&model, table, &smooth_rail, run_in, recorded, &mut |x| progress("rolling, smooth rail", 0.9 + 0.1 * x))?;
     timings.time_stepping = crate::wall_clock_s() - t;
 
     let t = crate::wall_clock_s();
-    let track = Track::new(params);
-    let fmax = ESD1_MAX_FREQUENCY_HZ;
-    let fits = |e: &Esd1Table| e.track == track && e.max_frequency_hz() == fmax;
-    if !esd1.as_ref().is_some_and(fits) {
-        if !progress("ESD1", 0.0) {
-            return Err(SimulationError::Cancelled);
-        }
-        *esd1 = Some(Esd1Table::build(&track, fmax));
-    }
-    let esd = esd1.as_ref().unwrap();
-    timings.esd1 = crate::wall_clock_s() - t;
-
-    let t = crate::wall_clock_s();
-    let mut report = assemble(params, &h, &hs, table, stationary, esd, run_in, recorded, timings)?;
-    report.timings_s.spectra = crate::wall_clock_s() - t;
-    report.timings_s.total = crate::wall_clock_s() - t0;
+    let mut report = assemble(&model, &h, &hs, table, stationary, esd, run_in, recorded)?;
     report.warnings = plausibility(params, &report, table)?;
+    timings.spectra = crate::wall_clock_s() - t;
+    timings.total = crate::wall_clock_s() - t0;
     progress("done", 1.0);
-    Ok(report)
+    Ok((report, timings))
 }
 
 /// [`crate::track::moving::MovingIrfTable::tail_fraction`] above which a run is refused: the kernel
@@ -291,13 +228,13 @@ pub const MAX_VISCOUS_WRAPPED_FRACTION: f64 = 0.05;
 
 /// Refuse a kernel that has not decayed within the longest IRF (docs/theory.md §8.3): a lightly damped
 /// track rings for longer than the grid can hold, and the truncated kernel would give wrong forces.
-fn check_kernel_decayed(params: &Params, table: &crate::track::moving::MovingIrfTable) -> Result<(), SimulationError> {
+fn check_kernel_decayed(params: &Params, table: &MovingIrfTable) -> Result<(), Error> {
     use crate::params::sig;
-    let tail = table.tail_fraction(crate::track::report::DECAY_CHECK_CONTACT_COMPLIANCE_M_PER_N);
+    let tail = table.tail_fraction(DECAY_CHECK_CONTACT_COMPLIANCE_M_PER_N);
     let wrapped = params.damping.model == crate::params::DampingModel::Viscous
         && table.noncausal_energy_fraction > MAX_VISCOUS_WRAPPED_FRACTION;
     if tail > MAX_TAIL_FRACTION_FOR_A_RUN || wrapped {
-        return Err(SimulationError::ModelLimit(format!(
+        return Err(Error::ModelLimit(format!(
             "the rail's moving impulse response has not decayed within {} s (its last quarter changes the contact \
              force by {} %{}): the track is too lightly damped for the time domain's longest kernel; raise \
              rail.loss_factor, support.pad_loss_factor or support.ballast_loss_factor (for the viscous law, lower \
@@ -333,11 +270,11 @@ pub const EXCESS_WARNING_DB: f64 = 6.0;
 
 /// Checks a finished run against what a passive system can do; returns the warnings, or an error for
 /// a result that cannot be physics (docs/theory.md §10.1).
-fn plausibility(params: &Params, r: &SimulationReport, table: &crate::track::moving::MovingIrfTable) -> Result<Vec<Warning>, SimulationError> {
+fn plausibility(params: &Params, r: &SimulationReport, table: &MovingIrfTable) -> Result<Vec<Warning>, Error> {
     use crate::params::sig;
     let p = params.wheel.preload_n;
     let implausible = |what: String| {
-        Err(SimulationError::Implausible(format!(
+        Err(Error::Implausible(format!(
             "{what}; this is numerical trouble, not a result (parameters: speed {} km/h, pads {} MN/m, \
              spacing {} m, grid {} steps per bay)",
             sig(params.speed_m_s * 3.6),
@@ -455,11 +392,11 @@ fn roughness_coverage(params: &Params) -> Option<String> {
 
 /// Warnings about the numerical grid and the operating point, shared by the track and simulation
 /// reports.
-pub fn grid_warnings(params: &Params, table: &crate::track::moving::MovingIrfTable) -> Vec<Warning> {
+pub fn grid_warnings(params: &Params, table: &MovingIrfTable) -> Vec<Warning> {
     use crate::params::sig;
     let mut w = Vec::new();
-    let tail = table.tail_fraction(crate::track::report::DECAY_CHECK_CONTACT_COMPLIANCE_M_PER_N);
-    if tail > crate::track::report::MAX_TAIL_FRACTION {
+    let tail = table.tail_fraction(DECAY_CHECK_CONTACT_COMPLIANCE_M_PER_N);
+    if tail > MAX_TAIL_FRACTION {
         w.push(Warning::new(
             warnings::IRF_NOT_DECAYED,
             format!(
@@ -471,15 +408,14 @@ pub fn grid_warnings(params: &Params, table: &crate::track::moving::MovingIrfTab
         ));
     }
     if !params.wheel.rigid {
-        let omega = crate::wheel::rotation_rad_s(params.speed_m_s, params.wheel.radius_m);
-        let (_, quasi) = crate::simulation::split_wheel_modes(&wheel_modes(params), omega, table.key.time_step_s);
+        let (_, quasi) = crate::wheel::Wheel::new(params).split_modes(table.key.time_step_s);
         if !quasi.is_empty() {
             w.push(Warning::new(
                 warnings::WHEEL_MODES_QUASI_STATIC,
                 format!(
                     "{} wheel mode(s) above {} Hz (0.4 × the sampling rate) act as static compliance in the time domain",
                     quasi.len(),
-                    sig(crate::simulation::MAX_DYNAMIC_MODE_FRACTION_OF_FS / table.key.time_step_s)
+                    sig(crate::wheel::MAX_DYNAMIC_MODE_FRACTION_OF_FS / table.key.time_step_s)
                 ),
             ));
         }
@@ -511,18 +447,18 @@ pub fn grid_warnings(params: &Params, table: &crate::track::moving::MovingIrfTab
 
 #[allow(clippy::too_many_arguments)]
 fn assemble(
-    params: &Params,
+    model: &Model,
     h: &History,
     hs: &History,
-    table: &crate::track::moving::MovingIrfTable,
-    stationary: &crate::track::moving::MovingIrfTable,
+    table: &MovingIrfTable,
+    stationary: &MovingIrfTable,
     esd: &Esd1Table,
     run_in: usize,
     recorded: usize,
-    timings: SimulationTimings,
-) -> Result<SimulationReport, SimulationError> {
+) -> Result<SimulationReport, Error> {
+    let params = &model.params;
     let noncausal = table.noncausal_energy_fraction;
-    let err = |e: crate::spectrum::SpectrumError| SimulationError::Setup(e.to_string());
+    let err = |e: crate::spectrum::SpectrumError| Error::Setup(e.to_string());
     let fs = 1.0 / h.time_step_s;
     let seg = params.simulation.welch_segment.min(recorded.next_power_of_two() / 2).max(64);
     let pf = welch_psd(&h.force_n, fs, seg).map_err(err)?;
@@ -540,7 +476,7 @@ fn assemble(
     for row in &mut local {
         row.truncate(seg / 2 + 1);
     }
-    let fd = frequency_domain(params, &local[..], &freqs)?;
+    let fd = frequency_domain(model, &local[..], &freqs);
     let esd_grid: Vec<f64> = freqs.iter().map(|&f| esd.at(f)).collect();
     let rad = &params.radiation;
     let width = params.rail.foot_width_m;
@@ -609,7 +545,7 @@ fn assemble(
         grid: GridReport {
             grid: crate::grid::SimulationGrid::of_key(&table.key, params.simulation.irf_length_s.is_none()),
             irf_transform_step_hz: table.key.effective_frequency_step_hz(),
-            irf_tail_fraction: table.tail_fraction(crate::track::report::DECAY_CHECK_CONTACT_COMPLIANCE_M_PER_N),
+            irf_tail_fraction: table.tail_fraction(DECAY_CHECK_CONTACT_COMPLIANCE_M_PER_N),
             frequency_domain_time_step_s: stationary.key.time_step_s,
             esd1_max_frequency_hz: esd.max_frequency_hz(),
             run_in_steps: run_in,
@@ -622,6 +558,5 @@ fn assemble(
             rail_displacement_m: h.rail_displacement_m[..excerpt_len].to_vec(),
             wheel_displacement_m: h.wheel_displacement_m[..excerpt_len].to_vec(),
         },
-        timings_s: timings,
     })
 }

@@ -1,4 +1,4 @@
-//! Sound radiated by the rail's vertical vibration (paper eqs. 8–9; model.md §9).
+//! Sound radiated by the rail's vertical vibration (paper eqs. 8–9; docs/theory.md §7).
 //!
 //! Per wheel, `W(f) = ρ0 c0 σ(f) w ω² S_FF(f) ESD1(f)` (W/Hz): the contact-force PSD `S_FF` (N²/Hz)
 //! times the rail's vibration energy per unit force integrated along the rail, `ESD1` (m³/N²,
@@ -9,7 +9,7 @@
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
-/// Radiation-efficiency model (model.md §2).
+/// Radiation-efficiency model (docs/theory.md §0.3).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Efficiency {
@@ -19,15 +19,15 @@ pub enum Efficiency {
     Unity,
 }
 
-/// Air and radiation parameters (model.md §2 defaults).
+/// Air and radiation parameters (docs/theory.md §0.3 defaults).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct RadiationParams {
     /// `cylinder` (default) or `unity`.
     pub efficiency: Efficiency,
-    /// Air density ρ0 (kg/m³). model.md §2: 1.21.
+    /// Air density ρ0 (kg/m³). docs/theory.md §0.3: 1.21.
     pub air_density_kg_m3: f64,
-    /// Speed of sound c0 (m/s). model.md §2: 343.
+    /// Speed of sound c0 (m/s). docs/theory.md §0.3: 343.
     pub sound_speed_m_s: f64,
     /// Train length for the pass-by average of eq. 9 (m). Not in the paper: 200 m (an 8-car
     /// high-speed train) is the default.

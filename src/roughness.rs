@@ -1,4 +1,4 @@
-//! Rail/wheel roughness: band spectra, contact filters, profile synthesis (model.md §2, §7; paper §2.4).
+//! Rail/wheel roughness: band spectra, contact filters, profile synthesis (docs/theory.md §0.3, §5; paper §2.4).
 //!
 //! **Bands.** Roughness is given in third-octave wavelength bands, levels `L` in dB re 1 µm. Bands are
 //! base 10 in wavenumber `κ = 1/λ` (cycles/m): band n has centre `κ_c = 10^(n/10)` m⁻¹ and edges
@@ -7,7 +7,7 @@
 //!
 //! **Spectra.** [`RoughnessBands::iso3095`]: the ISO 3095:2013 / TSI limit with an offset (default
 //! +3 dB), 17.1 dB flat from 2000 mm to 400 mm and the CNOSSOS-EU class E extension to 0.8 mm, exactly
-//! as model.md §2; [`RoughnessBands::smooth`]; [`RoughnessBands::from_wavelengths_mm`] (user bands).
+//! as docs/theory.md §0.3; [`RoughnessBands::smooth`]; [`RoughnessBands::from_wavelengths_mm`] (user bands).
 //!
 //! **Contact filters** ([`ContactFilter`], applied to the roughness *level*, i.e. to the PSD in dB):
 //! none; the CNOSSOS-EU A3 contact filter of a 920 mm wheel, interpolated linearly in load (in dB);
@@ -15,7 +15,7 @@
 //! roughness averaged over the Hertz half-length `a` along the rail at the preload (the
 //! transform of the parabolic weight `(3/4a)(1 − s²/a²)`, |s| < a), applied as `|H|²` to the PSD.
 //!
-//! **PSD** ([`RoughnessPsd`], model.md §7): each band's mean square `10^(L/10)` µm² spread evenly
+//! **PSD** ([`RoughnessPsd`], docs/theory.md §5): each band's mean square `10^(L/10)` µm² spread evenly
 //! over its wavenumber width, nothing outside the bands (in particular nothing beyond the 2000 mm
 //! band), times the contact filter: `S_κ(κ)` in m²/(cycle/m) = m³, one-sided. In frequency at speed
 //! v, `S_rr(f) = S_κ(f/v)/v` (m²/Hz); the band mean square at `f_c = v/λ_c` is the same number.
@@ -23,7 +23,7 @@
 //! **Synthesis** ([`RoughnessPsd::synthesize`]): a profile sampled at `dx = vΔt`, periodic over a
 //! power-of-two FFT length, with deterministic bin amplitudes (the PSD integrated over each bin)
 //! and random phases from a seeded [`SplitMix64`]; inverse FFT; metres, positive where material
-//! stands up (model.md §1).
+//! stands up (docs/theory.md §0.1).
 
 use crate::spectrum::{self, Quantity};
 use num_complex::Complex64;
@@ -111,7 +111,7 @@ pub fn wavenumber_band_index(wavelength_mm: f64) -> Result<i32, RoughnessError> 
     Ok(n as i32)
 }
 
-/// ISO 3095:2013 / TSI limit, dB re 1 µm, bands n = −3 (2000 mm) … 31 (0.8 mm), model.md §2:
+/// ISO 3095:2013 / TSI limit, dB re 1 µm, bands n = −3 (2000 mm) … 31 (0.8 mm), docs/theory.md §0.3:
 /// 17.1 dB flat 2000 … 400 mm, the ISO 3095 table 315 … 3.15 mm, the CNOSSOS-EU class E
 /// extension 2.5 … 0.8 mm. (The same numbers are CNOSSOS-EU Table G-1b column "E" as replaced by
 /// Delegated Directive (EU) 2021/1226.)
@@ -164,7 +164,7 @@ pub const CNOSSOS_A3_920MM_DB: [(f64, [f64; 35]); 3] = [
 ];
 
 /// CNOSSOS-EU A3 contact filter (dB, ≤ 0) of a 920 mm wheel at wheel load `wheel_load_n` (N) in band n:
-/// linear interpolation in load, in dB, between the tabulated 25, 50 and 100 kN rows (model.md §2:
+/// linear interpolation in load, in dB, between the tabulated 25, 50 and 100 kN rows (docs/theory.md §0.3:
 /// the 50 and 100 kN rows for the default 85 kN, `A = A50 + (A100 − A50)(P − 50 kN)/50 kN`), held
 /// constant below 25 kN and above 100 kN (no extrapolation). `None` outside n = −3 … 31.
 pub fn cnossos_contact_filter_db(wheel_load_n: f64, band_index: i32) -> Option<f64> {
@@ -195,7 +195,7 @@ pub fn analytic_contact_filter_amplitude(x: f64) -> f64 {
     }
 }
 
-/// Which contact filter, as a parameter (model.md §2).
+/// Which contact filter, as a parameter (docs/theory.md §0.3).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum ContactFilterKind {
@@ -282,7 +282,7 @@ fn gauss_legendre_8(f: impl Fn(f64) -> f64, a: f64, b: f64) -> f64 {
     h * X.iter().zip(&W).map(|(x, w)| w * (f(c - h * x) + f(c + h * x))).sum::<f64>()
 }
 
-/// A roughness spectrum in third-octave wavenumber bands, levels in dB re 1 µm (model.md §2).
+/// A roughness spectrum in third-octave wavenumber bands, levels in dB re 1 µm (docs/theory.md §0.3).
 #[derive(Clone, Debug, PartialEq)]
 pub struct RoughnessBands {
     /// (band number n, level dB re 1 µm), n ascending (wavelength descending), unique.
@@ -312,7 +312,7 @@ impl RoughnessBands {
     ///
     /// # Errors
     /// Different lengths; a non-finite level; a wavelength that is not a band centre; a band
-    /// outside 2000 mm … 0.8 mm (model.md §7: nothing beyond the 2000 mm band); a repeated band.
+    /// outside 2000 mm … 0.8 mm (docs/theory.md §5: nothing beyond the 2000 mm band); a repeated band.
     pub fn from_wavelengths_mm(wavelengths_mm: &[f64], levels_db: &[f64]) -> Result<Self, RoughnessError> {
         if wavelengths_mm.len() != levels_db.len() {
             return Err(RoughnessError::InvalidSpectrum {
@@ -357,7 +357,7 @@ impl RoughnessBands {
     }
 }
 
-/// The one-sided wavenumber PSD of a band spectrum after a contact filter (model.md §7).
+/// The one-sided wavenumber PSD of a band spectrum after a contact filter (docs/theory.md §5).
 #[derive(Clone, Debug, PartialEq)]
 pub struct RoughnessPsd {
     /// (band, unfiltered density m³ = m²/(cycle/m)), wavelength descending.
@@ -425,7 +425,7 @@ impl RoughnessPsd {
     }
 
     /// Roughness PSD in frequency at speed v (m/s): `S_rr(f) = S_κ(f/v)/v` (m²/Hz), f ≥ 0 in Hz
-    /// (model.md §7, for the frequency-domain model §8).
+    /// (docs/theory.md §5, for the frequency-domain model §8).
     pub fn frequency_density(&self, frequency_hz: f64, speed_m_s: f64) -> f64 {
         self.density(frequency_hz / speed_m_s) / speed_m_s
     }
@@ -436,7 +436,7 @@ impl RoughnessPsd {
         self.integral(lo_hz / speed_m_s, hi_hz / speed_m_s)
     }
 
-    /// Synthesise a profile (model.md §7) at spacing `dx_m` (m; `vΔt` for the simulation) with at
+    /// Synthesise a profile (docs/theory.md §5) at spacing `dx_m` (m; `vΔt` for the simulation) with at
     /// least `min_samples` samples.
     ///
     /// The FFT length is `N = max(min_samples, 2).next_power_of_two()`; the profile is periodic over
@@ -564,13 +564,13 @@ pub enum RoughnessSpectrumKind {
     Custom,
 }
 
-/// Roughness parameters (proposed `roughness` section of `Params`; model.md §2, §7).
+/// Roughness parameters (the `roughness` section of `Params`; docs/theory.md §0.3, §5).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct RoughnessParams {
     /// `iso3095` (default), `smooth` or `custom`.
     pub spectrum: RoughnessSpectrumKind,
-    /// Offset added to the ISO 3095 limit (dB); model.md §2 default +3 (the paper also uses −10).
+    /// Offset added to the ISO 3095 limit (dB); docs/theory.md §0.3 default +3 (the paper also uses −10).
     /// Not applied to a custom spectrum.
     pub offset_db: f64,
     /// Custom spectrum: wavelength band centres (mm), 2000 … 0.8.

@@ -1,5 +1,5 @@
 //! The time-stepping loop: a wheel rolling at speed v over the periodically supported rail
-//! (paper §2.3, eqs. 5–7; model.md §6).
+//! (paper §2.3, eqs. 5–7; docs/theory.md §4).
 //!
 //! # Scheme
 //! Time `t_k = kΔt` with `Δt = L/(v·steps_per_bay)`, so that the load position repeats every bay.
@@ -22,10 +22,10 @@
 //! Before t = 0 a static load f = P has always been rolling (the convolution history is P), the
 //! wheel is at rest at the static compression. The first `run_in_bays` bays are discarded.
 
-use crate::contact::HertzContact;
-use crate::params::Params;
-use crate::track::moving::{Cancelled, MovingIrfTable};
-use crate::wheel::{rotation_rad_s, ElasticWheelStepper, RigidWheelStepper, WheelMode};
+use crate::error::Error;
+use crate::model::Model;
+use crate::track::moving::MovingIrfTable;
+use crate::wheel::{ElasticWheelStepper, RigidWheelStepper};
 
 /// Newton tolerance on the contact force (N): 1e-9 of the preload.
 pub const FORCE_TOLERANCE_RELATIVE: f64 = 1e-9;
@@ -60,53 +60,6 @@ pub struct History {
     pub wheel_velocity_change_m_s: f64,
     /// The contact force of the step before the record (N), for the momentum balance's end term.
     pub force_before_record_n: f64,
-}
-
-/// Why a run produced no result.
-#[derive(Clone, Debug, PartialEq)]
-#[non_exhaustive]
-pub enum SimulationError {
-    Cancelled,
-    /// The Newton iteration failed at `step`.
-    NoConvergence { step: usize, message: String },
-    /// NaN or infinity appeared at `step`.
-    NotFinite { step: usize },
-    /// The wheel lost contact for the whole recorded run.
-    ContactLostForWholeRun,
-    /// The inputs could not be set up (message says which).
-    Setup(String),
-    /// The run finished but its result cannot be physics (message says what and why).
-    Implausible(String),
-    /// The run would exceed the platform's time or memory budget (message says which settings to lower).
-    TooExpensive(String),
-    /// The inputs are valid one by one but outside what the time-domain model can represent (message
-    /// says why and what to change).
-    ModelLimit(String),
-}
-
-impl std::fmt::Display for SimulationError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            SimulationError::Cancelled => write!(f, "cancelled"),
-            SimulationError::NoConvergence { step, message } => {
-                write!(f, "contact force did not converge at step {step}: {message}")
-            }
-            SimulationError::NotFinite { step } => write!(f, "numerical trouble: a non-finite value at step {step}"),
-            SimulationError::ContactLostForWholeRun => write!(f, "the wheel lost contact for the whole run"),
-            SimulationError::Setup(m) => write!(f, "{m}"),
-            SimulationError::Implausible(m) => write!(f, "implausible result: {m}"),
-            SimulationError::TooExpensive(m) => write!(f, "{m}"),
-            SimulationError::ModelLimit(m) => write!(f, "{m}"),
-        }
-    }
-}
-
-impl std::error::Error for SimulationError {}
-
-impl From<Cancelled> for SimulationError {
-    fn from(_: Cancelled) -> Self {
-        SimulationError::Cancelled
-    }
 }
 
 /// The rail kernel expanded to every step position in the bay and laid out for the loop:
@@ -174,33 +127,45 @@ fn trigonometric_interpolation(q_count: usize, stride: usize) -> Vec<Vec<f64>> {
         .collect()
 }
 
-/// Run the rolling simulation for `recorded_steps` after `run_in_steps`, with roughness
-/// `roughness_m[k]` under the wheel at step k (length ≥ run-in + recorded) and the wheel's elastic
-/// radial `modes` (empty for a rigid wheel). `progress(fraction)` may cancel by returning false.
+/// Run the rolling simulation of `model` for `recorded_steps` after `run_in_steps`, with roughness
+/// `roughness_m[k]` under the wheel at step k (length ≥ run-in + recorded), on the rail kernel
+/// `table` of the model's track and grid. `progress(fraction)` may cancel by returning false.
 ///
 /// # Errors
-/// [`SimulationError`] for cancellation, non-convergence, non-finite values or loss of contact
-/// throughout.
+/// [`Error`] for cancellation, non-convergence, non-finite values, loss of contact throughout, or
+/// a table of another track or grid ([`Error::Setup`]).
 pub fn run(
-    params: &Params,
+    model: &Model,
     table: &MovingIrfTable,
-    modes: &[WheelMode],
     roughness_m: &[f64],
     run_in_steps: usize,
     recorded_steps: usize,
     progress: &mut dyn FnMut(f64) -> bool,
-) -> Result<History, SimulationError> {
-    let dt = table.key.time_step_s;
+) -> Result<History, Error> {
+    let params = &model.params;
+    let grid = &model.grid;
+    let key = &table.key;
+    if key.track != model.track
+        || key.speed_m_s != model.speed_m_s()
+        || key.steps_per_bay != grid.steps_per_bay
+        || key.positions_per_bay != grid.irf_positions_per_bay
+        || key.time_step_s != grid.time_step_s
+    {
+        return Err(Error::Setup(
+            "the rail kernel table was built for another track, speed or time grid than the model's".into(),
+        ));
+    }
+    let dt = grid.time_step_s;
     let kernel = RailKernel::new(table);
     let total = run_in_steps + recorded_steps;
     if roughness_m.len() < total {
-        return Err(SimulationError::Setup(format!(
+        return Err(Error::Setup(format!(
             "roughness profile has {} samples, the run needs {total}",
             roughness_m.len()
         )));
     }
-    let p_n = params.wheel.preload_n;
-    let hertz = contact_law(params)?;
+    let p_n = model.wheel.preload_n;
+    let hertz = &model.contact;
     let lags = kernel.lags;
 
     // Force history with M−1 samples of the static load before t = 0.
@@ -216,19 +181,19 @@ pub fn run(
     // wheel deflected by P, wheel mass at rest where these close the contact.
     let static_rail = history(&force, 0) + kernel.lag0[0] * p_n;
     let delta0 = hertz.compression(p_n);
-    let omega = rotation_rad_s(params.speed_m_s, params.wheel.radius_m);
-    let (dynamic, quasi_static) = split_wheel_modes(modes, omega, dt);
+    let omega = model.wheel.rotation_rad_s;
+    let (dynamic, quasi_static) = model.wheel.split_modes(dt);
     // Modes too high for the time step act as their static compliance, instantaneously.
     let residual: f64 = quasi_static.iter().map(|m| 1.0 / (m.modal_mass_kg * m.omega() * m.omega())).sum();
     let mut elastic = if dynamic.is_empty() {
         None
     } else {
-        Some(ElasticWheelStepper::new(&dynamic, omega, dt, p_n).map_err(|e| SimulationError::Setup(e.to_string()))?)
+        Some(ElasticWheelStepper::new(&dynamic, omega, dt, p_n).map_err(|e| Error::Setup(e.to_string()))?)
     };
     let u_w0 = elastic.as_ref().map_or(0.0, |e| e.displacement()) + residual * p_n;
     let y_m0 = delta0 + u_w0 + static_rail - roughness_m[0];
-    let mut mass = RigidWheelStepper::new(params.wheel.mass_kg, p_n, dt, y_m0)
-        .map_err(|e| SimulationError::Setup(e.to_string()))?;
+    let mut mass = RigidWheelStepper::new(model.wheel.mass_kg, p_n, dt, y_m0)
+        .map_err(|e| Error::Setup(e.to_string()))?;
 
     let mut out = History {
         time_step_s: dt,
@@ -252,7 +217,7 @@ pub fn run(
     let alpha_fixed = -mass.instantaneous_coefficient() + elastic.as_ref().map_or(0.0, |e| e.instantaneous_compliance()) + residual;
     let worst = kernel.lag0.iter().fold(f64::INFINITY, |a, &w| a.min(w + alpha_fixed));
     if worst.is_nan() || worst <= 0.0 {
-        return Err(SimulationError::ModelLimit(format!(
+        return Err(Error::ModelLimit(format!(
             "the rail kernel's instantaneous compliance at the contact comes out negative ({} m/N), so the contact \
              equation has no unique solution. With the {} damping law, rail.loss_factor = {}, support.pad_loss_factor = \
              {} and support.ballast_loss_factor = {} ({} % of the kernel's energy before the impulse), and a static \
@@ -274,7 +239,7 @@ pub fn run(
     let mut f_prev = p_n;
     for k in 0..total {
         if k % 2048 == 0 && !progress(k as f64 / total as f64) {
-            return Err(SimulationError::Cancelled);
+            return Err(Error::Cancelled);
         }
         if k == run_in_steps {
             v_start = mass.velocity();
@@ -291,13 +256,13 @@ pub fn run(
         let alpha0 = -mass.instantaneous_coefficient() + alpha_w + alpha_r;
         let sol = hertz
             .solve_step(delta_free, alpha0, Some(f_prev), tolerance, MAX_NEWTON_ITERATIONS)
-            .map_err(|e| SimulationError::NoConvergence { step: k, message: e.to_string() })?;
+            .map_err(|e| Error::NoConvergence { step: k, message: e.to_string() })?;
         let f = sol.force_n;
         let y_m = mass.advance(f);
         let u_w = elastic.as_mut().map_or(0.0, |e| e.advance(f)) + residual * f;
         let y_r = r_free + alpha_r * f;
         if !(f.is_finite() && y_m.is_finite() && y_r.is_finite() && u_w.is_finite()) {
-            return Err(SimulationError::NotFinite { step: k });
+            return Err(Error::NotFinite { step: k });
         }
         force.push(f);
         f_prev = f;
@@ -315,85 +280,9 @@ pub fn run(
     out.wheel_velocity_change_m_s = mass.velocity() - v_start;
     progress(1.0);
     if recorded_steps > 0 && out.contact_loss_steps == recorded_steps {
-        return Err(SimulationError::ContactLostForWholeRun);
+        return Err(Error::ContactLostForWholeRun);
     }
     Ok(out)
-}
-
-/// Highest modal frequency, as a fraction of the sampling rate, that the loop steps dynamically.
-///
-/// The modal recursion is exact for a force that is linear over each step, but a lightly damped mode
-/// above the Nyquist frequency aliases to a negative frequency, where the sampled receptance has the
-/// wrong sign of dissipation: coupled through the stiff contact spring, the loop then gains energy
-/// every step (the 100 km/h blow-up of an elastic wheel on a coarse grid). Modes whose frequency seen
-/// by the contact, `f_r + nΩ/2π`, lies above `0.4 f_s` (well inside the Nyquist limit) are therefore
-/// represented by their static compliance `1/(m_r ω_r²)` (docs/theory.md §3.1). The automatic grid
-/// samples at ≥ 16.9 kHz, so every mode of the default table (≤ 4.7 kHz) is stepped dynamically.
-pub const MAX_DYNAMIC_MODE_FRACTION_OF_FS: f64 = 0.4;
-
-/// The modes the loop steps dynamically and those it treats as static compliance (see
-/// [`MAX_DYNAMIC_MODE_FRACTION_OF_FS`]), for rotation `rotation_rad_s` and time step `dt_s`.
-pub fn split_wheel_modes(modes: &[WheelMode], rotation_rad_s: f64, dt_s: f64) -> (Vec<WheelMode>, Vec<WheelMode>) {
-    let limit = MAX_DYNAMIC_MODE_FRACTION_OF_FS / dt_s;
-    modes.iter().cloned().partition(|m| {
-        m.frequency_hz + m.nodal_diameters as f64 * rotation_rad_s / (2.0 * std::f64::consts::PI) <= limit
-    })
-}
-
-/// Steps of run-in and of the recorded part for a parameter set (whole bays of `steps_per_bay`).
-pub fn step_counts(params: &Params, steps_per_bay: usize) -> (usize, usize) {
-    let s = steps_per_bay;
-    let bays = (params.simulation.duration_s * params.speed_m_s / params.support.spacing_m).ceil() as usize;
-    (params.simulation.run_in_bays * s, bays.max(1) * s)
-}
-
-/// The Hertz contact of a parameter set (wheel radius, rail-head radius, steel).
-///
-/// # Errors
-/// A message if the geometry is invalid.
-pub fn contact_law(params: &Params) -> Result<HertzContact, SimulationError> {
-    let c = &params.contact;
-    HertzContact::new(c.youngs_modulus_pa, c.poisson_ratio, params.wheel.radius_m, c.rail_head_radius_m)
-        .map_err(|e| SimulationError::Setup(e.to_string()))
-}
-
-/// The roughness PSD after the contact filter at the preload (model.md §7); `None` for a smooth rail.
-///
-/// # Errors
-/// A message if the spectrum is invalid.
-pub fn roughness_psd(params: &Params) -> Result<Option<crate::roughness::RoughnessPsd>, SimulationError> {
-    if params.roughness.spectrum == crate::roughness::RoughnessSpectrumKind::Smooth {
-        return Ok(None);
-    }
-    let half_length = contact_law(params)?.ellipse(params.wheel.preload_n).half_length_along_rail_m;
-    params
-        .roughness
-        .psd(params.wheel.preload_n, half_length)
-        .map(Some)
-        .map_err(|e| SimulationError::Setup(e.to_string()))
-}
-
-/// The roughness under the wheel at every step of `time_step_s` (m): synthesized from the spectrum
-/// with the seed, or zero for a smooth rail.
-///
-/// # Errors
-/// A message if the spectrum cannot be synthesized.
-pub fn roughness_profile(params: &Params, time_step_s: f64, steps: usize) -> Result<Vec<f64>, SimulationError> {
-    let Some(psd) = roughness_psd(params)? else {
-        return Ok(vec![0.0; steps]);
-    };
-    let dx = params.speed_m_s * time_step_s;
-    let profile = psd.synthesize(dx, steps, params.roughness.seed).map_err(|e| SimulationError::Setup(e.to_string()))?;
-    Ok((0..steps).map(|j| profile.at(j)).collect())
-}
-
-/// The wheel's elastic modes for a parameter set: none for `wheel.rigid`, else the indicative table.
-pub fn wheel_modes(params: &Params) -> Vec<WheelMode> {
-    if params.wheel.rigid {
-        Vec::new()
-    } else {
-        crate::wheel::WheelModeTable::indicative().modes
-    }
 }
 
 #[cfg(test)]

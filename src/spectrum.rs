@@ -1,4 +1,4 @@
-//! Spectral estimation, third-octave bands, A-weighting and levels (model.md §1, §9).
+//! Spectral estimation, third-octave bands, A-weighting and levels (docs/theory.md §0.1, §7).
 //!
 //! - [`welch_psd`]: one-sided Welch PSD (Hann window, 50 % overlap, record mean removed), normalised so
 //!   that `Σ_k PSD_k Δf = variance` (Parseval); [`periodogram_psd`]: the same with one rectangular
@@ -8,7 +8,7 @@
 //!   `f_c·10^(±1/20)`; [`band_mean_squares`] integrates a narrow-band PSD over the band edges with
 //!   partial-bin weighting, so that contiguous bands conserve energy exactly.
 //! - [`a_weighting_db`]: IEC 61672-1 Annex E, `A(f) = 20 lg R_A(f) − A1000`.
-//! - [`level_db`] / [`from_level_db`] with the references of model.md §1, and [`energetic_sum_db`].
+//! - [`level_db`] / [`from_level_db`] with the references of docs/theory.md §0.1, and [`energetic_sum_db`].
 //!
 //! The band functions do not care what the axis is: the same code serves frequency (Hz) and
 //! wavenumber (cycles/m, roughness, see `roughness`).
@@ -88,7 +88,7 @@ fn check_signal(signal: &[f64], sample_rate_hz: f64) -> Result<(), SpectrumError
     Ok(())
 }
 
-/// One-sided Welch PSD estimate (model.md §1).
+/// One-sided Welch PSD estimate (docs/theory.md §0.1).
 ///
 /// The record mean is removed; the record is cut into segments of `segment_len` samples with 50 %
 /// overlap (hop `segment_len/2`, a trailing partial segment is dropped); each is multiplied by the
@@ -183,7 +183,7 @@ pub fn periodogram_psd(signal: &[f64], sample_rate_hz: f64) -> Result<Psd, Spect
     })
 }
 
-/// One third-octave band, base 10 (model.md §1): centre `1000·10^(n/10)`, edges `f_c·10^(±1/20)`.
+/// One third-octave band, base 10 (docs/theory.md §0.1): centre `1000·10^(n/10)`, edges `f_c·10^(±1/20)`.
 ///
 /// The axis unit is whatever the caller uses (Hz for frequency bands; for wavenumber bands the
 /// `roughness` module uses cycles/m with centre `10^(n/10)`).
@@ -213,7 +213,7 @@ pub fn third_octave_band(index: i32) -> ThirdOctaveBand {
     }
 }
 
-/// Exact band centre `1000·10^(n/10)` Hz (model.md §1).
+/// Exact band centre `1000·10^(n/10)` Hz (docs/theory.md §0.1).
 pub fn third_octave_centre_hz(index: i32) -> f64 {
     1000.0 * 10f64.powf(index as f64 / 10.0)
 }
@@ -239,7 +239,7 @@ pub fn third_octave_index(frequency_hz: f64) -> Result<i32, SpectrumError> {
 }
 
 /// The bands whose nominal centres run from `lowest_nominal_hz` to `highest_nominal_hz` inclusive
-/// (e.g. 50 Hz … 5 kHz for L_WA, model.md §9).
+/// (e.g. 50 Hz … 5 kHz for L_WA, docs/theory.md §7).
 ///
 /// # Errors
 /// As [`third_octave_index`] for either end; the lower end above the upper.
@@ -383,7 +383,7 @@ pub fn band_mean_squares(frequencies_hz: &[f64], psd: &[f64], bands: &[ThirdOcta
 /// `R_A(f) = f4² f⁴ / [(f² + f1²) √((f² + f2²)(f² + f3²)) (f² + f4²)]`, `A(f) = 20 lg R_A(f) − A1000`,
 ///
 /// f1 = 20.598997, f2 = 107.65265, f3 = 737.86223, f4 = 12194.217 Hz, A1000 = −2.000 dB
-/// (model.md §1). `A(1000) = 0.000`; at f = 0 the result is −∞. Negative f is treated as |f|.
+/// (docs/theory.md §0.1). `A(1000) = 0.000`; at f = 0 the result is −∞. Negative f is treated as |f|.
 pub fn a_weighting_db(frequency_hz: f64) -> f64 {
     const F1: f64 = 20.598997;
     const F2: f64 = 107.65265;
@@ -402,7 +402,7 @@ pub fn energetic_sum_db(levels_db: &[f64]) -> f64 {
 }
 
 /// A-weighted total `10 lg Σ 10^((L_n + A(f_c,n))/10)` with A at the exact band centres
-/// (model.md §9). `levels_db[i]` belongs to `bands[i]`.
+/// (docs/theory.md §7). `levels_db[i]` belongs to `bands[i]`.
 ///
 /// # Errors
 /// Arrays of different lengths.
@@ -418,7 +418,7 @@ pub fn a_weighted_total_db(levels_db: &[f64], bands: &[ThirdOctaveBand]) -> Resu
     Ok(energetic_sum_db(&weighted))
 }
 
-/// What a level refers to (model.md §1).
+/// What a level refers to (docs/theory.md §0.1).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Quantity {
     /// Force, dB re 1 N.
@@ -429,7 +429,7 @@ pub enum Quantity {
     Displacement,
     /// Receptance magnitude, dB re 1 m/N.
     Receptance,
-    /// Roughness, dB re 1 µm (1e-6 m) (model.md §2).
+    /// Roughness, dB re 1 µm (1e-6 m) (docs/theory.md §0.3).
     Roughness,
     /// Sound power, dB re 1e-12 W (a power quantity).
     SoundPower,

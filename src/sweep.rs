@@ -28,14 +28,15 @@ pub struct SweepPoint {
 }
 
 impl SweepPoint {
-    pub fn from_report(value: f64, r: &SimulationReport) -> SweepPoint {
+    /// The point of a run at `value` that took `seconds`.
+    pub fn from_report(value: f64, r: &SimulationReport, seconds: f64) -> SweepPoint {
         SweepPoint {
             value,
             lwa_time_db: r.lwa_time_db,
             lwa_freq_db: r.lwa_freq_db,
             lwa_local_db: r.lwa_local_db,
             lwa_smooth_db: r.lwa_smooth_db,
-            seconds: r.timings_s.total,
+            seconds,
         }
     }
 }

@@ -10,11 +10,12 @@
 //! borrowed with `try_borrow_mut`: a call made while another computation runs in the same instance
 //! (from a progress callback) is refused with "busy: …" instead of panicking.
 
-use crate::charts::{line, receptance, simulation as sim_charts, track as track_charts};
+use crate::charts::{line, simulation as sim_charts, track as track_charts};
 use crate::params::Params;
-use crate::pipeline::{simulate, Esd1Table};
-use crate::track::report::{track_report, TrackTables};
-use crate::track::{log_grid, ReceptanceSlice, Track};
+use crate::json::WithTimings;
+use crate::pipeline::simulate;
+use crate::track::log_grid;
+use crate::track::report::track_report;
 use plotters::prelude::*;
 use plotters_canvas::CanvasBackend;
 use std::cell::RefCell;
@@ -276,36 +277,6 @@ pub mod js {
         params_from_js("validate", &params).map(|_| ())
     }
 
-    /// Point receptance slice `{frequency_hz, receptance_midspan_m_per_n, receptance_sleeper_m_per_n}`
-    /// (magnitudes, m/N) on `points` log-spaced frequencies from `fmin_hz` to `fmax_hz`, plus
-    /// `pinned_pinned_estimate_hz`.
-    #[wasm_bindgen(js_name = trackReceptance)]
-    pub fn track_receptance(params: JsValue, fmin_hz: JsValue, fmax_hz: JsValue, points: JsValue) -> Result<JsValue, JsError> {
-        let f = "trackReceptance";
-        let p = params_from_js(f, &params)?;
-        let grid = grid_from_js(f, &fmin_hz, &fmax_hz, &points)?;
-        let track = Track::new(&p);
-        let slice = track.receptance_slice(&grid);
-        #[derive(serde::Serialize)]
-        struct Out<'a> {
-            #[serde(flatten)]
-            slice: &'a ReceptanceSlice,
-            pinned_pinned_estimate_hz: f64,
-        }
-        to_js(&Out { slice: &slice, pinned_pinned_estimate_hz: track.pinned_pinned_estimate_hz() })
-    }
-
-    /// Draw the receptance chart of a `trackReceptance` result onto a canvas (main thread only).
-    #[wasm_bindgen(js_name = drawReceptance)]
-    pub fn draw_receptance(canvas: JsValue, data: JsValue) -> Result<(), JsError> {
-        let f = "drawReceptance";
-        let canvas = arg_canvas(f, &canvas)?;
-        let v = report_from_js(f, "data", "receptance", &data)?;
-        let slice: ReceptanceSlice = crate::charts::check::parse("receptance", &v).map_err(|e| JsError::new(&e))?;
-        crate::charts::check::receptance(&slice).map_err(|e| JsError::new(&e))?;
-        draw_chart(canvas, &receptance::chart(&slice, None)).map(|_| ())
-    }
-
     /// Draw onto a canvas; returns the plotting area `[left, top, right, bottom]` in canvas pixels.
     fn draw_chart(canvas: HtmlCanvasElement, chart: &line::LineChart) -> Result<[i32; 4], JsError> {
         // plotters lays out axes in the canvas' pixels; a canvas too small for them has nothing to show.
@@ -323,13 +294,6 @@ pub mod js {
         Ok(area)
     }
 
-    thread_local! {
-        /// The rail kernels of the last run in this wasm instance (one per Worker): a run that changes
-        /// only roughness or wheel parameters reuses them.
-        static TABLES: RefCell<TrackTables> = RefCell::new(TrackTables::default());
-        static ESD1: RefCell<Option<Esd1Table>> = const { RefCell::new(None) };
-    }
-
     fn progress_fn(callback: Option<&js_sys::Function>) -> impl FnMut(&str, f64) -> bool + '_ {
         move |stage: &str, fraction: f64| {
             if let Some(cb) = callback {
@@ -340,44 +304,82 @@ pub mod js {
         }
     }
 
-    /// The full track report (see `track::report::TrackReport`) on a log grid; `progress(stage,
-    /// fraction)` (a function, or null) is called as the work goes on. Reuses the cached rail kernels
-    /// when they match.
-    #[wasm_bindgen(js_name = trackReport)]
-    pub fn track_report_js(
-        params: JsValue,
-        fmin_hz: JsValue,
-        fmax_hz: JsValue,
-        points: JsValue,
-        progress: JsValue,
-    ) -> Result<JsValue, JsError> {
-        let f = "trackReport";
-        let p = params_from_js(f, &params)?;
-        let grid = grid_from_js(f, &fmin_hz, &fmax_hz, &points)?;
-        let progress = arg_progress(f, &progress)?;
-        let report = TABLES.with(|t| {
-            let mut tables = t.try_borrow_mut().map_err(|_| JsError::new(BUSY))?;
-            track_report(&p, &grid, &mut tables, &mut progress_fn(progress.as_ref())).map_err(|e| JsError::new(&e.to_string()))
-        })?;
-        to_js(&report)
+    /// The cache of rail kernels and ESD1 tables that a sequence of runs reuses
+    /// ([`crate::workspace::Workspace`]): one per Worker, created with `new Workspace()`. A run that
+    /// changes only roughness or wheel parameters finds its tables here.
+    #[wasm_bindgen]
+    pub struct Workspace {
+        inner: RefCell<crate::workspace::Workspace>,
     }
 
-    /// Run the rolling simulation (see `simulation::SimulationReport`); `progress(stage, fraction)` (a
-    /// function, or null).
-    #[wasm_bindgen(js_name = simulate)]
-    pub fn simulate_js(params: JsValue, progress: JsValue) -> Result<JsValue, JsError> {
-        let f = "simulate";
-        let p = params_from_js(f, &params)?;
-        let progress = arg_progress(f, &progress)?;
-        let report = TABLES.with(|t| {
-            ESD1.with(|e| {
-                let (Ok(mut tables), Ok(mut esd1)) = (t.try_borrow_mut(), e.try_borrow_mut()) else {
-                    return Err(JsError::new(BUSY));
-                };
-                simulate(&p, &mut tables, &mut esd1, &mut progress_fn(progress.as_ref())).map_err(|e| JsError::new(&e.to_string()))
-            })
-        })?;
-        to_js(&report)
+    impl Default for Workspace {
+        fn default() -> Self {
+            Self::new()
+        }
+    }
+
+    #[wasm_bindgen]
+    impl Workspace {
+        #[wasm_bindgen(constructor)]
+        pub fn new() -> Workspace {
+            Workspace { inner: RefCell::new(crate::workspace::Workspace::new()) }
+        }
+
+        /// The full track report (see `track::report::TrackReport`, with `timings_s`) on a log grid;
+        /// `progress(stage, fraction)` (a function, or null) is called as the work goes on.
+        #[wasm_bindgen(js_name = trackReport)]
+        pub fn track_report(
+            &self,
+            params: JsValue,
+            fmin_hz: JsValue,
+            fmax_hz: JsValue,
+            points: JsValue,
+            progress: JsValue,
+        ) -> Result<JsValue, JsError> {
+            let f = "trackReport";
+            let p = params_from_js(f, &params)?;
+            let grid = grid_from_js(f, &fmin_hz, &fmax_hz, &points)?;
+            let progress = arg_progress(f, &progress)?;
+            let mut ws = self.inner.try_borrow_mut().map_err(|_| JsError::new(BUSY))?;
+            let (report, timings) =
+                track_report(&p, &grid, &mut ws, &mut progress_fn(progress.as_ref())).map_err(|e| JsError::new(&e.to_string()))?;
+            to_js(&WithTimings { report: &report, timings_s: &timings })
+        }
+
+        /// Run the rolling simulation (see `pipeline::SimulationReport`, with `timings_s`);
+        /// `progress(stage, fraction)` (a function, or null).
+        pub fn simulate(&self, params: JsValue, progress: JsValue) -> Result<JsValue, JsError> {
+            let f = "simulate";
+            let p = params_from_js(f, &params)?;
+            let progress = arg_progress(f, &progress)?;
+            let mut ws = self.inner.try_borrow_mut().map_err(|_| JsError::new(BUSY))?;
+            let (report, timings) =
+                simulate(&p, &mut ws, &mut progress_fn(progress.as_ref())).map_err(|e| JsError::new(&e.to_string()))?;
+            to_js(&WithTimings { report: &report, timings_s: &timings })
+        }
+
+        /// What a run of `params` would rebuild here: `{kernel_tables, esd1}` (true/false).
+        pub fn stale(&self, params: JsValue) -> Result<JsValue, JsError> {
+            let p = params_from_js("stale", &params)?;
+            let ws = self.inner.try_borrow().map_err(|_| JsError::new(BUSY))?;
+            to_js(&ws.stale(&p))
+        }
+
+        /// How many tables this workspace has built: `{kernel_tables, esd1_tables}`.
+        pub fn builds(&self) -> Result<JsValue, JsError> {
+            let ws = self.inner.try_borrow().map_err(|_| JsError::new(BUSY))?;
+            to_js(&ws.builds())
+        }
+    }
+
+    /// Which reports a change of parameters from `old` to `new` makes stale: `{track, wheel,
+    /// simulation}` (true/false), from the keys of the caches themselves
+    /// ([`crate::workspace::parts_to_recompute`]).
+    #[wasm_bindgen(js_name = partsToRecompute)]
+    pub fn parts_to_recompute(old: JsValue, new: JsValue) -> Result<JsValue, JsError> {
+        let f = "partsToRecompute";
+        let (a, b) = (params_from_js(f, &old)?, params_from_js(f, &new)?);
+        to_js(&crate::workspace::parts_to_recompute(&a, &b))
     }
 
     /// The estimated cost of a simulation run of `params` against this platform's budget (in the
@@ -394,7 +396,7 @@ pub mod js {
     #[wasm_bindgen(js_name = wheelReport)]
     pub fn wheel_report_js(params: JsValue) -> Result<JsValue, JsError> {
         let p = params_from_js("wheelReport", &params)?;
-        to_js(&crate::charts::wheel::wheel_report(&p))
+        to_js(&crate::wheel::Wheel::new(&p).report())
     }
 
     /// Names of the charts of a kind (`track`, `simulation`, `wheel`), in page order.
@@ -513,26 +515,6 @@ pub mod js {
 
 // ---- The same with typed arguments, for Rust callers (tests/wasm.rs) ---------------------------------
 
-/// [`js::track_receptance`] with typed arguments.
-pub fn track_receptance(params: JsValue, fmin_hz: f64, fmax_hz: f64, points: usize) -> Result<JsValue, JsError> {
-    js::track_receptance(params, fmin_hz.into(), fmax_hz.into(), (points as f64).into())
-}
-
-/// [`js::draw_receptance`] with a typed canvas.
-pub fn draw_receptance(canvas: HtmlCanvasElement, data: JsValue) -> Result<(), JsError> {
-    js::draw_receptance(canvas.into(), data)
-}
-
-/// [`js::track_report_js`] with typed arguments.
-pub fn track_report_js(params: JsValue, fmin_hz: f64, fmax_hz: f64, points: usize, progress: js_sys::Function) -> Result<JsValue, JsError> {
-    js::track_report_js(params, fmin_hz.into(), fmax_hz.into(), (points as f64).into(), progress.into())
-}
-
-/// [`js::simulate_js`] with a typed callback.
-pub fn simulate_js(params: JsValue, progress: js_sys::Function) -> Result<JsValue, JsError> {
-    js::simulate_js(params, progress.into())
-}
-
 /// [`js::chart_names`] with a typed kind.
 pub fn chart_names(kind: &str) -> Result<Vec<String>, JsError> {
     js::chart_names(JsValue::from_str(kind))
@@ -560,4 +542,4 @@ pub fn sweep_range(spec: &str, log: bool) -> Result<JsValue, JsError> {
     js::sweep_range(spec.into(), log.into())
 }
 
-pub use js::{check_report, cost_estimate, defaults, validate, wheel_report_js};
+pub use js::{check_report, cost_estimate, defaults, parts_to_recompute, validate, wheel_report_js, Workspace};

@@ -1,6 +1,6 @@
-//! The wheel: rigid unsprung mass plus radial modes at the contact point (model.md §5; paper §2.2).
+//! The wheel: rigid unsprung mass plus radial modes at the contact point (docs/theory.md §3; paper §2.2).
 //!
-//! Sign conventions (model.md §1, §6): the rigid-mass displacement `y_m` is positive **downward**
+//! Sign conventions (docs/theory.md §0.1, §4): the rigid-mass displacement `y_m` is positive **downward**
 //! (toward the rail); the elastic radial deflection `u_w` at the contact is positive **toward the
 //! wheel centre** (upward), i.e. in the direction in which the contact force `f ≥ 0` pushes the
 //! wheel, so the elastic receptance is a direct point receptance `u_w = α_w f`. Harmonic time
@@ -15,7 +15,7 @@
 //!   `h_r(τ) = e^{−ζ_r ω_r τ} sin(ω_d τ)/(m_r ω_d)`, `ω_d = ω_r√(1 − ζ_r²)`, times `cos(nΩτ)`.
 //! - Time stepping: [`ElasticWheelStepper`] is an exact modal recursion for a force that is
 //!   piecewise linear in time (first-order hold), [`RigidWheelStepper`] the exact double integration
-//!   of `M_w ÿ_m = P − f` under the same hold (model.md §5, §6).
+//!   of `M_w ÿ_m = P − f` under the same hold (docs/theory.md §3, §4).
 //!
 //! The default mode table (`data/wheel_modes.json`, embedded with `include_str!` so the wasm build
 //! has it) is indicative, not measured: see its `provenance` field and `data/wheel_modes.md`.
@@ -166,13 +166,13 @@ pub fn elastic_receptance(modes: &[WheelMode], omega: f64) -> Complex64 {
     modes.iter().map(|m| modal_receptance(m, omega)).sum()
 }
 
-/// Stationary point receptance `α_w(ω) = −1/(M_w ω²) + Σ_r H_r(ω)` (m/N) (model.md §8).
+/// Stationary point receptance `α_w(ω) = −1/(M_w ω²) + Σ_r H_r(ω)` (m/N) (docs/theory.md §6).
 pub fn point_receptance(mass_kg: f64, modes: &[WheelMode], omega: f64) -> Complex64 {
     rigid_receptance(mass_kg, omega) + elastic_receptance(modes, omega)
 }
 
 /// Rotating elastic receptance seen by the contact point,
-/// `Σ_r ½[H_r(ω − n_r Ω) + H_r(ω + n_r Ω)]` (m/N), with Ω = v/R_w (rad/s) (model.md §5; paper
+/// `Σ_r ½[H_r(ω − n_r Ω) + H_r(ω + n_r Ω)]` (m/N), with Ω = v/R_w (rad/s) (docs/theory.md §3; paper
 /// Fig. 6). Each peak of a mode with n ≥ 1 splits into two at `ω_r ± nΩ`.
 pub fn rotating_elastic_receptance(modes: &[WheelMode], omega: f64, rotation_rad_s: f64) -> Complex64 {
     modes
@@ -204,7 +204,7 @@ pub fn elastic_irf(modes: &[WheelMode], tau_s: f64) -> f64 {
     modes.iter().map(|m| modal_irf(m, tau_s)).sum()
 }
 
-/// Rotating elastic impulse response `Σ_r h_r(τ) cos(n_r Ω τ)` (m/(N·s)) (model.md §5; paper
+/// Rotating elastic impulse response `Σ_r h_r(τ) cos(n_r Ω τ)` (m/(N·s)) (docs/theory.md §3; paper
 /// Fig. 5): its Fourier transform is [`rotating_elastic_receptance`].
 pub fn rotating_elastic_irf(modes: &[WheelMode], tau_s: f64, rotation_rad_s: f64) -> f64 {
     modes
@@ -285,7 +285,7 @@ struct StepComponent {
 /// `y_k = e^{μΔt} y_{k−1} + c β1 f_{k−1} + c β0 f_k` ([`foh_weights`]), `u_w,k = Σ 2 Re y_k`,
 ///
 /// exact for any Δt, and identical to the convolution of the force samples with the first-order-hold
-/// weights `∫ h(mΔt − s) Λ(s/Δt) ds` of model.md §6. So `u_w,k = history + α_w0 f_k` with
+/// weights `∫ h(mΔt − s) Λ(s/Δt) ds` of docs/theory.md §4. So `u_w,k = history + α_w0 f_k` with
 /// [`ElasticWheelStepper::history`] and [`ElasticWheelStepper::instantaneous_compliance`].
 /// Deflection in m, positive toward the wheel centre; force in N.
 #[derive(Clone, Debug)]
@@ -300,7 +300,7 @@ pub struct ElasticWheelStepper {
 impl ElasticWheelStepper {
     /// A stepper with time step `dt_s` (s) and rotation `rotation_rad_s` (rad/s, 0 for a stationary
     /// wheel), started in the steady state under the constant force `initial_force_n` (N) applied
-    /// forever (model.md §6: the static load P that has always been rolling): each component at
+    /// forever (docs/theory.md §4: the static load P that has always been rolling): each component at
     /// `y = −c f/μ`, which the recursion keeps exactly while f stays constant.
     ///
     /// # Errors
@@ -374,7 +374,7 @@ impl ElasticWheelStepper {
     }
 }
 
-/// Exact integration of the rigid wheel mass `M_w ÿ_m = P − f` (model.md §5) under a first-order-hold
+/// Exact integration of the rigid wheel mass `M_w ÿ_m = P − f` (docs/theory.md §3) under a first-order-hold
 /// force, y_m positive downward (m), P and f in N:
 ///
 /// `v_k = v_{k−1} + (Δt/M)[P − (f_{k−1} + f_k)/2]`,
@@ -395,7 +395,7 @@ pub struct RigidWheelStepper {
 impl RigidWheelStepper {
     /// A wheel mass `mass_kg` (kg) under preload `preload_n` (N) with step `dt_s` (s), at rest at
     /// `initial_displacement_m` (m, positive downward) with the static contact force `f = P` in the
-    /// previous step (model.md §6: static load that has always been rolling).
+    /// previous step (docs/theory.md §4: static load that has always been rolling).
     ///
     /// # Errors
     /// Non-positive mass or time step; non-finite preload or displacement.
@@ -447,6 +447,118 @@ impl RigidWheelStepper {
     pub fn velocity(&self) -> f64 {
         self.v
     }
+}
+
+/// The wheel of a parameter set as the model uses it: rigid unsprung mass, static preload, rolling
+/// radius, the elastic radial modes (none for `wheel.rigid`, else the indicative table) and the
+/// rotation `Ω = v/R_w` at the rolling speed (docs/theory.md §3).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Wheel {
+    pub mass_kg: f64,
+    pub preload_n: f64,
+    pub radius_m: f64,
+    /// Elastic radial modes at the contact (empty for a rigid wheel).
+    pub modes: Vec<WheelMode>,
+    /// `Ω = v/R_w` (rad/s).
+    pub rotation_rad_s: f64,
+    /// Provenance of the mode table ("rigid wheel: mass only" for a rigid wheel).
+    pub provenance: String,
+}
+
+impl Wheel {
+    /// The wheel of `params` (valid parameters).
+    pub fn new(params: &crate::params::Params) -> Wheel {
+        let w = &params.wheel;
+        let (modes, provenance) = if w.rigid {
+            (Vec::new(), "rigid wheel: mass only".to_string())
+        } else {
+            let t = WheelModeTable::indicative();
+            (t.modes, t.provenance)
+        };
+        Wheel {
+            mass_kg: w.mass_kg,
+            preload_n: w.preload_n,
+            radius_m: w.radius_m,
+            modes,
+            rotation_rad_s: rotation_rad_s(params.speed_m_s, w.radius_m),
+            provenance,
+        }
+    }
+
+    /// Stationary point receptance at the contact, [`point_receptance`] (m/N), ω in rad/s.
+    pub fn point_receptance(&self, omega: f64) -> Complex64 {
+        point_receptance(self.mass_kg, &self.modes, omega)
+    }
+
+    /// The modes that a loop of time step `dt_s` steps dynamically, and those it represents by their
+    /// static compliance ([`MAX_DYNAMIC_MODE_FRACTION_OF_FS`]).
+    pub fn split_modes(&self, dt_s: f64) -> (Vec<WheelMode>, Vec<WheelMode>) {
+        split_wheel_modes(&self.modes, self.rotation_rad_s, dt_s)
+    }
+
+    /// The wheel's curves (paper Figs. 5–6) on 600 log-spaced frequencies from 100 Hz to 6 kHz and
+    /// 20 ms of impulse response at 5 µs steps.
+    pub fn report(&self) -> WheelReport {
+        let modes = &self.modes;
+        let omega_rot = self.rotation_rad_s;
+        let f = crate::track::log_grid(100.0, 6000.0, 600);
+        let w = |f: f64| 2.0 * std::f64::consts::PI * f;
+        let m = self.mass_kg;
+        let t: Vec<f64> = (0..4000).map(|i| i as f64 * 5e-6).collect();
+        WheelReport {
+            receptance_stationary_m_per_n: f.iter().map(|&f| point_receptance(m, modes, w(f)).norm()).collect(),
+            receptance_rotating_m_per_n: f.iter().map(|&f| rotating_point_receptance(m, modes, w(f), omega_rot).norm()).collect(),
+            receptance_rigid_m_per_n: f.iter().map(|&f| 1.0 / (m * w(f) * w(f))).collect(),
+            irf_stationary_m_per_n_s: t.iter().map(|&t| elastic_irf(modes, t)).collect(),
+            irf_rotating_m_per_n_s: t.iter().map(|&t| rotating_elastic_irf(modes, t, omega_rot)).collect(),
+            irf_time_s: t,
+            frequency_hz: f,
+            mode_hz: modes.iter().map(|m| m.frequency_hz).collect(),
+            rotation_hz: omega_rot / (2.0 * std::f64::consts::PI),
+            provenance: self.provenance.clone(),
+        }
+    }
+}
+
+/// The wheel's curves for one parameter set (what the page's wheel charts draw).
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct WheelReport {
+    pub frequency_hz: Vec<f64>,
+    /// |α_w| of the stationary wheel, rigid mass plus elastic modes (m/N).
+    pub receptance_stationary_m_per_n: Vec<f64>,
+    /// |α_w| seen by the rotating contact point (m/N).
+    pub receptance_rotating_m_per_n: Vec<f64>,
+    /// |1/(M_w ω²)|: the rigid mass alone (m/N).
+    pub receptance_rigid_m_per_n: Vec<f64>,
+    pub irf_time_s: Vec<f64>,
+    /// Elastic impulse response, stationary and rotating (m/(N·s)).
+    pub irf_stationary_m_per_n_s: Vec<f64>,
+    pub irf_rotating_m_per_n_s: Vec<f64>,
+    /// Natural frequencies of the modes (Hz) and the rotation Ω/2π (Hz).
+    pub mode_hz: Vec<f64>,
+    pub rotation_hz: f64,
+    /// Provenance of the modal table.
+    pub provenance: String,
+}
+
+/// Highest modal frequency, as a fraction of the sampling rate, that the loop steps dynamically.
+///
+/// The modal recursion is exact for a force that is linear over each step, but a lightly damped mode
+/// above the Nyquist frequency aliases to a negative frequency, where the sampled receptance has the
+/// wrong sign of dissipation: coupled through the stiff contact spring, the loop then gains energy
+/// every step (the 100 km/h blow-up of an elastic wheel on a coarse grid). Modes whose frequency seen
+/// by the contact, `f_r + nΩ/2π`, lies above `0.4 f_s` (well inside the Nyquist limit) are therefore
+/// represented by their static compliance `1/(m_r ω_r²)` (docs/theory.md §3.1). The automatic grid
+/// samples at ≥ 16.9 kHz, so every mode of the default table (≤ 4.7 kHz) is stepped dynamically.
+pub const MAX_DYNAMIC_MODE_FRACTION_OF_FS: f64 = 0.4;
+
+/// The modes the loop steps dynamically and those it treats as static compliance (see
+/// [`MAX_DYNAMIC_MODE_FRACTION_OF_FS`]), for rotation `rotation_rad_s` and time step `dt_s`.
+pub fn split_wheel_modes(modes: &[WheelMode], rotation_rad_s: f64, dt_s: f64) -> (Vec<WheelMode>, Vec<WheelMode>) {
+    let limit = MAX_DYNAMIC_MODE_FRACTION_OF_FS / dt_s;
+    modes.iter().cloned().partition(|m| {
+        m.frequency_hz + m.nodal_diameters as f64 * rotation_rad_s / (2.0 * std::f64::consts::PI) <= limit
+    })
 }
 
 #[cfg(test)]

@@ -11,7 +11,8 @@ use rollnoise::charts::{chart_from_json, check, check_report, simulation, to_csv
 use rollnoise::params::Params;
 use rollnoise::pipeline::{simulate, SimulationReport};
 use rollnoise::track::log_grid;
-use rollnoise::track::report::{track_report, TrackReport, TrackTables};
+use rollnoise::track::report::{track_report, TrackReport};
+use rollnoise::workspace::Workspace;
 use serde_json::{json, Value};
 use std::sync::OnceLock;
 
@@ -25,10 +26,10 @@ fn reports() -> &'static (Value, Value, Value) {
         p.simulation.welch_segment = 1024;
         p.roughness.spectrum = rollnoise::roughness::RoughnessSpectrumKind::Smooth;
         p.validate().unwrap();
-        let mut tables = TrackTables::default();
-        let t = track_report(&p, &log_grid(20.0, 5000.0, 40), &mut tables, &mut |_, _| true).unwrap();
-        let s = simulate(&p, &mut tables, &mut None, &mut |_, _| true).unwrap();
-        let w = rollnoise::charts::wheel::wheel_report(&p);
+        let mut workspace = Workspace::new();
+        let (t, _) = track_report(&p, &log_grid(20.0, 5000.0, 40), &mut workspace, &mut |_, _| true).unwrap();
+        let (s, _) = simulate(&p, &mut workspace, &mut |_, _| true).unwrap();
+        let w = rollnoise::wheel::Wheel::new(&p).report();
         (serde_json::to_value(t).unwrap(), serde_json::to_value(s).unwrap(), serde_json::to_value(w).unwrap())
     })
 }
@@ -167,7 +168,7 @@ fn no_mutation_of_a_report_makes_a_chart_panic() {
                         let chart = match kind {
                             "track" => track::chart(name, &check::parse::<TrackReport>(kind, &v)?)?.0,
                             "simulation" => simulation::chart(name, &check::parse::<SimulationReport>(kind, &v)?)?.0,
-                            _ => wheel::chart(name, &check::parse::<rollnoise::charts::wheel::WheelReport>(kind, &v)?)?.0,
+                            _ => wheel::chart(name, &check::parse::<rollnoise::wheel::WheelReport>(kind, &v)?)?.0,
                         };
                         let _ = to_svg(&chart, 300, 200);
                     }

@@ -1,13 +1,14 @@
-//! Numerical convergence of the rolling simulation (issue 4): halving the time step and doubling the
+//! Numerical convergence of the rolling simulation (docs/theory.md §12.3): halving the time step and doubling the
 //! IRF length leave the third-octave contact-force levels unchanged within the stated tolerances.
-//! Rough rail (TSI + 3 dB, seed 1), elastic rotating wheel: the reference run of issue 4.
+//! Rough rail (TSI + 3 dB, seed 1), elastic rotating wheel: the reference run.
 
 // Native only: for wasm32 (`wasm-pack test`, scripts/test-wasm.sh) this file compiles to nothing;
 // the browser tests are tests/wasm.rs.
 #![cfg(not(target_arch = "wasm32"))]
 
+use rollnoise::model::Model;
 use rollnoise::params::Params;
-use rollnoise::simulation::{roughness_profile, run, step_counts, wheel_modes};
+use rollnoise::simulation::run;
 use rollnoise::spectrum::{band_mean_squares, level_db, third_octave_bands, welch_psd, Quantity};
 use rollnoise::track::moving::{MovingIrfKey, MovingIrfTable};
 
@@ -15,9 +16,9 @@ use rollnoise::track::moving::{MovingIrfKey, MovingIrfTable};
 /// same time (4096 samples at 128 steps per bay) whatever the step.
 fn force_bands(p: &Params) -> Vec<(f64, f64)> {
     let table = MovingIrfTable::build(&MovingIrfKey::for_params(p), &mut |_| true).unwrap();
-    let (run_in, recorded) = step_counts(p, p.grid().steps_per_bay);
-    let rough = roughness_profile(p, p.time_step_s(), run_in + recorded).unwrap();
-    let h = run(p, &table, &wheel_modes(p), &rough, run_in, recorded, &mut |_| true).unwrap();
+    let (run_in, recorded) = Model::new(p).unwrap().step_counts();
+    let rough = Model::new(p).unwrap().roughness_profile(run_in + recorded).unwrap();
+    let h = run(&Model::new(p).unwrap(), &table, &rough, run_in, recorded, &mut |_| true).unwrap();
     let seg = 4096 * p.grid().steps_per_bay / 128;
     let psd = welch_psd(&h.force_n, 1.0 / h.time_step_s, seg).unwrap();
     let bands = third_octave_bands(100.0, 5000.0).unwrap();

@@ -7,9 +7,9 @@
 use rollnoise::cost::{estimate_run, estimate_track, Budget, MAX_TRACK_POINTS};
 use rollnoise::params::Params;
 use rollnoise::pipeline::simulate;
-use rollnoise::simulation::SimulationError;
+use rollnoise::Error;
 use rollnoise::track::moving::{MovingIrfKey, MovingIrfTable};
-use rollnoise::track::report::TrackTables;
+use rollnoise::workspace::Workspace;
 
 fn with(set: &[&str]) -> Params {
     let owned: Vec<String> = set.iter().map(|s| s.to_string()).collect();
@@ -57,9 +57,9 @@ fn each_setting_at_the_end_of_its_range_is_within_budget_or_refused_before_work(
             assert!(e.message.contains("lower simulation."), "{set:?}: {}", e.message);
             // The run itself refuses at once, with the same message (no work done).
             let t = std::time::Instant::now();
-            match simulate(&p, &mut TrackTables::default(), &mut None, &mut |_, _| true) {
-                Err(SimulationError::TooExpensive(m)) => assert_eq!(m, e.message),
-                other => panic!("{set:?}: {:?}", other.map(|r| r.lwa_time_db)),
+            match simulate(&p, &mut Workspace::new(), &mut |_, _| true) {
+                Err(Error::TooExpensive(m)) => assert_eq!(m, e.message),
+                other => panic!("{set:?}: {:?}", other.map(|(r, _)| r.lwa_time_db)),
             }
             assert!(t.elapsed().as_secs_f64() < 1.0, "refusal took {:?}", t.elapsed());
         }

@@ -30,11 +30,11 @@
 mod common;
 
 use common::*;
+use rollnoise::model::Model;
 use rollnoise::params::{DampingModel, Params};
 use rollnoise::pipeline::simulate;
-use rollnoise::simulation::{contact_law, roughness_psd, wheel_modes};
 use rollnoise::spectrum::{band_mean_squares, level_db, third_octave_bands, Quantity};
-use rollnoise::track::report::TrackTables;
+use rollnoise::workspace::Workspace;
 use rollnoise::wheel::point_receptance;
 use std::f64::consts::PI;
 use std::time::Instant;
@@ -83,9 +83,9 @@ fn bay_means(g: &[C]) -> (C, C) {
 
 /// Model (a)'s force PSD (N²/Hz) with rail receptance `alpha_r` at `frequency_hz`.
 fn model_a_force_psd(p: &Params, frequency_hz: f64, alpha_r: C) -> f64 {
-    let k_h = contact_law(p).unwrap().linear_stiffness(p.wheel.preload_n);
-    let s_rr = roughness_psd(p).unwrap().expect("rough rail").frequency_density(frequency_hz, p.speed_m_s);
-    let alpha_w = point_receptance(p.wheel.mass_kg, &wheel_modes(p), 2.0 * PI * frequency_hz);
+    let k_h = Model::new(p).unwrap().contact.linear_stiffness(p.wheel.preload_n);
+    let s_rr = Model::new(p).unwrap().roughness.expect("rough rail").frequency_density(frequency_hz, p.speed_m_s);
+    let alpha_w = point_receptance(p.wheel.mass_kg, &rollnoise::wheel::Wheel::new(p).modes, 2.0 * PI * frequency_hz);
     s_rr / (alpha_r + alpha_w + 1.0 / k_h).norm_sqr()
 }
 
@@ -102,7 +102,7 @@ struct BandRow {
 /// return the rows 50 Hz–5 kHz.
 fn compare_model_a(label: &str, p: &Params) -> Vec<BandRow> {
     let t = Instant::now();
-    let report = simulate(p, &mut TrackTables::default(), &mut None, &mut |_, _| true).unwrap();
+    let (report, _) = simulate(p, &mut Workspace::new(), &mut |_, _| true).unwrap();
     let t_sim = t.elapsed().as_secs_f64();
     let bands = third_octave_bands(25.0, 5000.0).unwrap();
     assert_eq!(bands.len(), report.force_level_third_octave_freq_db.len());

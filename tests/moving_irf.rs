@@ -99,7 +99,7 @@ fn irf_length_and_frequency_step_are_converged() {
     }
 }
 
-/// Paper Fig. 4 / model.md §4: the forward speed splits the pinned–pinned peak. For a force applied
+/// Paper Fig. 4 / docs/theory.md §2: the forward speed splits the pinned–pinned peak. For a force applied
 /// at mid-span the moving receptance has maxima near f_pp ± v/(2L) (the pinned–pinned mode seen from
 /// a point crossing a bay in L/v), and at f_pp itself lies well below the stationary peak.
 #[test]
@@ -129,7 +129,7 @@ fn forward_speed_splits_the_pinned_pinned_peak() {
     assert!(db(stationary) - db(table.receptance(q, fpp).norm()) > 5.0);
 }
 
-/// model.md §2: the hysteretic law's IRF puts about 3 % of its energy at τ < 0 for Table 1.
+/// docs/theory.md §0.3: the hysteretic law's IRF puts about 3 % of its energy at τ < 0 for Table 1.
 #[test]
 fn hysteretic_kernel_reports_its_noncausal_energy() {
     let table = build(&MovingIrfKey::for_params(&Params::default()));

@@ -4,8 +4,8 @@
 
 use rollnoise::fuzz::{check_report, random_params, run_one, Outcome};
 use rollnoise::params::{DampingModel, Params};
-use rollnoise::pipeline::{simulate, Esd1Table, SimulationReport};
-use rollnoise::track::report::TrackTables;
+use rollnoise::pipeline::simulate;
+use rollnoise::workspace::Workspace;
 
 /// Run `f` on every item across the machine's cores (results in input order).
 fn parallel<T: Sync, R: Send>(items: &[T], f: impl Fn(&T) -> R + Sync) -> Vec<R> {
@@ -35,9 +35,9 @@ fn every_speed_spacing_wheel_and_damping_law_gives_a_sound_result() {
     }
     let failures: Vec<String> = parallel(&cases, |&(damping, l)| {
         let mut out = Vec::new();
-        let mut esd1: Option<Esd1Table> = None;
+        // One workspace per track: the kernels are rebuilt for each speed, ESD1 is reused.
+        let mut workspace = Workspace::new();
         for &kmh in &speeds_kmh {
-            let mut tables = TrackTables::default();
             for rigid in [true, false] {
                 let mut p = Params::default();
                 p.speed_m_s = kmh / 3.6;
@@ -47,9 +47,9 @@ fn every_speed_spacing_wheel_and_damping_law_gives_a_sound_result() {
                 p.simulation.duration_s = 0.5;
                 p.simulation.run_in_bays = 20;
                 let what = format!("{kmh} km/h, L = {l} m, {damping:?}, rigid wheel {rigid}");
-                match simulate(&p, &mut tables, &mut esd1, &mut |_, _| true) {
+                match simulate(&p, &mut workspace, &mut |_, _| true) {
                     Err(e) => out.push(format!("{what}: {e}")),
-                    Ok(r) => {
+                    Ok((r, _)) => {
                         if let Err(e) = check_report(&p, &r) {
                             out.push(format!("{what}: {e}"));
                         }
@@ -94,13 +94,6 @@ fn random_parameter_sets_run_or_are_refused_with_a_reason() {
     assert!(counts[1] > seeds.len() / 2, "too few runs: {counts:?}");
 }
 
-/// JSON of a report without its timings (the only part that may differ between equal runs).
-fn without_timings(r: &SimulationReport) -> String {
-    let mut v = serde_json::to_value(r).unwrap();
-    v.as_object_mut().unwrap().remove("timings_s");
-    v.to_string()
-}
-
 /// A run after any other run equals a fresh run of the same parameters to the last bit: the caches
 /// are keyed by everything they depend on. Pairs of random sets (short runs), each B run once after
 /// A with A's caches and once fresh.
@@ -132,10 +125,12 @@ fn a_run_after_another_equals_a_fresh_run_bit_for_bit() {
     fast.speed_m_s = 300.0 / 3.6;
     pairs.push((fast, slow));
     let bad: Vec<String> = parallel(&pairs, |(a, b)| {
-        let (mut tables, mut esd1) = (TrackTables::default(), None);
-        let _ = simulate(a, &mut tables, &mut esd1, &mut |_, _| true);
-        let after = simulate(b, &mut tables, &mut esd1, &mut |_, _| true).map(|r| without_timings(&r)).map_err(|e| e.to_string());
-        let fresh = simulate(b, &mut TrackTables::default(), &mut None, &mut |_, _| true).map(|r| without_timings(&r)).map_err(|e| e.to_string());
+        // The report holds no timings: equal runs serialise to the same bytes.
+        let json = |r: Result<_, rollnoise::Error>| r.map(|(r, _)| serde_json::to_string(&r).unwrap()).map_err(|e| e.to_string());
+        let mut workspace = Workspace::new();
+        let _ = simulate(a, &mut workspace, &mut |_, _| true);
+        let after = json(simulate(b, &mut workspace, &mut |_, _| true));
+        let fresh = json(simulate(b, &mut Workspace::new(), &mut |_, _| true));
         (after != fresh).then(|| format!("speed {} after {}: results differ", b.speed_m_s, a.speed_m_s))
     })
     .into_iter()
@@ -156,9 +151,9 @@ fn elastic_wheel_at_100_kmh_is_sound() {
     let e = p.validate().unwrap_err().to_string();
     assert!(e.contains("simulation.steps_per_bay") && e.contains("speed_m_s"), "{e}");
     p.simulation.steps_per_bay = None;
-    let elastic = simulate(&p, &mut TrackTables::default(), &mut None, &mut |_, _| true).unwrap();
+    let (elastic, _) = simulate(&p, &mut Workspace::new(), &mut |_, _| true).unwrap();
     p.wheel.rigid = true;
-    let rigid = simulate(&p, &mut TrackTables::default(), &mut None, &mut |_, _| true).unwrap();
+    let (rigid, _) = simulate(&p, &mut Workspace::new(), &mut |_, _| true).unwrap();
     eprintln!("100 km/h: L_WA elastic {:.1}, rigid {:.1} dB(A)", elastic.lwa_time_db, rigid.lwa_time_db);
     assert_eq!(elastic.contact_loss_fraction, 0.0);
     assert!((elastic.lwa_time_db - rigid.lwa_time_db).abs() < 3.0);
@@ -172,7 +167,8 @@ fn elastic_wheel_at_100_kmh_is_sound() {
 #[test]
 fn coupled_step_is_stable_with_modes_above_the_nyquist_frequency() {
     use rollnoise::grid::SimulationGrid;
-    use rollnoise::simulation::{run, split_wheel_modes, wheel_modes};
+    use rollnoise::model::Model;
+    use rollnoise::simulation::run;
     use rollnoise::track::moving::{MovingIrfKey, MovingIrfTable};
     let mut p = Params::default();
     p.speed_m_s = 100.0 / 3.6;
@@ -189,12 +185,13 @@ fn coupled_step_is_stable_with_modes_above_the_nyquist_frequency() {
         irf_length_auto: false,
     };
     let table = MovingIrfTable::build(&MovingIrfKey::for_grid(&p, &grid), &mut |_| true).unwrap();
-    let modes = wheel_modes(&p);
-    let omega = p.speed_m_s / p.wheel.radius_m;
-    let (dynamic, quasi) = split_wheel_modes(&modes, omega, dt);
+    // The model on this coarse grid (the automatic grid would sample finer).
+    let mut model = Model::new(&p).unwrap();
+    model.grid = grid;
+    let (dynamic, quasi) = model.wheel.split_modes(dt);
     assert!(!quasi.is_empty() && !dynamic.is_empty(), "{} dynamic, {} quasi-static", dynamic.len(), quasi.len());
     let n = 60 * steps;
-    let h = run(&p, &table, &modes, &vec![0.0; n], 20 * steps, 40 * steps, &mut |_| true).unwrap();
+    let h = run(&model, &table, &vec![0.0; n], 20 * steps, 40 * steps, &mut |_| true).unwrap();
     let (lo, hi) = h.force_n.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &f| (a.min(f), b.max(f)));
     assert!(lo > 0.5 * p.wheel.preload_n && hi < 1.5 * p.wheel.preload_n, "force {lo} … {hi} N");
 }

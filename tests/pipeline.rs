@@ -1,4 +1,4 @@
-//! Checks of the sound-power chain and of the model comparison (issue 5).
+//! Checks of the sound-power chain and of the model comparison (docs/theory.md §6, §7).
 
 // Native only: for wasm32 (`wasm-pack test`, scripts/test-wasm.sh) this file compiles to nothing;
 // the browser tests are tests/wasm.rs.
@@ -6,9 +6,10 @@
 
 use num_complex::Complex64;
 use rollnoise::params::{DampingModel, Params};
-use rollnoise::pipeline::{simulate, Esd1Table};
+use rollnoise::pipeline::simulate;
+use rollnoise::track::energy::Esd1Table;
 use rollnoise::radiation::{radiation_efficiency, sound_power_density, Efficiency, RadiationParams};
-use rollnoise::track::report::TrackTables;
+use rollnoise::workspace::Workspace;
 use rollnoise::track::Track;
 use std::f64::consts::PI;
 
@@ -86,14 +87,14 @@ fn esd1_interpolation_is_within_a_tenth_of_a_db() {
 }
 
 /// Soft pads (100 MN/m): parametric excitation is negligible (Nordborg & Koh 2016), so the time- and
-/// frequency-domain models agree within 0.5 dB(A) (issue 5), for either frequency-domain reading.
+/// frequency-domain models agree within 0.5 dB(A), for either frequency-domain reading.
 #[test]
 fn soft_pads_time_and_frequency_domain_agree_within_half_a_dba() {
     for model in [DampingModel::Hysteretic, DampingModel::Viscous] {
         let mut p = Params::default();
         p.support.pad_stiffness_n_m = 1e8;
         p.damping.model = model;
-        let r = simulate(&p, &mut TrackTables::default(), &mut None, &mut |_, _| true).unwrap();
+        let (r, _) = simulate(&p, &mut Workspace::new(), &mut |_, _| true).unwrap();
         eprintln!("{model:?}: L_WA time {:.2}, freq {:.2}, local {:.2}", r.lwa_time_db, r.lwa_freq_db, r.lwa_local_db);
         assert!((r.lwa_time_db - r.lwa_freq_db).abs() < 0.5, "{model:?}: {} vs {}", r.lwa_time_db, r.lwa_freq_db);
         assert!((r.lwa_time_db - r.lwa_local_db).abs() < 0.5);
@@ -113,32 +114,59 @@ fn uniform_track_and_small_roughness_make_the_models_coincide() {
     p.rail.moment_of_inertia_m4 = 1e-4;
     p.simulation.run_in_bays = 100;
     p.roughness.offset_db = -20.0;
-    let r = simulate(&p, &mut TrackTables::default(), &mut None, &mut |_, _| true).unwrap();
+    let (r, _) = simulate(&p, &mut Workspace::new(), &mut |_, _| true).unwrap();
     eprintln!("uniform: L_WA time {:.3}, freq {:.3}, local {:.3}", r.lwa_time_db, r.lwa_freq_db, r.lwa_local_db);
     assert!((r.lwa_freq_db - r.lwa_local_db).abs() < 0.05);
     assert!((r.lwa_time_db - r.lwa_freq_db).abs() < 0.5);
 }
 
-/// Changing only roughness or wheel parameters reuses the cached rail kernels and ESD1 (issue 3);
-/// changing the pad stiffness rebuilds them.
+/// Changing only roughness or wheel parameters reuses the cached rail kernels and ESD1; changing
+/// the pad stiffness rebuilds them. The workspace counts its builds, and says beforehand what a run
+/// would rebuild.
 #[test]
 fn roughness_and_wheel_changes_do_not_recompute_the_track() {
+    use rollnoise::workspace::{Builds, Stale};
     let mut p = Params::default();
     p.simulation.duration_s = 0.1;
-    let mut tables = TrackTables::default();
-    let mut esd1 = None;
-    simulate(&p, &mut tables, &mut esd1, &mut |_, _| true).unwrap();
-    assert_eq!(tables.builds, 2, "one moving and one stationary table");
-    let esd_track = esd1.as_ref().unwrap().track.clone();
+    let mut workspace = Workspace::new();
+    assert_eq!(workspace.stale(&p), Stale { kernel_tables: true, esd1: true });
+    simulate(&p, &mut workspace, &mut |_, _| true).unwrap();
+    assert_eq!(workspace.builds(), Builds { kernel_tables: 2, esd1_tables: 1 }, "one moving, one stationary, one ESD1");
     p.roughness.offset_db = -10.0;
     p.roughness.seed = 7;
     p.wheel.mass_kg = 700.0;
     p.wheel.rigid = true;
-    simulate(&p, &mut tables, &mut esd1, &mut |_, _| true).unwrap();
-    assert_eq!(tables.builds, 2, "track tables were rebuilt");
-    assert_eq!(esd1.as_ref().unwrap().track, esd_track);
+    assert_eq!(workspace.stale(&p), Stale { kernel_tables: false, esd1: false });
+    simulate(&p, &mut workspace, &mut |_, _| true).unwrap();
+    assert_eq!(workspace.builds(), Builds { kernel_tables: 2, esd1_tables: 1 }, "track tables were rebuilt");
     p.support.pad_stiffness_n_m = 5e8;
-    simulate(&p, &mut tables, &mut esd1, &mut |_, _| true).unwrap();
-    assert_eq!(tables.builds, 4, "a track change must rebuild both tables");
-    assert_eq!(esd1.as_ref().unwrap().track.support.pad_stiffness_n_m, 5e8);
+    assert_eq!(workspace.stale(&p), Stale { kernel_tables: true, esd1: true });
+    simulate(&p, &mut workspace, &mut |_, _| true).unwrap();
+    assert_eq!(workspace.builds(), Builds { kernel_tables: 4, esd1_tables: 2 }, "a track change must rebuild every table");
+    // A speed change keeps the track (ESD1) but not the moving kernel.
+    p.speed_m_s = 40.0;
+    assert_eq!(workspace.stale(&p), Stale { kernel_tables: true, esd1: false });
+}
+
+/// Which page reports a change makes stale, from the cache keys: roughness and wheel changes keep the
+/// track report, a wheel change (not a roughness change) renews the wheel report, a speed change
+/// renews both, a grid override renews the track report.
+#[test]
+fn parts_to_recompute_follow_the_cache_keys() {
+    use rollnoise::workspace::{parts_to_recompute, PartsToRecompute};
+    let p = Params::default();
+    let part = |f: &dyn Fn(&mut Params)| {
+        let mut q = p.clone();
+        f(&mut q);
+        q.validate().unwrap();
+        parts_to_recompute(&p, &q)
+    };
+    let pr = |track, wheel, simulation| PartsToRecompute { track, wheel, simulation };
+    assert_eq!(part(&|_| ()), pr(false, false, false));
+    assert_eq!(part(&|q| q.roughness.offset_db = 0.0), pr(false, false, true));
+    assert_eq!(part(&|q| q.wheel.mass_kg = 700.0), pr(false, true, true));
+    assert_eq!(part(&|q| q.speed_m_s = 40.0), pr(true, true, true));
+    assert_eq!(part(&|q| q.support.pad_stiffness_n_m = 5e8), pr(true, false, true));
+    assert_eq!(part(&|q| q.simulation.irf_length_s = Some(0.1)), pr(true, false, true));
+    assert_eq!(part(&|q| q.simulation.duration_s = 0.5), pr(false, false, true));
 }

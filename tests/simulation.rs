@@ -1,11 +1,12 @@
-//! Invariants and limits of the time-stepping loop (issue 4 checks).
+//! Invariants and limits of the time-stepping loop (docs/theory.md §4, §12.3).
 
 // Native only: for wasm32 (`wasm-pack test`, scripts/test-wasm.sh) this file compiles to nothing;
 // the browser tests are tests/wasm.rs.
 #![cfg(not(target_arch = "wasm32"))]
 
+use rollnoise::model::Model;
 use rollnoise::params::Params;
-use rollnoise::simulation::{run, step_counts, History};
+use rollnoise::simulation::{run, History};
 use rollnoise::track::moving::{MovingIrfKey, MovingIrfTable};
 use std::f64::consts::PI;
 
@@ -27,7 +28,7 @@ fn uniform(mut t: MovingIrfTable) -> MovingIrfTable {
 
 fn smooth_run(p: &Params, t: &MovingIrfTable, run_in: usize, recorded: usize) -> History {
     let rough = vec![0.0; run_in + recorded];
-    run(p, t, &[], &rough, run_in, recorded, &mut |_| true).unwrap()
+    run(&Model::new(p).unwrap().with_rigid_wheel(), t, &rough, run_in, recorded, &mut |_| true).unwrap()
 }
 
 fn rigid() -> Params {
@@ -36,17 +37,17 @@ fn rigid() -> Params {
     p
 }
 
-/// Mean contact force over whole bays equals the preload within 0.1 % (issue 4), smooth and rough.
+/// Mean contact force over whole bays equals the preload within 0.1 %, smooth and rough.
 #[test]
 fn mean_force_equals_preload_over_whole_bays() {
     let p = rigid();
     let t = table(&p);
-    let (run_in, recorded) = step_counts(&p, p.grid().steps_per_bay);
+    let (run_in, recorded) = Model::new(&p).unwrap().step_counts();
     let h = smooth_run(&p, &t, run_in, recorded);
     let mean = h.force_n.iter().sum::<f64>() / h.force_n.len() as f64;
     assert!((mean / p.wheel.preload_n - 1.0).abs() < 1e-3, "mean {mean}");
-    let rough = rollnoise::simulation::roughness_profile(&p, p.time_step_s(), run_in + recorded).unwrap();
-    let h = run(&p, &t, &[], &rough, run_in, recorded, &mut |_| true).unwrap();
+    let rough = Model::new(&p).unwrap().roughness_profile(run_in + recorded).unwrap();
+    let h = run(&Model::new(&p).unwrap().with_rigid_wheel(), &t, &rough, run_in, recorded, &mut |_| true).unwrap();
     let mean = h.force_n.iter().sum::<f64>() / h.force_n.len() as f64;
     assert!((mean / p.wheel.preload_n - 1.0).abs() < 1e-3, "rough mean {mean}");
 }
@@ -95,7 +96,7 @@ fn smooth_rail_response_is_bay_periodic_after_run_in() {
 
 /// Linear limit: a tiny sinusoidal roughness on a uniform track gives the force amplitude of the
 /// linear receptance formula `R/(α_r + α_w + 1/k_H)` with `α_w = −1/(M_w ω²)` (rigid wheel) and α_r
-/// the receptance of the same causal kernel, within 0.5 dB (issue 4).
+/// the receptance of the same causal kernel, within 0.5 dB.
 #[test]
 fn tiny_sinusoidal_roughness_matches_linear_receptance_formula() {
     let p = rigid();
@@ -116,7 +117,7 @@ fn tiny_sinusoidal_roughness_matches_linear_receptance_formula() {
         let f = cycles as f64 / (recorded as f64 * dt);
         let amp = 1e-10;
         let rough: Vec<f64> = (0..run_in + recorded).map(|k| amp * (2.0 * PI * f * k as f64 * dt).sin()).collect();
-        let h = run(&p, &t, &[], &rough, run_in, recorded, &mut |_| true).unwrap();
+        let h = run(&Model::new(&p).unwrap().with_rigid_wheel(), &t, &rough, run_in, recorded, &mut |_| true).unwrap();
         let (mut re, mut im) = (0.0, 0.0);
         for (k, fk) in h.force_n.iter().enumerate() {
             let ph = 2.0 * PI * (cycles * k) as f64 / recorded as f64;
@@ -141,11 +142,11 @@ fn results_do_not_depend_on_run_in() {
     let t = table(&p);
     let s = p.grid().steps_per_bay;
     let recorded = 30 * s;
-    let base = rollnoise::simulation::roughness_profile(&p, p.time_step_s(), 35 * s + recorded).unwrap();
+    let base = Model::new(&p).unwrap().roughness_profile(35 * s + recorded).unwrap();
     let mut longer = vec![0.0; 25 * s];
     longer.extend_from_slice(&base);
-    let a = run(&p, &t, &[], &base, 35 * s, recorded, &mut |_| true).unwrap();
-    let b = run(&p, &t, &[], &longer, 60 * s, recorded, &mut |_| true).unwrap();
+    let a = run(&Model::new(&p).unwrap().with_rigid_wheel(), &t, &base, 35 * s, recorded, &mut |_| true).unwrap();
+    let b = run(&Model::new(&p).unwrap().with_rigid_wheel(), &t, &longer, 60 * s, recorded, &mut |_| true).unwrap();
     let dev = a.force_n.iter().zip(&b.force_n).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max);
     assert!(dev < 1e-4 * p.wheel.preload_n, "max difference {dev} N");
 }
@@ -159,6 +160,6 @@ fn loss_of_contact_is_reported() {
     let t = table(&p);
     let s = p.grid().steps_per_bay;
     let rough: Vec<f64> = (0..12 * s).map(|k| if k < 2 * s { 0.0 } else { -1.0 }).collect();
-    let e = run(&p, &t, &[], &rough, 2 * s, 10 * s, &mut |_| true).unwrap_err();
+    let e = run(&Model::new(&p).unwrap().with_rigid_wheel(), &t, &rough, 2 * s, 10 * s, &mut |_| true).unwrap_err();
     assert!(e.to_string().contains("lost contact"), "{e}");
 }

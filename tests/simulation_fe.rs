@@ -1,6 +1,6 @@
 //! Independent check of the time-stepping loop (`rollnoise::simulation::run`) against a direct time
 //! integration of a finite-element track with a moving rigid-mass wheel on a nonlinear Hertz spring,
-//! smooth rail, `viscous` damping on both sides (the same causal system; model.md §2, §3, §5, §6).
+//! smooth rail, `viscous` damping on both sides (the same causal system; docs/theory.md §0.3, §1, §3, §4).
 //!
 //! # Reference model (written out here, from first principles)
 //! - Rail: Euler–Bernoulli beam, Hermite cubic elements (`EI`, `m_r`, consistent mass), `ne` elements
@@ -37,7 +37,7 @@
 //! - rollnoise's defaults (32 load positions per bay, trigonometric interpolation): ≤ 0.05 dB at all
 //!   eight harmonics (asserted 0.2 dB).
 //! - Other operating points, rollnoise's automatic grid as the pipeline builds it
-//!   (`TrackTables::ensure`) against the FE at a fixed 512 steps per bay, 0.25 s of run-in, 10
+//!   (`Workspace::kernel_tables`) against the FE at a fixed 512 steps per bay, 0.25 s of run-in, 10
 //!   recorded bays: 80, 140 and 350 km/h on 0.6 m, and 300 km/h on 0.65 and 0.8 m sleeper spacing.
 //!   Harmonics 1–3 asserted within 0.1 dB and 1° (measured ≤ 0.02 dB and ≤ 0.12° except 0.8 m:
 //!   0.05 dB, 0.51°, from the 0.1 s IRF the decay check chose there; 0.2 s gives ≤ 0.005 dB);
@@ -57,6 +57,7 @@
 #![allow(clippy::needless_range_loop)]
 
 use num_complex::Complex64;
+use rollnoise::model::Model;
 use rollnoise::contact::HertzContact;
 use rollnoise::params::{DampingModel, Params};
 use rollnoise::simulation::run;
@@ -545,7 +546,7 @@ fn fe_harmonics(steps_per_bay: usize) -> Vec<C> {
 
 /// Lag-0 weight (instantaneous compliance) of the causal FOH kernel from the FE track:
 /// `w(0; ξ) = ∫_0^{Δt} h(τ; ξ)(1 − τ/Δt) dτ` is the displacement at the load point at the end of a
-/// force ramp 0 → 1 N over one step Δt from rest (model.md §6), here with `nsub` Newmark sub-steps on
+/// force ramp 0 → 1 N over one step Δt from rest (docs/theory.md §4), here with `nsub` Newmark sub-steps on
 /// a short track (`bays`, `ne` elements per bay; the point in the middle bay). The load's advance
 /// within the step (vΔt = L/128) is neglected, as the table does.
 fn fe_lag0(p: &Params, dt: f64, local_x: &[f64], bays: usize, ne: usize, nsub: usize) -> Vec<f64> {
@@ -622,7 +623,7 @@ fn rollnoise_run_bays(p: &Params, table: &MovingIrfTable, run_in_bays: usize, re
     assert_eq!(p.grid().steps_per_bay, s);
     assert!((table.key.time_step_s / (p.support.spacing_m / (p.speed_m_s * s as f64)) - 1.0).abs() < 1e-12);
     let rough = vec![0.0; (run_in_bays + recorded_bays) * s];
-    run(p, table, &[], &rough, run_in_bays * s, recorded_bays * s, &mut |_| true).unwrap()
+    run(&Model::new(p).unwrap().with_rigid_wheel(), table, &rough, run_in_bays * s, recorded_bays * s, &mut |_| true).unwrap()
 }
 
 /// Print the per-harmonic table; return (harmonic, level difference dB, phase difference °).
@@ -748,7 +749,7 @@ fn fe_reference_is_converged_in_time_step_mesh_and_length() {
 /// harmonics n·v/L, n = 1 … 8 — all of them, down to 60 dB below the fundamental — within 0.1 dB
 /// and 1°, and the mean rail deflection under the wheel within 0.1 %. Observed: ≤ 0.034 dB,
 /// ≤ 0.5°, 0.001 %. Both sides' discretisation errors are ≲ 0.03 dB (rollnoise at 128 steps/bay,
-/// model.md §6; the FE's Δt halving above), so 0.1 dB is a real test.
+/// docs/theory.md §4; the FE's Δt halving above), so 0.1 dB is a real test.
 ///
 /// Also checks the FE ramp response itself: 8 → 16 bays, 32 → 64 elements per bay and 500 → 2000
 /// sub-steps change it by < 1e-5 (observed 1.4e-6).
@@ -817,7 +818,7 @@ fn loop_with_kernel_as_built_matches_fe_time_integration() {
 ///
 /// History: with 16 positions and linear interpolation rollnoise was low by 0.11, 0.46, 1.05,
 /// 1.79 dB at n = 1 … 4: linear interpolation of a position dependence at harmonic n sampled at Q
-/// points per bay keeps ≈ sinc²(n/Q) of it. model.md §4's "16 positions reproduce 128 within 1e-4 of
+/// points per bay keeps ≈ sinc²(n/Q) of it. docs/theory.md §2's "16 positions reproduce 128 within 1e-4 of
 /// the IRF maximum" is true but is not the measure that matters: the parametric excitation is the
 /// small position-dependent part. Trigonometric interpolation from 16 positions fixed n ≤ 4
 /// (≤ 0.05 dB) but not n = 5 … 8 (+0.3 … +2.3 dB, content above Q/2 aliased); 32 positions fix all.
@@ -905,7 +906,7 @@ fn case_fe_reference(i: usize) -> &'static FeHistory {
     })
 }
 
-/// rollnoise with its automatic grid, exactly as the pipeline builds it (`TrackTables::ensure`:
+/// rollnoise with its automatic grid, exactly as the pipeline builds it (`Workspace::kernel_tables`:
 /// Δt from the band range, 32 load positions, IRF length from the kernel's decay), on a smooth rail,
 /// against the FE reference of `CASES[i]`: harmonics n·v/L, n = 1 … 8 printed; n = 1 … 3 asserted
 /// within 0.1 dB and 1°, and the mean rail deflection under the wheel within 1 %.
@@ -913,8 +914,8 @@ fn check_default_grid_case(i: usize) {
     let p = case_params_of(i);
     let c = case_cfg(&p, CASE_FE_STEPS_PER_BAY);
     let t = Instant::now();
-    let mut tables = rollnoise::track::report::TrackTables::default();
-    let (table, _) = tables.ensure(&p, &mut |_, _| true).unwrap();
+    let mut workspace = rollnoise::workspace::Workspace::new();
+    let (table, _) = workspace.kernel_tables(&p, &mut |_, _| true).unwrap();
     let h = rollnoise_run_bays(&p, table, c.run_in_bays, c.recorded_bays);
     let k = &table.key;
     eprintln!(
@@ -925,7 +926,7 @@ fn check_default_grid_case(i: usize) {
         1.0 / k.time_step_s,
         k.positions_per_bay,
         k.lags as f64 * k.time_step_s,
-        100.0 * table.tail_fraction(rollnoise::track::report::DECAY_CHECK_CONTACT_COMPLIANCE_M_PER_N),
+        100.0 * table.tail_fraction(rollnoise::workspace::DECAY_CHECK_CONTACT_COMPLIANCE_M_PER_N),
         t.elapsed().as_secs_f64(),
         c.run_in_bays,
         c.recorded_bays

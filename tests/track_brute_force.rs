@@ -1,5 +1,5 @@
 //! The Floquet Green's function of `rollnoise::track` against a brute-force finite track
-//! (model.md §3: "either must be shown to agree with an independent brute-force finite-track solve").
+//! (docs/theory.md §1: "either must be shown to agree with an independent brute-force finite-track solve").
 //!
 //! Reference (tests/common): a 400-bay (240 m) rail of Hermite cubic Euler–Bernoulli elements
 //! (16 per bay, consistent mass), a pad spring K_p*, a half-sleeper mass M_s as its own degree of
@@ -192,7 +192,7 @@ fn receptance_peak_frequencies_match_finite_track_within_half_percent() {
     );
 }
 
-/// The pinned–pinned peak (model.md §3, §10): located on the crate's own receptance slice within
+/// The pinned–pinned peak (docs/theory.md §1, §12.4): located on the crate's own receptance slice within
 /// ±5 % of 1110 Hz (the closed-form estimate `(π/(2L²))√(EI/m_r)` for Table 1; the supports' finite
 /// stiffness moves the true peak a little), within 0.5 % of the finite track's mid-span peak, and
 /// there the mid-span receptance stands more than 10 dB above the above-sleeper one.

@@ -1,5 +1,5 @@
 //! Closed-form limits and exact properties of the Floquet Green's function of `rollnoise::track`
-//! (model.md §3). Every expected value is computed here from its formula; the crate contributes only
+//! (docs/theory.md §1). Every expected value is computed here from its formula; the crate contributes only
 //! the damping law `stiffness_factor` (via tests/common) and the quantities under test.
 
 // Native only: for wasm32 (`wasm-pack test`, scripts/test-wasm.sh) this file compiles to nothing;
@@ -19,7 +19,7 @@ fn both_laws() -> [DampingModel; 2] {
     [DampingModel::Hysteretic, DampingModel::Viscous]
 }
 
-/// Free beam `G∞(u) = −(i e^{−ik|u|} + e^{−k|u|}) / (4 EI* k³)` (model.md §3), k the fourth root of
+/// Free beam `G∞(u) = −(i e^{−ik|u|} + e^{−k|u|}) / (4 EI* k³)` (docs/theory.md §1), k the fourth root of
 /// `m ω² / EI*` with Re k > 0, Im k ≤ 0.
 fn free_beam(r: &Reference, u: f64) -> C {
     let i = C::new(0.0, 1.0);
@@ -82,7 +82,7 @@ fn born(r: &Reference, x: f64, x0: f64) -> Born {
 }
 
 /// Supports made negligible (K_p = 1 N/m, set directly): the Floquet Green's function must reduce to
-/// the free beam of model.md §3. Rigorous bound on the support correction: with `y_n = G(nL|x0)`,
+/// the free beam of docs/theory.md §1. Rigorous bound on the support correction: with `y_n = G(nL|x0)`,
 /// `|y|∞ ≤ Y0/(1 − β)`, so `|G − G∞| = |K_s Σ y_n G∞(x − nL)| ≤ |K_s| S(x) Y0/(1 − β)`; allowed that
 /// plus the transforms' floor. Measured ≤ ~1e-6 of |G∞(0)| (at 20 Hz); the bound is ≤ ~1e-4.
 /// This limit exercises the analytic treatment of the free-beam poles that `1/D` does not cancel:
@@ -377,7 +377,7 @@ fn low_frequency_receptance_equals_static_discrete_support_beam() {
 // (d) Pinned–pinned frequency
 // ---------------------------------------------------------------------------------------------------
 
-/// `f_pp = (π/(2L²))√(EI/m_r)` = 1110.3 Hz for Table 1 (model.md §4). With rigid-like supports
+/// `f_pp = (π/(2L²))√(EI/m_r)` = 1110.3 Hz for Table 1 (docs/theory.md §2). With rigid-like supports
 /// (K_p = K_b = 1e12 N/m) the periodic track has the free mode `sin(πx/L)` that does not move the
 /// supports at all, so the mid-span receptance must peak at f_pp. On the crate's receptance slice
 /// (0.5 Hz grid) within 0.1 %; refined by golden section within 5e-4 (measured +1.8e-4 hysteretic,

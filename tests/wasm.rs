@@ -1,18 +1,15 @@
 //! The wasm boundary (`src/wasm.rs`) in a real browser: headless Chromium through ChromeDriver.
 //!
-//! Covers the exports the page uses (`defaults`, `validate`, `chartNames`, `trackReport`, `simulate`,
-//! `wheelReport`, `drawChart`, `chartCsv`, `sweepRange`) and the first slice's `trackReceptance` /
-//! `drawReceptance`. The checks are on shapes, finiteness, drawing and error messages, not on exact
+//! Covers the exports the page uses (`defaults`, `validate`, `chartNames`, the `Workspace` object's
+//! `trackReport`, `simulate`, `stale` and `builds`, `partsToRecompute`, `wheelReport`, `drawChart`,
+//! `chartCsv`, `sweepRange`). The checks are on shapes, finiteness, drawing and error messages, not on exact
 //! numbers (those are the native tests' job). Simulations are short (`simulation.duration_s` = 0.05).
 //!
 //! Run: `scripts/test-wasm.sh` (part of `npm test`), or `wasm-pack test --headless --chrome
 //! --mode no-install` (see README). Natively this file compiles to nothing.
 #![cfg(target_arch = "wasm32")]
 
-use rollnoise::wasm::{
-    chart_csv, chart_names, defaults, draw_chart_js, draw_receptance, simulate_js, sweep_range, track_receptance,
-    track_report_js, validate, wheel_report_js,
-};
+use rollnoise::wasm::{chart_csv, chart_names, defaults, draw_chart_js, parts_to_recompute, sweep_range, validate, wheel_report_js, Workspace};
 use wasm_bindgen::prelude::*;
 use wasm_bindgen_test::*;
 
@@ -53,6 +50,31 @@ extern "C" {
     fn recorder() -> js_sys::Function;
     fn recorded_stages(f: &js_sys::Function) -> js_sys::Array;
     fn recorded_fractions(f: &js_sys::Function) -> Vec<f64>;
+}
+
+thread_local! {
+    /// The workspace these tests share, as the page's Worker keeps one.
+    static WORKSPACE: Workspace = Workspace::new();
+}
+
+/// `workspace.trackReport(params, fmin_hz, fmax_hz, points, progress)` on the shared workspace.
+fn ws_track(params: JsValue, fmin_hz: JsValue, fmax_hz: JsValue, points: JsValue, progress: JsValue) -> Result<JsValue, JsError> {
+    WORKSPACE.with(|w| w.track_report(params, fmin_hz, fmax_hz, points, progress))
+}
+
+/// `workspace.simulate(params, progress)` on the shared workspace.
+fn ws_simulate(params: JsValue, progress: JsValue) -> Result<JsValue, JsError> {
+    WORKSPACE.with(|w| w.simulate(params, progress))
+}
+
+/// [`ws_track`] with typed arguments.
+fn track_report_js(params: JsValue, fmin_hz: f64, fmax_hz: f64, points: usize, progress: js_sys::Function) -> Result<JsValue, JsError> {
+    ws_track(params, fmin_hz.into(), fmax_hz.into(), (points as f64).into(), progress.into())
+}
+
+/// [`ws_simulate`] with a typed callback.
+fn simulate_js(params: JsValue, progress: js_sys::Function) -> Result<JsValue, JsError> {
+    ws_simulate(params, progress.into())
 }
 
 fn get(obj: &JsValue, key: &str) -> JsValue {
@@ -204,7 +226,6 @@ fn bad_params_are_rejected_by_every_export_with_the_field_name() {
     check("trackReport", track_report_js(p.clone(), 20.0, 5000.0, 32, progress.clone()).expect_err("trackReport"));
     check("simulate", simulate_js(p.clone(), progress.clone()).expect_err("simulate"));
     check("wheelReport", wheel_report_js(p.clone()).expect_err("wheelReport"));
-    check("trackReceptance", track_receptance(p, 20.0, 5000.0, 10).expect_err("trackReceptance"));
     assert_eq!(recorded_stages(&progress).length(), 0, "progress reported for rejected params");
 
     // The frequency grid of trackReport is checked too.
@@ -398,28 +419,33 @@ fn sweep_range_parses_log_and_linear_steps_and_rejects_bad_specs() {
     }
 }
 
-/// The first slice's exports (no longer used by the page): the receptance slice and its chart.
+/// A page Worker's workspace: it says beforehand what a run would rebuild, counts its builds, reuses
+/// the tables for a roughness change, and `partsToRecompute` names the stale reports from the same keys.
 #[wasm_bindgen_test]
-fn receptance_is_finite_and_pinned_pinned_peak_shows() {
-    let points = 301;
-    let out = track_receptance(defaults().unwrap(), 20.0, 5000.0, points).map_err(error_message).unwrap();
-    let f = floats(&out, "frequency_hz");
-    assert_finite_arrays(&out, &["frequency_hz", "receptance_midspan_m_per_n", "receptance_sleeper_m_per_n"], points, true);
-    assert!((f[0] - 20.0).abs() < 1e-9 && (f[points - 1] - 5000.0).abs() < 1e-6);
-    let pp = number(&out, "pinned_pinned_estimate_hz");
-    assert!(pp > 800.0 && pp < 1500.0, "pinned-pinned estimate {pp} Hz");
+fn workspace_reuses_its_tables_and_says_what_is_stale() {
+    let ws = Workspace::new();
+    let p = short_params();
+    let stale = ws.stale(p.clone()).map_err(error_message).unwrap();
+    assert_eq!(get(&stale, "kernel_tables"), JsValue::TRUE);
+    assert_eq!(get(&stale, "esd1"), JsValue::TRUE);
+    ws.simulate(p.clone(), JsValue::NULL).map_err(error_message).unwrap();
+    let builds = ws.builds().unwrap();
+    assert_eq!((number(&builds, "kernel_tables"), number(&builds, "esd1_tables")), (2.0, 1.0));
 
-    // Near the pinned-pinned frequency the rail between sleepers rings: mid-span is far more
-    // receptive than above a sleeper.
-    let at = track_receptance(defaults().unwrap(), 1110.0, 1111.0, 2).map_err(error_message).unwrap();
-    let (m, s) = (floats(&at, "receptance_midspan_m_per_n")[0], floats(&at, "receptance_sleeper_m_per_n")[0]);
-    assert!(db(m) - db(s) > 10.0, "at 1110 Hz mid-span {:.1} dB vs sleeper {:.1} dB", db(m), db(s));
+    let q = short_params();
+    set(&get(&q, "roughness"), "offset_db", JsValue::from_f64(-7.0));
+    let stale = ws.stale(q.clone()).unwrap();
+    assert_eq!((get(&stale, "kernel_tables"), get(&stale, "esd1")), (JsValue::FALSE, JsValue::FALSE));
+    let parts = parts_to_recompute(p.clone(), q.clone()).map_err(error_message).unwrap();
+    assert_eq!((get(&parts, "track"), get(&parts, "wheel"), get(&parts, "simulation")), (JsValue::FALSE, JsValue::FALSE, JsValue::TRUE));
+    ws.simulate(q, JsValue::NULL).unwrap();
+    assert_eq!(number(&ws.builds().unwrap(), "kernel_tables"), 2.0, "a roughness change rebuilt the kernels");
 
-    let canvas = make_canvas(640, 400);
-    assert_eq!(non_white_pixels(&canvas), 0, "a new canvas is blank");
-    draw_receptance(canvas.clone(), out).map_err(error_message).unwrap();
-    let n = non_white_pixels(&canvas);
-    assert!(n > 1000, "only {n} non-white pixels after drawing");
+    let r = short_params();
+    set(&get(&r, "support"), "pad_stiffness_n_m", JsValue::from_f64(5e8));
+    let parts = parts_to_recompute(p, r.clone()).unwrap();
+    assert_eq!((get(&parts, "track"), get(&parts, "wheel")), (JsValue::TRUE, JsValue::FALSE));
+    assert_eq!(get(&ws.stale(r).unwrap(), "kernel_tables"), JsValue::TRUE);
 }
 
 // ---- Hostile input: every export refuses garbage arguments with an Error naming them, and then works ----
@@ -531,23 +557,23 @@ mod garbage {
         put(&cyclic, "me", cyclic.clone());
         assert_eq!(message(js::validate(cyclic).unwrap_err()), "validate: params cannot be read as JSON: it contains a cycle (an object inside itself)");
 
-        // trackReceptance / trackReport grids: 1 Hz ≤ fmin < fmax ≤ 1e5 Hz, 2 … 20000 points.
-        let grid = |fmin: JsValue, fmax: JsValue, points: JsValue| js::track_receptance(ok(), fmin, fmax, points);
-        refuses("trackReceptance(params)", "trackReceptance: params must be", bad_params.clone(), |v| js::track_receptance(v, f(20.0), f(5000.0), f(10.0)));
-        refuses("fmin_hz", "trackReceptance: fmin_hz must be a frequency in Hz from 1 to 1e5", with(junk(), vec![f(f64::NAN), f(-1.0), f(0.0), f(1e-300), f(0.5), f(f64::INFINITY), s("20")]), |v| grid(v, f(5000.0), f(10.0)));
-        refuses("fmax_hz", "trackReceptance: fmax_hz must be a frequency in Hz from 1 to 1e5", with(junk(), vec![f(f64::INFINITY), f(f64::NAN), f(1e6), s("5000")]), |v| grid(f(20.0), v, f(10.0)));
-        refuses("fmax ≤ fmin", "trackReceptance: fmax_hz = 20 must be above fmin_hz = 20", vec![f(20.0)], |v| grid(f(20.0), v, f(10.0)));
+        // trackReport grids: 1 Hz ≤ fmin < fmax ≤ 1e5 Hz, 2 … 20000 points.
+        let grid = |fmin: JsValue, fmax: JsValue, points: JsValue| super::ws_track(ok(), fmin, fmax, points, JsValue::NULL);
+        refuses("trackReport(params)", "trackReport: params must be", bad_params.clone(), |v| super::ws_track(v, f(20.0), f(5000.0), f(10.0), JsValue::NULL));
+        refuses("fmin_hz", "trackReport: fmin_hz must be a frequency in Hz from 1 to 1e5", with(junk(), vec![f(f64::NAN), f(-1.0), f(0.0), f(1e-300), f(0.5), f(f64::INFINITY), s("20")]), |v| grid(v, f(5000.0), f(10.0)));
+        refuses("fmax_hz", "trackReport: fmax_hz must be a frequency in Hz from 1 to 1e5", with(junk(), vec![f(f64::INFINITY), f(f64::NAN), f(1e6), s("5000")]), |v| grid(f(20.0), v, f(10.0)));
+        refuses("fmax ≤ fmin", "trackReport: fmax_hz = 20 must be above fmin_hz = 20", vec![f(20.0)], |v| grid(f(20.0), v, f(10.0)));
         let points = with(junk(), vec![f(4294967346.0), f(4294967296.0), f(1.5), f(-1.0), f(1.0), f(20001.0), f(100000.0), f(f64::NAN), f(f64::INFINITY), s("50")]);
-        refuses("points", "trackReceptance: points must be a whole number from 2 to 20000", points.clone(), |v| grid(f(20.0), f(5000.0), v));
+        refuses("points", "trackReport: points must be a whole number from 2 to 20000", points.clone(), |v| grid(f(20.0), f(5000.0), v));
         let m = message(grid(f(20.0), f(5000.0), f(4294967346.0)).unwrap_err());
         assert!(m.ends_with("got the number 4294967346"), "{m}");
-        let m = message(js::track_report_js(ok(), f(20.0), f(f64::INFINITY), f(50.0), JsValue::NULL).unwrap_err());
+        let m = message(super::ws_track(ok(), f(20.0), f(f64::INFINITY), f(50.0), JsValue::NULL).unwrap_err());
         assert_eq!(m, "trackReport: fmax_hz must be a frequency in Hz from 1 to 1e5, got the number Infinity");
-        refuses("trackReport(points)", "trackReport: points must be a whole number", points, |v| js::track_report_js(ok(), f(20.0), f(5000.0), v, JsValue::NULL));
+        refuses("trackReport(points)", "trackReport: points must be a whole number", points, |v| super::ws_track(ok(), f(20.0), f(5000.0), v, JsValue::NULL));
         let not_functions = vec![f(5.0), s("progress"), js_sys::Object::new().into(), JsValue::TRUE];
-        refuses("trackReport(progress)", "trackReport: progress must be a function", not_functions.clone(), |v| js::track_report_js(ok(), f(20.0), f(5000.0), f(10.0), v));
-        refuses("simulate(progress)", "simulate: progress must be a function", not_functions, |v| js::simulate_js(short_params(), v));
-        refuses("simulate(params)", "simulate: params must be", bad_params, |v| js::simulate_js(v, JsValue::NULL));
+        refuses("trackReport(progress)", "trackReport: progress must be a function", not_functions.clone(), |v| super::ws_track(ok(), f(20.0), f(5000.0), f(10.0), v));
+        refuses("simulate(progress)", "simulate: progress must be a function", not_functions, |v| super::ws_simulate(short_params(), v));
+        refuses("simulate(params)", "simulate: params must be", bad_params, |v| super::ws_simulate(v, JsValue::NULL));
 
         // costEstimate: the same parameter checks; the defaults fit the browser's budget, a 0.4 s
         // IRF does not (and simulate refuses it with the same message).
@@ -561,7 +587,7 @@ mod garbage {
         assert_eq!(key(&est, "ok"), JsValue::FALSE);
         let why = key(&est, "message").as_string().unwrap();
         assert!(why.contains("simulation.irf_length_s"), "{why}");
-        assert_eq!(message(js::simulate_js(big, JsValue::NULL).unwrap_err()), why);
+        assert_eq!(message(super::ws_simulate(big, JsValue::NULL).unwrap_err()), why);
 
         // And then valid calls work (with and without a progress callback).
         let out = grid(f(20.0), f(5000.0), f(10.0)).unwrap();
@@ -648,9 +674,6 @@ mod garbage {
             let m = message(draw(tiny.into(), s("wheel"), s("wheel_irf"), wheel.clone(), JsValue::NULL, JsValue::UNDEFINED).unwrap_err());
             assert!(m.contains("at least 16×16"), "{w}×{h}: {m}");
         }
-        refuses("drawReceptance(canvas)", "drawReceptance: canvas must be a <canvas> element", with(junk(), vec![f(5.0)]), |v| js::draw_receptance(v, JsValue::NULL).map(|_| JsValue::NULL));
-        refuses("drawReceptance(data)", "drawReceptance: data must be a receptance report object", vec![JsValue::NULL, f(5.0)], |v| js::draw_receptance(canvas.clone().into(), v).map(|_| JsValue::NULL));
-        refuses("drawReceptance({})", "receptance report: missing field", vec![js_sys::Object::new().into()], |v| js::draw_receptance(canvas.clone().into(), v).map(|_| JsValue::NULL));
 
         // And then a valid drawing works.
         assert_eq!(non_white_pixels(&canvas), 0);
@@ -671,13 +694,13 @@ mod garbage {
                 return;
             }
             let p = js::defaults().unwrap();
-            log.push(js::simulate_js(p.clone(), JsValue::NULL).map(|_| "simulate ran".to_string()).unwrap_or_else(message));
-            log.push(js::track_report_js(p, f(20.0), f(5000.0), f(10.0), JsValue::NULL).map(|_| "trackReport ran".to_string()).unwrap_or_else(message));
+            log.push(super::ws_simulate(p.clone(), JsValue::NULL).map(|_| "simulate ran".to_string()).unwrap_or_else(message));
+            log.push(super::ws_track(p, f(20.0), f(5000.0), f(10.0), JsValue::NULL).map(|_| "trackReport ran".to_string()).unwrap_or_else(message));
             // Calls that hold no cache are fine meanwhile.
             log.push(js::chart_names(s("track")).map(|n| format!("{} names", n.len())).unwrap_or_else(message));
         });
         let progress: &js_sys::Function = inner.as_ref().unchecked_ref();
-        let out = js::track_report_js(short_params(), f(20.0), f(5000.0), f(12.0), progress.clone().into()).expect("the outer run finishes");
+        let out = super::ws_track(short_params(), f(20.0), f(5000.0), f(12.0), progress.clone().into()).expect("the outer run finishes");
         assert_eq!(js_sys::Array::from(&key(&out, "frequency_hz")).length(), 12);
         let seen = seen.borrow().clone();
         assert_eq!(seen.len(), 6, "{seen:?}");
@@ -688,7 +711,7 @@ mod garbage {
         }
         // A callback that throws does not stop the run either.
         let throws = js_sys::Function::new_no_args("throw new Error('progress failed')");
-        let r = js::simulate_js(short_params(), throws.into()).expect("a run with a throwing callback finishes");
+        let r = super::ws_simulate(short_params(), throws.into()).expect("a run with a throwing callback finishes");
         let mean = key(&r, "mean_force_n").as_f64().unwrap();
         assert!((mean / 85e3 - 1.0).abs() < 1e-2, "mean force {mean} ≈ the preload");
     }
@@ -698,8 +721,8 @@ mod garbage {
     #[wasm_bindgen_test]
     fn hostile_reports_are_refused_not_drawn() {
         let p = short_params();
-        let sim = js::simulate_js(p.clone(), JsValue::NULL).unwrap();
-        let track = js::track_report_js(p, f(20.0), f(5000.0), f(40.0), JsValue::NULL).unwrap();
+        let sim = super::ws_simulate(p.clone(), JsValue::NULL).unwrap();
+        let track = super::ws_track(p, f(20.0), f(5000.0), f(40.0), JsValue::NULL).unwrap();
         let empty_axis = copy(&sim);
         put(&empty_axis, "frequency_hz", js_sys::Array::new().into());
         let short_irf = copy(&track);

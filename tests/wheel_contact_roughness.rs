@@ -66,7 +66,7 @@ fn elliptic_integrals_match_reference_values_and_legendre_relation() {
     println!("Legendre relation: worst error {worst:e}");
 }
 
-/// model.md §2: C_H ≈ 9.44e10 N/m^1.5 and k_H = 1.5 C_H^{2/3} P^{1/3} ≈ 1.37 GN/m at 85 kN, both
+/// docs/theory.md §0.3: C_H ≈ 9.44e10 N/m^1.5 and k_H = 1.5 C_H^{2/3} P^{1/3} ≈ 1.37 GN/m at 85 kN, both
 /// within 1 % (the model page quotes three significant figures).
 #[test]
 fn hertz_constant_and_linear_stiffness_match_model_defaults_within_one_percent() {
@@ -341,7 +341,7 @@ fn rotating_receptance_peaks_split_by_plus_minus_n_omega() {
 }
 
 /// The FFT of the sampled rotating impulse response equals the rotating receptance (the transform
-/// pair of model.md §5). h is sampled at 262 144 Hz for 4 s (2^20 samples; the slowest mode decays
+/// pair of docs/theory.md §3). h is sampled at 262 144 Hz for 4 s (2^20 samples; the slowest mode decays
 /// by e^{−23}). Since h(0) = 0 the rectangle rule is the trapezoid rule, and by Euler–Maclaurin
 /// `Δτ Σ_j g(jΔτ) = ∫_0^∞ g − (Δτ²/12) g'(0) + (Δτ⁴/720) g'''(0) − …` for `g = h e^{−iωτ}`; the two
 /// endpoint terms are added back with the Taylor coefficients of each mode's IRF at τ = 0
@@ -389,7 +389,7 @@ fn fft_of_rotating_irf_matches_rotating_receptance() {
     assert!(worst < 1e-7);
 }
 
-/// The elastic wheel below 1.5 kHz (model.md §2, paper §4.1: "below 1500 Hz … the frequency response
+/// The elastic wheel below 1.5 kHz (docs/theory.md §0.3, paper §4.1: "below 1500 Hz … the frequency response
 /// for the wheel is flat, where a lumped mass model of the wheel probably also would work fine").
 ///
 /// With radial modes from 1.85 kHz and modal masses of hundreds of kg (the indicative set), the
@@ -433,7 +433,7 @@ fn elastic_wheel_is_flat_and_small_below_1500_hz() {
         at(1500.0) * m_w * (2.0 * PI * 1500.0f64).powi(2),
         crossover
     );
-    // The full stationary receptance is the sum (rigid + elastic), as model.md §8 uses it.
+    // The full stationary receptance is the sum (rigid + elastic), as docs/theory.md §6 uses it.
     let w = 2.0 * PI * 700.0;
     let total = point_receptance(m_w, &modes, w);
     assert!((total - rigid_receptance(m_w, w) - elastic_receptance(&modes, w)).norm() < 1e-25);
@@ -447,7 +447,7 @@ fn dx() -> f64 {
     0.6 / 128.0
 }
 
-/// The ISO 3095 / TSI spectrum is the table of model.md §2, with its offset, flat 17.1 dB from 2000
+/// The ISO 3095 / TSI spectrum is the table of docs/theory.md §0.3, with its offset, flat 17.1 dB from 2000
 /// to 400 mm and the CNOSSOS class E extension.
 #[test]
 fn iso3095_spectrum_is_the_model_table_with_offset() {

@@ -2,16 +2,18 @@
 // Started by runner.js as `new Worker(new URL("./worker.js", import.meta.url), {type: "module"})`.
 // It computes only; drawing needs `window` (plotters-canvas) and happens on the main thread.
 
-import init, { simulate, trackReport, validate, wheelReport } from "./pkg/rollnoise.js";
+import init, { Workspace, validate, wheelReport } from "./pkg/rollnoise.js";
 import * as msg from "./protocol.js";
 
 let ready = null; // Promise of the loaded wasm
 let loadMs = 0; // time the load took, reported with the first run
+let workspace = null; // this Worker's cache of rail kernels and ESD1 (a wasm Workspace)
 
 function load(moduleOrPath) {
   const t = performance.now();
   ready = init({ module_or_path: moduleOrPath }).then(() => {
     loadMs = performance.now() - t;
+    workspace = new Workspace();
   });
   ready.catch(() => {
     ready = null; // retry on the next run
@@ -29,9 +31,9 @@ const fatal = (e) =>
 
 /** The computation of each part: (params, grid, progress) → report. */
 const COMPUTE = {
-  track: (params, grid, progress) => trackReport(params, grid.fmin_hz, grid.fmax_hz, grid.points, progress),
+  track: (params, grid, progress) => workspace.trackReport(params, grid.fmin_hz, grid.fmax_hz, grid.points, progress),
   wheel: (params) => wheelReport(params),
-  simulation: (params, _grid, progress) => simulate(params, progress),
+  simulation: (params, _grid, progress) => workspace.simulate(params, progress),
 };
 
 async function handleRun({ id, params, parts, grid }) {

@@ -12,7 +12,9 @@ use rollnoise::pipeline::simulate;
 use rollnoise::sweep::{parse_range, SweepPoint};
 use rollnoise::track::log_grid;
 use rollnoise::track::moving::{MovingIrfKey, MovingIrfTable};
-use rollnoise::track::report::{track_report, TrackTables};
+use rollnoise::track::report::track_report;
+use rollnoise::workspace::Workspace;
+use rollnoise::json::WithTimings;
 use serde_json::{json, Value};
 use std::process::ExitCode;
 
@@ -299,16 +301,16 @@ fn write_charts(dir: &str, kind: &str, names: &[&str], report: &Value, svg: bool
 fn track_json(params: &ParamArgs, g: &GridArgs) -> Result<Value, String> {
     let p = load(params)?;
     let f = grid(g)?;
-    let report = track_report(&p, &f, &mut TrackTables::default(), &mut |_, _| true).map_err(|e| e.to_string())?;
-    Ok(serde_json::to_value(&report).unwrap())
+    let (report, timings) = track_report(&p, &f, &mut Workspace::new(), &mut |_, _| true).map_err(|e| e.to_string())?;
+    Ok(serde_json::to_value(WithTimings { report: &report, timings_s: &timings }).unwrap())
 }
 
 /// The simulate output: the report, the parameters, and the wheel curves.
 fn simulate_json(p: &Params) -> Result<Value, String> {
-    let report = simulate(p, &mut TrackTables::default(), &mut None, &mut |_, _| true).map_err(|e| e.to_string())?;
-    let mut v = serde_json::to_value(&report).unwrap();
+    let (report, timings) = simulate(p, &mut Workspace::new(), &mut |_, _| true).map_err(|e| e.to_string())?;
+    let mut v = serde_json::to_value(WithTimings { report: &report, timings_s: &timings }).unwrap();
     v["params"] = serde_json::to_value(p).unwrap();
-    v["wheel"] = serde_json::to_value(wheel_charts::wheel_report(p)).unwrap();
+    v["wheel"] = serde_json::to_value(rollnoise::wheel::Wheel::new(p).report()).unwrap();
     Ok(v)
 }
 
@@ -366,15 +368,14 @@ fn sweep(params: &ParamArgs, sim: &SimArgs, spec: &str, log: bool, threads: Opti
             s.spawn(|| {
                 // Each worker keeps its own cache: values that only change roughness or the wheel
                 // reuse the track tables.
-                let mut tables = TrackTables::default();
-                let mut esd1 = None;
+                let mut workspace = Workspace::new();
                 loop {
                     let i = next.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
                     if i >= runs.len() {
                         break;
                     }
-                    let r = simulate(&runs[i], &mut tables, &mut esd1, &mut |_, _| true)
-                        .map(|r| SweepPoint::from_report(range.values[i], &r))
+                    let r = simulate(&runs[i], &mut workspace, &mut |_, _| true)
+                        .map(|(r, t)| SweepPoint::from_report(range.values[i], &r, t.total))
                         .map_err(|e| format!("{} = {}: {e}", range.key, display_number(range.values[i])));
                     results.lock().unwrap()[i] = Some(r);
                 }
@@ -553,15 +554,14 @@ fn timed<T>(repeat: usize, mut f: impl FnMut() -> Result<T, String>) -> Result<(
 
 fn bench(p: &Params, repeat: usize) -> Result<String, String> {
     let key = MovingIrfKey::for_params(p);
-    let (irf_s, table) = timed(repeat, || MovingIrfTable::build(&key, &mut |_| true).map_err(|_| "cancelled".to_string()))?;
-    let (sim_s, report) = timed(repeat, || simulate(p, &mut TrackTables::default(), &mut None, &mut |_, _| true).map_err(|e| e.to_string()))?;
+    let (irf_s, table) = timed(repeat, || MovingIrfTable::build(&key, &mut |_| true).map_err(|e| e.to_string()))?;
+    let (sim_s, (report, stages)) = timed(repeat, || simulate(p, &mut Workspace::new(), &mut |_, _| true).map_err(|e| e.to_string()))?;
     let steps = report.grid.recorded_steps + report.grid.run_in_steps;
-    let mut tables = TrackTables::default();
-    let mut esd1 = None;
-    simulate(p, &mut tables, &mut esd1, &mut |_, _| true).map_err(|e| e.to_string())?;
+    let mut workspace = Workspace::new();
+    simulate(p, &mut workspace, &mut |_, _| true).map_err(|e| e.to_string())?;
     let mut q = p.clone();
     q.roughness.offset_db -= 13.0;
-    let (rerun_s, _) = timed(repeat, || simulate(&q, &mut tables, &mut esd1, &mut |_, _| true).map_err(|e| e.to_string()))?;
+    let (rerun_s, _) = timed(repeat, || simulate(&q, &mut workspace, &mut |_, _| true).map_err(|e| e.to_string()))?;
     let t = std::time::Instant::now();
     let points = sweep(&ParamArgs { params: None, set: vec![] }, &SimArgs { smooth: false, roughness_offset_db: None, duration_s: None, seed: None, rigid_wheel: false }, "support.pad_stiffness_n_m=1e8:2e9:8", false, None)?;
     let sweep_s = t.elapsed().as_secs_f64();
@@ -580,9 +580,9 @@ fn bench(p: &Params, repeat: usize) -> Result<String, String> {
             "what": "Table 1, TSI + 3 dB, seed 1, 1 s after run-in, results to 5 kHz, cold caches",
             "seconds_min": sim_s,
             "target_seconds": 1.0,
-            "stages_s": report.timings_s,
+            "stages_s": stages,
             "time_steps_per_run": steps,
-            "loop_microseconds_per_step": 1e6 * report.timings_s.time_stepping / (2 * steps) as f64,
+            "loop_microseconds_per_step": 1e6 * stages.time_stepping / (2 * steps) as f64,
             "irf_lags_per_step": key.lags,
         },
         "simulate_rerun_roughness_only_s": rerun_s,

@@ -10,7 +10,7 @@ use crate::track::report::TrackReport;
 use crate::track::ReceptanceSlice;
 use serde::de::DeserializeOwned;
 
-use super::wheel::WheelReport;
+use crate::wheel::WheelReport;
 
 /// Read a report of `kind` from JSON, naming the key of a missing or mistyped value.
 ///

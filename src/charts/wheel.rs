@@ -2,57 +2,7 @@
 //! point receptances at the contact.
 
 use super::line::{Legend, LineChart, Marker, Series};
-use crate::params::Params;
-use crate::simulation::wheel_modes;
-use crate::wheel::{point_receptance, rotating_elastic_irf, rotating_point_receptance, rotation_rad_s, elastic_irf};
-use serde::{Deserialize, Serialize};
-
-/// The wheel's curves for one parameter set.
-#[derive(Clone, Debug, Serialize, Deserialize)]
-pub struct WheelReport {
-    pub frequency_hz: Vec<f64>,
-    /// |α_w| of the stationary wheel, rigid mass plus elastic modes (m/N).
-    pub receptance_stationary_m_per_n: Vec<f64>,
-    /// |α_w| seen by the rotating contact point (m/N).
-    pub receptance_rotating_m_per_n: Vec<f64>,
-    /// |1/(M_w ω²)|: the rigid mass alone (m/N).
-    pub receptance_rigid_m_per_n: Vec<f64>,
-    pub irf_time_s: Vec<f64>,
-    /// Elastic impulse response, stationary and rotating (m/(N·s)).
-    pub irf_stationary_m_per_n_s: Vec<f64>,
-    pub irf_rotating_m_per_n_s: Vec<f64>,
-    /// Natural frequencies of the modes (Hz) and the rotation Ω/2π (Hz).
-    pub mode_hz: Vec<f64>,
-    pub rotation_hz: f64,
-    /// Provenance of the modal table.
-    pub provenance: String,
-}
-
-/// The wheel report of `params` on 600 log-spaced frequencies from 100 Hz to 6 kHz and 20 ms of IRF.
-pub fn wheel_report(params: &Params) -> WheelReport {
-    let modes = wheel_modes(params);
-    let omega_rot = rotation_rad_s(params.speed_m_s, params.wheel.radius_m);
-    let f = crate::track::log_grid(100.0, 6000.0, 600);
-    let w = |f: f64| 2.0 * std::f64::consts::PI * f;
-    let m = params.wheel.mass_kg;
-    let t: Vec<f64> = (0..4000).map(|i| i as f64 * 5e-6).collect();
-    WheelReport {
-        receptance_stationary_m_per_n: f.iter().map(|&f| point_receptance(m, &modes, w(f)).norm()).collect(),
-        receptance_rotating_m_per_n: f.iter().map(|&f| rotating_point_receptance(m, &modes, w(f), omega_rot).norm()).collect(),
-        receptance_rigid_m_per_n: f.iter().map(|&f| 1.0 / (m * w(f) * w(f))).collect(),
-        irf_stationary_m_per_n_s: t.iter().map(|&t| elastic_irf(&modes, t)).collect(),
-        irf_rotating_m_per_n_s: t.iter().map(|&t| rotating_elastic_irf(&modes, t, omega_rot)).collect(),
-        irf_time_s: t,
-        frequency_hz: f,
-        mode_hz: modes.iter().map(|m| m.frequency_hz).collect(),
-        rotation_hz: omega_rot / (2.0 * std::f64::consts::PI),
-        provenance: if params.wheel.rigid {
-            "rigid wheel: mass only".into()
-        } else {
-            crate::wheel::WheelModeTable::indicative().provenance
-        },
-    }
-}
+use crate::wheel::WheelReport;
 
 /// Names of the wheel charts, in page order.
 pub const WHEEL_CHARTS: [&str; 2] = ["wheel_receptance", "wheel_irf"];

@@ -6,7 +6,7 @@
 //! over the bay offsets that hold all but ~1e-7 of the energy (`ln(1e7)/(2 Re γ_min)` bays each
 //! side, at most 20 000).
 
-use super::{Track, TrackAtFrequency};
+use super::{log_grid, Track, TrackAtFrequency};
 use num_complex::Complex64;
 
 /// Largest number of bays on each side of the load summed for ESD1.
@@ -96,12 +96,61 @@ impl TrackAtFrequency {
 }
 
 impl Track {
-    /// `ESD1` averaged over `positions` equally spaced load positions in a bay (m³/N²). model.md §9:
+    /// `ESD1` averaged over `positions` equally spaced load positions in a bay (m³/N²). docs/theory.md §7:
     /// it varies by ~15 dB along the bay near f_pp, so use at least 8 positions.
     pub fn esd1_mean(&self, frequency_hz: f64, positions: usize) -> f64 {
         let l = self.spacing_m();
         let x0: Vec<f64> = (0..positions).map(|q| q as f64 * l / positions as f64).collect();
         self.at(frequency_hz).esd1_many(&x0).iter().sum::<f64>() / positions as f64
+    }
+}
+
+/// Bay-averaged ESD1 (8 load positions) on a log grid of 480 points from 10 Hz to `fmax_hz` (1.6 %
+/// steps) refined around the pinned–pinned peaks n² f_pp, and its values at any frequency by linear
+/// interpolation of log ESD1 in log f (constant below 10 Hz, log–log extrapolation above the grid);
+/// `tests/pipeline.rs` checks the interpolation against direct evaluation (≤ 0.1 dB).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Esd1Table {
+    pub track: Track,
+    pub frequency_hz: Vec<f64>,
+    pub esd1_m3_per_n2: Vec<f64>,
+}
+
+impl Esd1Table {
+    pub fn build(track: &Track, fmax_hz: f64) -> Esd1Table {
+        let mut f = log_grid(10.0, fmax_hz.max(20.0), 480);
+        // ESD1 peaks sharply at the pinned–pinned frequencies n² f_pp: 160 more points across
+        // 0.85–1.2 of each below fmax.
+        let fpp = track.pinned_pinned_estimate_hz();
+        for n in 1..=3 {
+            let centre = (n * n) as f64 * fpp;
+            if 0.9 * centre < fmax_hz {
+                f.extend(log_grid(0.85 * centre, (1.2 * centre).min(fmax_hz), 160));
+            }
+        }
+        f.sort_by(f64::total_cmp);
+        // Points within rounding of each other (a refinement range ending at fmax) would make the
+        // interpolation divide 0/0: keep one of each cluster.
+        f.dedup_by(|b, a| (*b - *a).abs() <= 1e-9 * a.abs());
+        let v = f.iter().map(|&f| track.esd1_mean(f, 8)).collect();
+        Esd1Table { track: track.clone(), frequency_hz: f, esd1_m3_per_n2: v }
+    }
+
+    /// The upper frequency of the table (Hz).
+    pub fn max_frequency_hz(&self) -> f64 {
+        *self.frequency_hz.last().unwrap_or(&0.0)
+    }
+
+    /// ESD1 at `f` (Hz) by log–log interpolation (extrapolation beyond the last point).
+    pub fn at(&self, f: f64) -> f64 {
+        let g = &self.frequency_hz;
+        let v = &self.esd1_m3_per_n2;
+        if f <= g[0] || g.len() < 2 {
+            return v[0];
+        }
+        let i = g.partition_point(|&x| x <= f).min(g.len() - 1).max(1);
+        let t = (f.ln() - g[i - 1].ln()) / (g[i].ln() - g[i - 1].ln());
+        (v[i - 1].ln() * (1.0 - t) + v[i].ln() * t).exp()
     }
 }
 

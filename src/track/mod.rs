@@ -1,11 +1,11 @@
 //! The rail on periodic pad–sleeper–ballast supports: exact stationary Green's function by Floquet
-//! theory (paper §2.1, eqs. 1–3; model.md §3).
+//! theory (paper §2.1, eqs. 1–3; docs/theory.md §1).
 //!
 //! # Model
 //! The rail is an Euler beam `EI* y'''' − m_r ω² y = F δ(x − x0)` with supports (pad K_p*, half-sleeper
 //! mass M_s, ballast K_b*) at `x = nL`. Time dependence `e^{iωt}`, displacement positive downward.
 //!
-//! Free beam (model.md §3): `G∞(u) = Σ_j c_j e^{−κ_j |u|}` with `κ_1 = ik`, `κ_2 = k`,
+//! Free beam (docs/theory.md §1): `G∞(u) = Σ_j c_j e^{−κ_j |u|}` with `κ_1 = ik`, `κ_2 = k`,
 //! `c_1 = −i/(4EI*k³)`, `c_2 = −1/(4EI*k³)`, `k = (m_r ω²/EI*)^{1/4}` (Re k > 0, Im k < 0).
 //!
 //! Periodic track: `G(x|x0) = G∞(x−x0) − K_s Σ_n y_n G∞(x−nL)`, `y_n = G(nL|x0)`. With the bay
@@ -77,7 +77,7 @@ impl Track {
     }
 
     /// Closed-form pinned–pinned estimate `f_pp = (π/(2L²)) √(EI/m_r)` (Hz): the rail's first bending
-    /// mode between two pinned supports one bay apart (model.md §4). ≈ 1110 Hz for Table 1.
+    /// mode between two pinned supports one bay apart (docs/theory.md §2). ≈ 1110 Hz for Table 1.
     pub fn pinned_pinned_estimate_hz(&self) -> f64 {
         let l = self.support.spacing_m;
         PI / (2.0 * l * l) * (self.rail.youngs_modulus_pa * self.rail.moment_of_inertia_m4 / self.rail.mass_per_length_kg_m).sqrt()
@@ -92,7 +92,7 @@ impl Track {
     }
 
     /// Dynamic stiffness of one support seen by the rail (N/m):
-    /// `K_s = K_p*(K_b* − ω² M_s)/(K_p* + K_b* − ω² M_s)` (model.md §3).
+    /// `K_s = K_p*(K_b* − ω² M_s)/(K_p* + K_b* − ω² M_s)` (docs/theory.md §1).
     pub fn support_stiffness(&self, frequency_hz: f64) -> C {
         let d = &self.damping;
         let s = &self.support;

@@ -1,5 +1,5 @@
 //! Moving impulse response of the rail and its causal, time-discrete form (paper eq. 5, §3.3;
-//! model.md §4, §6).
+//! docs/theory.md §2, §4).
 //!
 //! The response at the point that moves with the wheel to an impulse applied at load position ξ:
 //! `h(τ; ξ) = g(ξ + vτ, ξ; τ)`, with `g(x, x0; τ)` the inverse Fourier transform of `G(x|x0; ω)`.
@@ -31,6 +31,7 @@
 //! truncated kernel — so that comparisons contain no damping artefact.
 
 use super::Track;
+use crate::error::Error;
 use num_complex::Complex64;
 use std::f64::consts::PI;
 
@@ -69,10 +70,6 @@ pub struct MovingIrfTable {
     /// [`MovingIrfTable::tail_fraction`] once computed, with the compliance it was computed for.
     tail_cache: std::sync::OnceLock<(f64, f64)>,
 }
-
-/// Reported when a build was cancelled through the progress callback.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct Cancelled;
 
 /// The one-sided hold kernel `K₊(f) = ∫_0^{Δt} (1 − τ/Δt) e^{i2πfτ} dτ` (s): the lag-0 weight of a
 /// causal IRF is `2 Re ∫_0^∞ G(f) K₊(f) df`, the part of the hold that lies at τ ≥ 0.
@@ -135,20 +132,28 @@ impl MovingIrfTable {
     /// Build the table (module docs). `progress(fraction)` is called every few frequencies; returning
     /// `false` cancels.
     ///
-    /// # Panics
-    /// If the key is not on a bay-periodic grid: `speed·Δt·steps_per_bay` must equal L (or the speed
-    /// be 0), and `positions_per_bay` must divide `steps_per_bay` ([`MovingIrfKey::for_params`]
-    /// guarantees both).
-    ///
     /// # Errors
-    /// [`Cancelled`] if the callback asked to stop.
-    pub fn build(key: &MovingIrfKey, progress: &mut dyn FnMut(f64) -> bool) -> Result<MovingIrfTable, Cancelled> {
+    /// [`Error::Cancelled`] if the callback asked to stop; [`Error::Setup`] if the key is not on a
+    /// bay-periodic grid: `speed·Δt·steps_per_bay` must equal L (or the speed be 0), and
+    /// `positions_per_bay` must divide `steps_per_bay` and there must be at least one lag
+    /// ([`MovingIrfKey::for_grid`] guarantees all three).
+    pub fn build(key: &MovingIrfKey, progress: &mut dyn FnMut(f64) -> bool) -> Result<MovingIrfTable, Error> {
         let grid_bay = key.speed_m_s * key.time_step_s * key.steps_per_bay as f64;
-        assert!(
-            key.speed_m_s == 0.0 || (grid_bay / key.track.spacing_m() - 1.0).abs() < 1e-9,
-            "moving IRF key off the bay grid"
-        );
-        assert!(key.steps_per_bay % key.positions_per_bay == 0);
+        let on_grid = key.speed_m_s == 0.0 || (grid_bay / key.track.spacing_m() - 1.0).abs() < 1e-9;
+        if !on_grid
+            || key.positions_per_bay == 0
+            || key.steps_per_bay % key.positions_per_bay != 0
+            || key.lags == 0
+            || !(key.time_step_s > 0.0 && key.frequency_step_hz > 0.0)
+        {
+            return Err(Error::Setup(format!(
+                "moving IRF key off the bay grid: v·Δt·S = {grid_bay} m for L = {} m, S = {} steps, Q = {} positions, {} lags",
+                key.track.spacing_m(),
+                key.steps_per_bay,
+                key.positions_per_bay,
+                key.lags
+            )));
+        }
         let l = key.track.spacing_m();
         let dt = key.time_step_s;
         let steps = key.steps_per_bay;
@@ -190,7 +195,7 @@ impl MovingIrfTable {
 
         for i in 0..nf {
             if i % 16 == 0 && !progress(i as f64 / nf as f64) {
-                return Err(Cancelled);
+                return Err(Error::Cancelled);
             }
             let f = (i as f64 * df).max(f_dc);
             let trapezoid = df * if i == 0 || i + 1 == nf { 0.5 } else { 1.0 };
@@ -229,34 +234,22 @@ impl MovingIrfTable {
                     // (hence W) is fixed and its step position runs contiguously.
                     let mut m = 0usize;
                     while m < lags {
-                        let j = start + if key.speed_m_s > 0.0 { m } else { 0 };
+                        let j = start + m;
                         let (nx, s0) = (j / steps, j % steps);
-                        let len = if key.speed_m_s > 0.0 { (steps - s0).min(lags - m) } else { lags };
+                        let len = (steps - s0).min(lags - m);
                         let wq = &w[(nx as i64 - lo) as usize];
                         let a = &mut acc[q][m..m + len];
                         let (fr, fi) = (&free_re[m..m + len], &free_im[m..m + len]);
                         let (pr, pi) = (&ph_re[m..m + len], &ph_im[m..m + len]);
-                        if key.speed_m_s > 0.0 {
-                            let rr: [&[f64]; 4] = std::array::from_fn(|p| &rcv_re[p][s0..s0 + len]);
-                            let ri: [&[f64]; 4] = std::array::from_fn(|p| &rcv_im[p][s0..s0 + len]);
-                            for t in 0..len {
-                                let (mut gr, mut gi) = (fr[t], fi[t]);
-                                for p in 0..4 {
-                                    gr += rr[p][t] * wq[p].re - ri[p][t] * wq[p].im;
-                                    gi += rr[p][t] * wq[p].im + ri[p][t] * wq[p].re;
-                                }
-                                a[t] += weight * (gr * pr[t] - gi * pi[t]);
-                            }
-                        } else {
-                            // Stationary: the receiver stays at the source, G is the same at every lag.
-                            let (mut gr, mut gi) = (0.0, 0.0);
+                        let rr: [&[f64]; 4] = std::array::from_fn(|p| &rcv_re[p][s0..s0 + len]);
+                        let ri: [&[f64]; 4] = std::array::from_fn(|p| &rcv_im[p][s0..s0 + len]);
+                        for t in 0..len {
+                            let (mut gr, mut gi) = (fr[t], fi[t]);
                             for p in 0..4 {
-                                gr += rcv_re[p][s0] * wq[p].re - rcv_im[p][s0] * wq[p].im;
-                                gi += rcv_re[p][s0] * wq[p].im + rcv_im[p][s0] * wq[p].re;
+                                gr += rr[p][t] * wq[p].re - ri[p][t] * wq[p].im;
+                                gi += rr[p][t] * wq[p].im + ri[p][t] * wq[p].re;
                             }
-                            for t in 0..len {
-                                a[t] += weight * ((fr[t] + gr) * pr[t] - (fi[t] + gi) * pi[t]);
-                            }
+                            a[t] += weight * (gr * pr[t] - gi * pi[t]);
                         }
                         m += len;
                     }
@@ -264,7 +257,7 @@ impl MovingIrfTable {
                         for (k, a) in acc_neg[slot].iter_mut().enumerate() {
                             let idx = lags + k;
                             let mlag = lag_of(idx, lags);
-                            let jj = start as i64 + if key.speed_m_s > 0.0 { mlag } else { 0 };
+                            let jj = start as i64 + mlag;
                             let nx = jj.div_euclid(steps as i64);
                             let sidx = jj.rem_euclid(steps as i64) as usize;
                             let wq = &w[(nx - lo) as usize];
@@ -305,7 +298,7 @@ impl MovingIrfTable {
 
     /// The stationary kernel (v = 0): the receiver stays at the load, so each position's weights are
     /// one inverse FFT over the frequency grid of `G(ξ_q|ξ_q; f) Δt sinc²(fΔt)`.
-    fn build_stationary(key: &MovingIrfKey, progress: &mut dyn FnMut(f64) -> bool) -> Result<MovingIrfTable, Cancelled> {
+    fn build_stationary(key: &MovingIrfKey, progress: &mut dyn FnMut(f64) -> bool) -> Result<MovingIrfTable, Error> {
         let l = key.track.spacing_m();
         let dt = key.time_step_s;
         let n = key.transform_points();
@@ -317,7 +310,7 @@ impl MovingIrfTable {
         let mut max_samples = 0;
         for i in 0..n {
             if i % 64 == 0 && !progress(i as f64 / n as f64) {
-                return Err(Cancelled);
+                return Err(Error::Cancelled);
             }
             let trapezoid = df * if i == 0 { 0.5 } else { 1.0 };
             let weight = trapezoid * 2.0 * dt * sinc(i as f64 * df * dt).powi(2);

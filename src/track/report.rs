@@ -2,10 +2,9 @@
 //! the page's Worker returns.
 
 use super::decay::BandDecay;
-use super::moving::{Cancelled, MovingIrfKey, MovingIrfTable};
 use super::Track;
 use crate::params::Params;
-use crate::simulation::SimulationError;
+use crate::error::Error;
 use serde::{Deserialize, Serialize};
 
 /// The moving impulse response at mid-span and above a sleeper (paper Fig. 3).
@@ -28,7 +27,8 @@ pub struct TrackTimings {
     pub total: f64,
 }
 
-/// The track report (fixed JSON keys: see issue 3).
+/// The track report: what `rollnoise track` prints, without the stage timings (its JSON keys are a
+/// fixed contract; the CLI and the page add `timings_s` beside them).
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct TrackReport {
     pub frequency_hz: Vec<f64>,
@@ -73,7 +73,6 @@ pub struct TrackReport {
     /// Caveats on this result (numerical limits, operating point): `{code, message}`.
     #[serde(default)]
     pub warnings: Vec<crate::warnings::Warning>,
-    pub timings_s: TrackTimings,
 }
 
 /// Third-octave centres (base 10) from `lo_hz` to `hi_hz`.
@@ -111,86 +110,8 @@ impl Track {
 }
 
 
-/// The moving and the stationary (v = 0) causal kernels of one track on one time grid. A run that
-/// changes only roughness or wheel parameters finds both here and does not rebuild them. Each table
-/// is stored with the key it was asked for (the automatic grid may have lengthened the moving IRF
-/// after its decay check), so a cached table is returned exactly when a fresh build would give it.
-#[derive(Clone, Debug, Default)]
-pub struct TrackTables {
-    pub moving: Option<MovingIrfTable>,
-    pub stationary: Option<MovingIrfTable>,
-    /// The key each cached table was requested with.
-    requested: Option<(MovingIrfKey, bool)>,
-    /// How many tables have been built (for reports and tests of the cache).
-    pub builds: usize,
-}
-
-/// Largest [`MovingIrfTable::tail_fraction`] accepted by the automatic grid: dropping the IRF's last
-/// quarter may change the band-RMS series compliance by at most 5 % (docs/theory.md §8.3). Table 1
-/// at 0.05 s: 2.6 % (and doubling the length changes its band force levels by ≤ 0.01 dB,
-/// `tests/convergence.rs`); 10 MN/m pads: 6.8 % at 0.05 s, 0.4 % at 0.1 s.
-pub const MAX_TAIL_FRACTION: f64 = 5e-2;
-
-/// The Hertz compliance used in the decay check (m/N): that of the stiffest contact the accepted
-/// inputs allow (4 GN/m: 300 kN on the stiffest steel and smallest radii), so that the check is
-/// conservative for every wheel and depends on the track alone (a wheel change never changes the
-/// grid, hence never rebuilds the track tables).
-pub const DECAY_CHECK_CONTACT_COMPLIANCE_M_PER_N: f64 = 2.5e-10;
-
-/// Oversampling of the frequency-domain model's stationary kernel relative to the time grid, so that
-/// its receptance is free of the time grid's aliasing at every band (docs/theory.md §8.4): the
-/// smallest integer M with `M f_s ≥ FD_MIN_SAMPLING_RATE_HZ`.
-pub const FD_MIN_SAMPLING_RATE_HZ: f64 = 16_000.0;
-
-impl TrackTables {
-    /// The tables for `params`, reusing the cached ones when their keys match.
-    ///
-    /// # Errors
-    /// [`Cancelled`].
-    pub fn ensure(
-        &mut self,
-        params: &Params,
-        progress: &mut dyn FnMut(&str, f64) -> bool,
-    ) -> Result<(&MovingIrfTable, &MovingIrfTable), Cancelled> {
-        let grid = params.grid();
-        let key = MovingIrfKey::for_grid(params, &grid);
-        let wanted = Some((key.clone(), grid.irf_length_auto));
-        if self.requested != wanted || self.moving.is_none() || self.stationary.is_none() {
-            self.moving = None;
-            self.stationary = None;
-            self.requested = None;
-            let mut g = grid.clone();
-            let mut table = MovingIrfTable::build(&key, &mut |x| progress("moving impulse response", x))?;
-            self.builds += 1;
-            // The automatic grid lengthens the IRF while its tail has not decayed.
-            while grid.irf_length_auto
-                && table.tail_fraction(DECAY_CHECK_CONTACT_COMPLIANCE_M_PER_N) > MAX_TAIL_FRACTION
-                && 2.0 * g.irf_length_s <= crate::grid::IRF_LENGTH_MAX_S * (1.0 + 1e-9)
-                && crate::cost::estimate_grid(params, &g.with_longer_irf(params), crate::cost::Budget::this_platform()).ok
-            {
-                g = g.with_longer_irf(params);
-                let longer = MovingIrfKey::for_grid(params, &g);
-                table = MovingIrfTable::build(&longer, &mut |x| progress("moving impulse response (longer)", x))?;
-                self.builds += 1;
-            }
-            let mut skey = table.key.clone();
-            let over = (FD_MIN_SAMPLING_RATE_HZ * skey.time_step_s).ceil().max(1.0) as usize;
-            skey.speed_m_s = 0.0;
-            skey.steps_per_bay *= over;
-            skey.time_step_s /= over as f64;
-            skey.lags = (g.irf_length_s / skey.time_step_s).ceil() as usize;
-            let stationary = MovingIrfTable::build(&skey, &mut |x| progress("causal stationary receptance", x))?;
-            self.builds += 1;
-            self.moving = Some(table);
-            self.stationary = Some(stationary);
-            self.requested = wanted;
-        }
-        Ok((self.moving.as_ref().unwrap(), self.stationary.as_ref().unwrap()))
-    }
-}
-
-/// Build the track report on `frequency_hz` (Hz, > 0), reusing `tables` where they match.
-/// `progress(stage, fraction)` may cancel by returning false.
+/// Build the track report on `frequency_hz` (Hz, > 0) and the time each stage took, reusing the
+/// kernel tables cached in `workspace`. `progress(stage, fraction)` may cancel by returning false.
 ///
 /// # Errors
 /// Invalid parameters or frequencies, a report above the platform's cost budget
@@ -198,16 +119,16 @@ impl TrackTables {
 pub fn track_report(
     params: &Params,
     frequency_hz: &[f64],
-    tables: &mut TrackTables,
+    workspace: &mut crate::workspace::Workspace,
     progress: &mut dyn FnMut(&str, f64) -> bool,
-) -> Result<TrackReport, SimulationError> {
-    params.validate().map_err(|e| SimulationError::Setup(e.to_string()))?;
+) -> Result<(TrackReport, TrackTimings), Error> {
+    params.validate()?;
     if frequency_hz.is_empty() || frequency_hz.iter().any(|f| !(f.is_finite() && *f > 0.0 && *f <= 1e5)) {
-        return Err(SimulationError::Setup("frequencies: need at least one, each finite, > 0 and ≤ 1e5 Hz".into()));
+        return Err(Error::Setup("frequencies: need at least one, each finite, > 0 and ≤ 1e5 Hz".into()));
     }
     let cost = crate::cost::estimate_track(params, frequency_hz.len(), crate::cost::Budget::this_platform());
     if !cost.ok {
-        return Err(SimulationError::TooExpensive(cost.message));
+        return Err(Error::TooExpensive(cost.message));
     }
     let t_start = crate::wall_clock_s();
     let track = Track::new(params);
@@ -216,7 +137,7 @@ pub fn track_report(
 
     let t = crate::wall_clock_s();
     if !progress("stationary receptance", 0.0) {
-        return Err(SimulationError::Cancelled);
+        return Err(Error::Cancelled);
     }
     let slice = track.receptance_slice(frequency_hz);
     let pinned_pinned_hz = track.locate_pinned_pinned_hz();
@@ -234,7 +155,7 @@ pub fn track_report(
     timings.stationary = crate::wall_clock_s() - t;
 
     let t = crate::wall_clock_s();
-    let (table, stationary) = tables.ensure(params, progress)?;
+    let (table, stationary) = workspace.kernel_tables(params, progress)?;
     let q_mid = table.key.positions_per_bay / 2;
     let mut mr = [vec![], vec![], vec![], vec![]];
     for &f in frequency_hz {
@@ -251,7 +172,7 @@ pub fn track_report(
     let mut esd = [vec![], vec![], vec![]];
     for (i, &f) in frequency_hz.iter().enumerate() {
         if i % 8 == 0 && !progress("ESD1", i as f64 / frequency_hz.len() as f64) {
-            return Err(SimulationError::Cancelled);
+            return Err(Error::Cancelled);
         }
         let x0: Vec<f64> = (0..8).map(|q| q as f64 * l / 8.0).collect();
         let vals = track.at(f).esd1_many(&x0);
@@ -263,7 +184,7 @@ pub fn track_report(
 
     let t = crate::wall_clock_s();
     if !progress("decay rate", 0.0) {
-        return Err(SimulationError::Cancelled);
+        return Err(Error::Cancelled);
     }
     let fmin = frequency_hz.iter().cloned().fold(f64::INFINITY, f64::min);
     let fmax = frequency_hz.iter().cloned().fold(0.0, f64::max);
@@ -302,7 +223,6 @@ pub fn track_report(
         noncausal_energy_fraction: table.noncausal_energy_fraction,
         irf_table_bytes: table.memory_bytes(),
         warnings: crate::pipeline::grid_warnings(params, table),
-        timings_s: timings,
     };
-    Ok(report)
+    Ok((report, timings))
 }

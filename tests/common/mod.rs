@@ -6,7 +6,7 @@
 //! system. Everything else (beam elements, the support, the banded solver, the transfer matrices) is
 //! written out here from first principles.
 //!
-//! Conventions (model.md §1, §3): `e^{iωt}`, displacement positive downward, receptance in m/N,
+//! Conventions (docs/theory.md §0.1, §1): `e^{iωt}`, displacement positive downward, receptance in m/N,
 //! sleepers at `x = nL` in the track's coordinate.
 
 #![allow(dead_code, clippy::needless_range_loop)]
@@ -239,7 +239,7 @@ impl FiniteTrack {
     ///
     /// Degrees of freedom: rail deflection w and slope θ at every node, plus the half-sleeper
     /// deflection at every support node. Pad `K_p*` between rail and sleeper, sleeper mass `M_s`,
-    /// ballast `K_b*` under the sleeper (model.md §3, not condensed).
+    /// ballast `K_b*` under the sleeper (docs/theory.md §1, not condensed).
     pub fn receptances(
         &self,
         p: &Params,
@@ -365,7 +365,7 @@ pub fn matmul4(a: &[[C; 4]; 4], b: &[[C; 4]; 4]) -> [[C; 4]; 4] {
 }
 
 /// The reference model's own complex quantities at one frequency: EI*, k and K_s (written out from
-/// model.md §3, independently of `Track`).
+/// docs/theory.md §1, independently of `Track`).
 pub struct Reference {
     pub ei: C,
     pub m: f64,
@@ -375,7 +375,7 @@ pub struct Reference {
 }
 
 /// The damping law's complex factor of the rail bending stiffness, and the complex pad and ballast
-/// stiffnesses (N/m), at `frequency_hz`: the definition of the law (model.md §2), shared by both
+/// stiffnesses (N/m), at `frequency_hz`: the definition of the law (docs/theory.md §0.3), shared by both
 /// reference models.
 fn complex_stiffnesses(p: &Params, frequency_hz: f64) -> (C, C, C) {
     let d = &p.damping;

@@ -1,0 +1,102 @@
+//! The model of one run: the physical components built once from validated [`Params`] — the track,
+//! the wheel, the Hertz contact, the filtered roughness spectrum and the time grid — which the
+//! time-domain loop ([`crate::simulation`]) and the frequency-domain model
+//! ([`crate::frequency_domain`]) both consume, as siblings, with one error type ([`Error`]).
+//!
+//! Building a [`Model`] is cheap (no kernel, no table): the expensive rail kernels are cached per
+//! track and grid by [`crate::workspace::Workspace`].
+
+use crate::contact::HertzContact;
+use crate::error::Error;
+use crate::grid::SimulationGrid;
+use crate::params::Params;
+use crate::roughness::{RoughnessPsd, RoughnessSpectrumKind};
+use crate::track::Track;
+use crate::wheel::Wheel;
+
+/// The validated components of one parameter set.
+#[derive(Clone, Debug)]
+pub struct Model {
+    /// The parameters the components were built from (for the settings that are not components:
+    /// radiation, record length, Welch segment, and for messages).
+    pub params: Params,
+    /// Rail on periodic supports (docs/theory.md §1).
+    pub track: Track,
+    /// Rigid mass, preload and elastic modes at the rolling speed (docs/theory.md §3).
+    pub wheel: Wheel,
+    /// Hertz contact of the wheel and rail-head radii (docs/theory.md §4).
+    pub contact: HertzContact,
+    /// Roughness wavenumber PSD after the contact filter at the preload (docs/theory.md §5); `None`
+    /// for a smooth rail.
+    pub roughness: Option<RoughnessPsd>,
+    /// The time grid: Δt, steps per bay, kernel positions and length (docs/theory.md §8).
+    pub grid: SimulationGrid,
+}
+
+impl Model {
+    /// Validate `params` and build the components.
+    ///
+    /// # Errors
+    /// [`Error::Params`] for an invalid parameter (the message names the field, unit and range);
+    /// [`Error::Setup`] for a contact geometry or roughness spectrum that cannot be built.
+    pub fn new(params: &Params) -> Result<Model, Error> {
+        params.validate()?;
+        let c = &params.contact;
+        let contact = HertzContact::new(c.youngs_modulus_pa, c.poisson_ratio, params.wheel.radius_m, c.rail_head_radius_m)
+            .map_err(|e| Error::Setup(e.to_string()))?;
+        let roughness = if params.roughness.spectrum == RoughnessSpectrumKind::Smooth {
+            None
+        } else {
+            let half_length = contact.ellipse(params.wheel.preload_n).half_length_along_rail_m;
+            Some(params.roughness.psd(params.wheel.preload_n, half_length).map_err(|e| Error::Setup(e.to_string()))?)
+        };
+        Ok(Model {
+            track: Track::new(params),
+            wheel: Wheel::new(params),
+            contact,
+            roughness,
+            grid: params.grid(),
+            params: params.clone(),
+        })
+    }
+
+    /// Rolling speed v (m/s).
+    pub fn speed_m_s(&self) -> f64 {
+        self.params.speed_m_s
+    }
+
+    /// Steps of run-in and of the recorded part (whole bays of the grid's steps per bay): the record
+    /// covers at least `simulation.duration_s`, and at least one bay.
+    pub fn step_counts(&self) -> (usize, usize) {
+        let s = self.grid.steps_per_bay;
+        let p = &self.params;
+        let bays = (p.simulation.duration_s * p.speed_m_s / p.support.spacing_m).ceil() as usize;
+        (p.simulation.run_in_bays * s, bays.max(1) * s)
+    }
+
+    /// The roughness under the wheel at each of `steps` steps of the grid's Δt (m): synthesised from
+    /// the filtered spectrum with the seed (docs/theory.md §5), or zero for a smooth rail.
+    ///
+    /// # Errors
+    /// [`Error::Setup`] if the spectrum cannot be synthesised on this grid.
+    pub fn roughness_profile(&self, steps: usize) -> Result<Vec<f64>, Error> {
+        let Some(psd) = &self.roughness else {
+            return Ok(vec![0.0; steps]);
+        };
+        let dx = self.speed_m_s() * self.grid.time_step_s;
+        let profile = psd.synthesize(dx, steps, self.params.roughness.seed).map_err(|e| Error::Setup(e.to_string()))?;
+        Ok((0..steps).map(|j| profile.at(j)).collect())
+    }
+
+    /// The same model with a rigid wheel: the elastic modes removed, the mass kept.
+    pub fn with_rigid_wheel(mut self) -> Model {
+        self.wheel.modes.clear();
+        self.wheel.provenance = "rigid wheel: mass only".into();
+        self
+    }
+
+    /// Linearised contact stiffness at the preload, `k_H = 1.5 C_H^{2/3} P^{1/3}` (N/m).
+    pub fn contact_stiffness_n_per_m(&self) -> f64 {
+        self.contact.linear_stiffness(self.wheel.preload_n)
+    }
+}

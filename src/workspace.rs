@@ -1,0 +1,191 @@
+//! The one cache of the expensive tables, owned by the caller (the pattern of RustFFT's planner): the
+//! moving and stationary rail kernels of a track and time grid, and the bay-averaged ESD1 of a track.
+//!
+//! A sequence of runs (the page's Worker, a sweep, a test) keeps one [`Workspace`] and passes it to
+//! [`crate::pipeline::simulate`] and [`crate::track::report::track_report`]; a run that changes only
+//! roughness or wheel parameters finds both tables here. Every table is returned exactly when a
+//! fresh build would give it (each is stored with the key it was requested with), so a cached result
+//! is bit-identical to a fresh one (`tests/parameter_space.rs`). [`Workspace::stale`] and
+//! [`parts_to_recompute`] say, without computing, what a parameter change makes stale: the page asks
+//! them instead of re-implementing the keys.
+
+use crate::error::Error;
+use crate::params::Params;
+use crate::track::energy::Esd1Table;
+use crate::track::moving::{MovingIrfKey, MovingIrfTable};
+use crate::track::Track;
+use serde::{Deserialize, Serialize};
+
+/// Largest [`MovingIrfTable::tail_fraction`] accepted by the automatic grid: dropping the IRF's last
+/// quarter may change the band-RMS series compliance by at most 5 % (docs/theory.md §8.3). Table 1
+/// at 0.05 s: 2.6 % (and doubling the length changes its band force levels by ≤ 0.01 dB,
+/// `tests/convergence.rs`); 10 MN/m pads: 6.8 % at 0.05 s, 0.4 % at 0.1 s.
+pub const MAX_TAIL_FRACTION: f64 = 5e-2;
+
+/// The Hertz compliance used in the decay check (m/N): that of the stiffest contact the accepted
+/// inputs allow (4 GN/m: 300 kN on the stiffest steel and smallest radii), so that the check is
+/// conservative for every wheel and depends on the track alone (a wheel change never changes the
+/// grid, hence never rebuilds the track tables).
+pub const DECAY_CHECK_CONTACT_COMPLIANCE_M_PER_N: f64 = 2.5e-10;
+
+/// Oversampling of the frequency-domain model's stationary kernel relative to the time grid, so that
+/// its receptance is free of the time grid's aliasing at every band (docs/theory.md §8.4): the
+/// smallest integer M with `M f_s ≥ FD_MIN_SAMPLING_RATE_HZ`.
+pub const FD_MIN_SAMPLING_RATE_HZ: f64 = 16_000.0;
+
+/// Upper frequency of the ESD1 table (Hz): just above the top band's upper edge (5.62 kHz), the same
+/// for every time grid, so ESD1 depends on the track alone (docs/theory.md §8.5). Above it (the
+/// Welch grid reaches f_s/2 ≥ 8.4 kHz) ESD1 is extrapolated log–log; no band level uses that part.
+pub const ESD1_MAX_FREQUENCY_HZ: f64 = 6_000.0;
+
+/// The key of the kernel tables of a parameter set: the moving kernel's key on the automatic or
+/// overridden grid, and whether the IRF length is automatic (then the build may lengthen it).
+fn tables_key(params: &Params) -> (MovingIrfKey, bool) {
+    let grid = params.grid();
+    (MovingIrfKey::for_grid(params, &grid), grid.irf_length_auto)
+}
+
+/// How many tables a workspace has built (for reports and tests of the cache).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Builds {
+    /// Moving and stationary kernel tables (a lengthened IRF counts each length).
+    pub kernel_tables: usize,
+    pub esd1_tables: usize,
+}
+
+/// What a run of some parameters would rebuild in a workspace.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Stale {
+    pub kernel_tables: bool,
+    pub esd1: bool,
+}
+
+/// The cached tables (module docs).
+#[derive(Clone, Debug, Default)]
+pub struct Workspace {
+    moving: Option<MovingIrfTable>,
+    stationary: Option<MovingIrfTable>,
+    /// The key the cached kernel tables were requested with.
+    requested: Option<(MovingIrfKey, bool)>,
+    esd1: Option<Esd1Table>,
+    builds: Builds,
+}
+
+impl Workspace {
+    pub fn new() -> Workspace {
+        Workspace::default()
+    }
+
+    /// How many tables this workspace has built.
+    pub fn builds(&self) -> Builds {
+        self.builds
+    }
+
+    /// What a run of `params` (valid) would rebuild here.
+    pub fn stale(&self, params: &Params) -> Stale {
+        Stale {
+            kernel_tables: self.requested.as_ref() != Some(&tables_key(params)),
+            esd1: !self.esd1.as_ref().is_some_and(|e| e.track == Track::new(params)),
+        }
+    }
+
+    /// The moving kernel and the stationary (v = 0, oversampled) kernel of `params` (valid), reusing
+    /// the cached ones when their key matches. The automatic grid lengthens the IRF (doubling, up to
+    /// [`crate::grid::IRF_LENGTH_MAX_S`] and within the cost budget) while its tail has not decayed
+    /// (docs/theory.md §8.3). `progress(stage, fraction)` may cancel by returning false.
+    ///
+    /// # Errors
+    /// [`Error::Cancelled`], or a key off the bay grid ([`Error::Setup`]).
+    pub fn kernel_tables(
+        &mut self,
+        params: &Params,
+        progress: &mut dyn FnMut(&str, f64) -> bool,
+    ) -> Result<(&MovingIrfTable, &MovingIrfTable), Error> {
+        let wanted = tables_key(params);
+        if self.requested.as_ref() != Some(&wanted) || self.moving.is_none() || self.stationary.is_none() {
+            self.moving = None;
+            self.stationary = None;
+            self.requested = None;
+            let mut g = params.grid();
+            let auto = g.irf_length_auto;
+            let mut table = MovingIrfTable::build(&wanted.0, &mut |x| progress("moving impulse response", x))?;
+            self.builds.kernel_tables += 1;
+            while auto
+                && table.tail_fraction(DECAY_CHECK_CONTACT_COMPLIANCE_M_PER_N) > MAX_TAIL_FRACTION
+                && 2.0 * g.irf_length_s <= crate::grid::IRF_LENGTH_MAX_S * (1.0 + 1e-9)
+                && crate::cost::estimate_grid(params, &g.with_longer_irf(params), crate::cost::Budget::this_platform()).ok
+            {
+                g = g.with_longer_irf(params);
+                let longer = MovingIrfKey::for_grid(params, &g);
+                table = MovingIrfTable::build(&longer, &mut |x| progress("moving impulse response (longer)", x))?;
+                self.builds.kernel_tables += 1;
+            }
+            let mut skey = table.key.clone();
+            let over = (FD_MIN_SAMPLING_RATE_HZ * skey.time_step_s).ceil().max(1.0) as usize;
+            skey.speed_m_s = 0.0;
+            skey.steps_per_bay *= over;
+            skey.time_step_s /= over as f64;
+            skey.lags = (g.irf_length_s / skey.time_step_s).ceil() as usize;
+            let stationary = MovingIrfTable::build(&skey, &mut |x| progress("causal stationary receptance", x))?;
+            self.builds.kernel_tables += 1;
+            self.moving = Some(table);
+            self.stationary = Some(stationary);
+            self.requested = Some(wanted);
+        }
+        Ok((self.moving.as_ref().unwrap(), self.stationary.as_ref().unwrap()))
+    }
+
+    /// The bay-averaged ESD1 table of `track` up to [`ESD1_MAX_FREQUENCY_HZ`], reusing the cached
+    /// one of the same track.
+    ///
+    /// # Errors
+    /// [`Error::Cancelled`] if `progress` asked to stop before the build.
+    pub fn esd1(&mut self, track: &Track, progress: &mut dyn FnMut(&str, f64) -> bool) -> Result<&Esd1Table, Error> {
+        if !self.esd1.as_ref().is_some_and(|e| e.track == *track) {
+            if !progress("ESD1", 0.0) {
+                return Err(Error::Cancelled);
+            }
+            self.esd1 = Some(Esd1Table::build(track, ESD1_MAX_FREQUENCY_HZ));
+            self.builds.esd1_tables += 1;
+        }
+        Ok(self.esd1.as_ref().unwrap())
+    }
+}
+
+/// The tables a run uses, borrowed from a workspace.
+pub struct Tables<'a> {
+    pub moving: &'a MovingIrfTable,
+    pub stationary: &'a MovingIrfTable,
+    pub esd1: &'a Esd1Table,
+}
+
+impl Workspace {
+    /// The cached tables of `params` (valid), if all are here ([`Workspace::kernel_tables`] and
+    /// [`Workspace::esd1`] put them here).
+    pub fn cached(&self, params: &Params) -> Option<Tables<'_>> {
+        let stale = self.stale(params);
+        if stale.kernel_tables || stale.esd1 {
+            return None;
+        }
+        Some(Tables { moving: self.moving.as_ref()?, stationary: self.stationary.as_ref()?, esd1: self.esd1.as_ref()? })
+    }
+}
+
+/// Which of the page's reports a change from `old` to `new` (both valid) makes stale: the track
+/// report (its kernels and receptances: track, speed, grid) and the wheel report (wheel, speed). The
+/// simulation is stale after any change.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct PartsToRecompute {
+    pub track: bool,
+    pub wheel: bool,
+    pub simulation: bool,
+}
+
+/// See [`PartsToRecompute`].
+pub fn parts_to_recompute(old: &Params, new: &Params) -> PartsToRecompute {
+    PartsToRecompute {
+        track: Track::new(old) != Track::new(new) || tables_key(old) != tables_key(new),
+        wheel: crate::wheel::Wheel::new(old) != crate::wheel::Wheel::new(new),
+        simulation: old != new,
+    }
+}
