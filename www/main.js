@@ -212,16 +212,13 @@ async function run() {
   const t0 = performance.now();
   setJob("run");
   state.pending = { params, parts };
-  state.runDrawMs = 0;
   setStatus("running", parts.includes("track") ? "starting …" : "track unchanged: reusing it; starting …", 0);
   startElapsed(t0);
-  const partMs = {};
   try {
     const { timings } = await runner.run(params, parts, {
       onProgress: (m) => setStatus("running", progressText(m), m.fraction),
-      onPart: (part, report, ms) => {
+      onPart: (part, report) => {
         state.pending[part] = report;
-        partMs[part] = ms;
         if (part === "track") renderHeadline({ ...state.current, track: report }, null, NaN);
         scheduler.schedule();
       },
@@ -612,11 +609,9 @@ async function main() {
   document.addEventListener("keydown", (e) => {
     if (e.key === "Escape" && state.job) cancel();
   });
-  state.status = "ready";
   setStatus("ready", "", 0);
   renderTables($("sound-tables"), null, null);
   if (fromUrl.error) {
-    state.urlError = fromUrl.error;
     $("notice").append(`The link's parameters were not used; the defaults are shown instead. ${fromUrl.error}`,
       el("button", { type: "button", className: "small", textContent: "Dismiss", onclick: () => $("notice").replaceChildren() }));
   }
