@@ -1,0 +1,167 @@
+// Runs: the form's parameters in the page's compute Worker (only the parts whose inputs changed),
+// its end (done, failed or cancelled) and showing a completed run; the Fig. 7 comparison (three
+// runs); and the form read against the page state (changed fields, stale results).
+
+import * as P from "./params.js";
+import * as F from "./form.js";
+import { FIG7_RUNS, fig7Chart } from "./fig7.js";
+import { $ } from "./dom.js";
+import { RunError } from "./runner.js";
+import { renderHeadline, renderTables, renderWarnings } from "./results.js";
+import { state, page, setJob, beginRun, completeRun, dropRun } from "./state.js";
+import { setStatus, setError, startElapsed, stopElapsed, progressText, PART_LABELS } from "./status.js";
+import { overBudget, clearBudget, holdForBudget } from "./budget.js";
+import { writeUrl } from "./url.js";
+
+// ---- The form against the page state ------------------------------------------------------------
+export const readForm = () => F.readForm(state.defaults);
+export const checkForm = (opts) => F.checkForm(state.defaults, opts);
+export const markChanged = (params) => F.markChanged(params, state.current?.params);
+
+/** Mark the results stale unless `params` (null: the form is invalid) are those of the current run. */
+export function updateStale(params) {
+  const stale = !!state.current && !(params && P.sameParams(params, state.current.params));
+  document.body.dataset.stale = String(stale);
+  $("stale-note").hidden = !stale;
+}
+
+// ---- Running ------------------------------------------------------------------------------------
+/** Run the form's parameters (not if they are above the browser's budget). */
+export async function run() {
+  if (state.job || state.status === "loading") return;
+  const checked = checkForm();
+  if (checked.errors) {
+    setStatus("invalid", "Not run: fix the marked parameters.", 0);
+    const bad = checked.errors.find((e) => e.key);
+    if (bad) $(P.inputId(bad.key)).focus();
+    return;
+  }
+  const params = checked.params;
+  const cur = state.current;
+  if (cur && P.sameParams(cur.params, params)) {
+    setStatus("done", "Nothing changed since the last run: the results are up to date.", 1);
+    return;
+  }
+  const over = overBudget(params);
+  if (over) {
+    writeUrl(params);
+    return holdForBudget(over);
+  }
+  clearBudget();
+  const parts = [];
+  if (!cur?.track || P.trackKey(cur.params) !== P.trackKey(params)) parts.push("track");
+  if (!cur?.wheel || P.wheelKey(cur.params) !== P.wheelKey(params)) parts.push("wheel");
+  parts.push("simulation");
+  setError("");
+  writeUrl(params);
+  const t0 = performance.now();
+  beginRun(params, parts);
+  setStatus("running", parts.includes("track") ? "starting …" : "track unchanged: reusing it; starting …", 0);
+  startElapsed(t0);
+  try {
+    const { timings } = await page.runner.run(params, parts, {
+      onProgress: (m) => setStatus("running", progressText(m), m.fraction),
+      onPart: (part, report) => {
+        state.pending[part] = report;
+        if (part === "track") renderHeadline({ ...state.current, track: report }, null, NaN);
+        page.scheduler.schedule();
+      },
+    });
+    finishRun(params, timings, performance.now() - t0);
+  } catch (e) {
+    failRun(e);
+  } finally {
+    stopElapsed();
+  }
+}
+
+function finishRun(params, timings, runMs) {
+  const parts = completeRun(params, timings, runMs);
+  showResults();
+  const reused = parts.includes("track") ? "" : " (track reused)";
+  setStatus("done", `Done in ${(runMs / 1000).toFixed(1)} s${reused}.`, 1);
+  page.runner.warmSpare();
+}
+
+function failRun(e) {
+  dropRun();
+  page.scheduler.schedule(); // charts of parts that arrived go back to the last completed run
+  if (e instanceof RunError && e.kind === "cancelled") {
+    setStatus("cancelled", "Cancelled. The previous results are kept.", 0);
+  } else {
+    const crashed = e instanceof RunError && e.kind === "crashed";
+    const what = crashed ? "The compute worker failed" : `The ${PART_LABELS[e.part] ?? "run"} failed`;
+    const fresh = crashed ? " A fresh compute worker has taken its place (the cached track tables are gone)." : "";
+    const advice = crashed ? "lower simulation.duration_s or the grid settings (or change the parameters) and run again" : "change the parameters and run again";
+    setError(`${what}: ${e.message}.${fresh} The previous results are kept; ${advice}.`);
+    setStatus("failed", "Failed (see the message above the charts).", 0);
+    const f = F.fieldOfMessage(e.message, readForm().params);
+    if (f) F.markFields([{ key: f.key, message: e.message }]);
+  }
+  updateStale(readForm().errors.length ? null : readForm().params);
+}
+
+/** Stop the page's run at once (its Worker is replaced). */
+export function cancel() {
+  if (!state.job) return;
+  page.runner.cancel(); // the pending promise rejects with kind "cancelled"
+}
+
+/** Show state.current (and its difference to state.previous): headline, warnings, tables, charts. */
+export function showResults() {
+  renderHeadline(state.current, state.previous, state.current?.timings?.run_ms);
+  renderWarnings(state.current);
+  F.showAutoValues(state.current?.simulation?.grid);
+  renderTables($("sound-tables"), state.current, state.previous);
+  $("wheel-provenance").textContent = state.current?.wheel?.provenance ?? "";
+  const { params } = readForm();
+  markChanged(params);
+  updateStale(checkForm().params ?? null);
+  page.scheduler.schedule();
+  setStatus(state.status, $("stage").textContent, $("progress").value);
+}
+
+// ---- Fig. 7: three roughness levels, the force third-octave levels overlaid ----------------------
+/** Run the Fig. 7 comparison: the form's parameters with the three roughness levels of FIG7_RUNS. */
+export async function runFig7() {
+  if (state.job) return;
+  const checked = checkForm();
+  if (checked.errors) return setStatus("invalid", "Not run: fix the marked parameters.", 0);
+  const base = checked.params;
+  const over = overBudget(base);
+  if (over) return holdForBudget(over, { what: "The Fig. 7 comparison (three runs like this one)" });
+  clearBudget();
+  setJob("fig7");
+  setError("");
+  const t0 = performance.now();
+  startElapsed(t0);
+  const reports = [];
+  try {
+    for (const [i, r] of FIG7_RUNS.entries()) {
+      const params = structuredClone(base);
+      Object.assign(params.roughness, r.roughness);
+      const prefix = `Fig. 7, ${r.label} (${i + 1}/3): `;
+      setStatus("running", `${prefix}starting …`, i / 3);
+      await page.runner.run(params, ["simulation"], {
+        onProgress: (m) => setStatus("running", progressText(m, prefix), (i + m.fraction) / 3),
+        onPart: (_p, report) => reports.push(report),
+      });
+    }
+    state.fig7 = fig7Chart(base, reports);
+    setJob(null);
+    const ms = performance.now() - t0;
+    state.timings.fig7_ms = ms;
+    setStatus("done", `Fig. 7 comparison done in ${(ms / 1000).toFixed(1)} s.`, 1);
+    $("fig7-status").textContent = `Computed for the parameters of the form at ${new Date().toLocaleTimeString()}.`;
+    page.scheduler.schedule();
+  } catch (e) {
+    setJob(null);
+    if (e instanceof RunError && e.kind === "cancelled") setStatus("cancelled", "Fig. 7 comparison cancelled.", 0);
+    else {
+      setError(`The Fig. 7 comparison failed: ${e.message}`);
+      setStatus("failed", "Failed (see the message above the charts).", 0);
+    }
+  } finally {
+    stopElapsed();
+  }
+}
