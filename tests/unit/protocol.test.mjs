@@ -1,0 +1,45 @@
+// Unit tests of the message protocol between the page and a compute Worker (www/protocol.js): the
+// message constructors build exactly the objects that the header comment documents, the constants
+// cannot be changed, and messageOf reads any thrown value. Run: node --test tests/unit/
+
+import { test } from "node:test";
+import assert from "node:assert/strict";
+import * as msg from "../../www/protocol.js";
+
+test("the parts, their progress weights and the track grid", () => {
+  assert.deepEqual(msg.PARTS, ["track", "wheel", "simulation"]);
+  assert.deepEqual(Object.keys(msg.PART_WEIGHTS), msg.PARTS, "one weight per part, in the same order");
+  assert.equal(Object.values(msg.PART_WEIGHTS).reduce((a, w) => a + w, 0), 1, "the weights add up to the whole bar");
+  assert.deepEqual(msg.TRACK_GRID, { fmin_hz: 20, fmax_hz: 5000, points: 400 });
+  for (const c of [msg.PARTS, msg.PART_WEIGHTS, msg.TRACK_GRID]) assert.ok(Object.isFrozen(c));
+  assert.throws(() => msg.PARTS.push("sweep"), TypeError);
+});
+
+test("main → worker messages", () => {
+  const module = { stand: "in" };
+  assert.deepEqual(msg.init(module), { type: "init", module });
+  assert.equal(msg.init(module).module, module, "the module itself, not a copy");
+  const params = { speed_m_s: 30 };
+  assert.deepEqual(msg.run(7, params, ["simulation"]), { type: "run", id: 7, params, parts: ["simulation"], grid: msg.TRACK_GRID });
+  const grid = { fmin_hz: 10, fmax_hz: 100, points: 3 };
+  assert.equal(msg.run(8, params, ["track"], grid).grid, grid);
+});
+
+test("worker → main messages", () => {
+  assert.deepEqual(msg.progress(3, "track", "ESD1", 0.25), { type: "progress", id: 3, part: "track", stage: "ESD1", fraction: 0.25 });
+  const report = { lwa_time_db: 101.5 };
+  assert.deepEqual(msg.part(3, "simulation", report, 12.5), { type: "part", id: 3, part: "simulation", report, ms: 12.5 });
+  assert.deepEqual(msg.done(3, { compute_ms: 40 }), { type: "done", id: 3, timings: { compute_ms: 40 } });
+  assert.deepEqual(msg.error(3, null, "bad"), { type: "error", id: 3, part: null, message: "bad", fatal: false });
+  assert.deepEqual(msg.error(4, "simulation", new Error("unreachable"), true), { type: "error", id: 4, part: "simulation", message: "Error: unreachable", fatal: true });
+  assert.equal(typeof msg.error(5, null, 42).message, "string", "the message is always text (it crosses postMessage)");
+});
+
+test("messageOf: an Error's message, anything else as text", () => {
+  assert.equal(msg.messageOf(new Error("support.pad_stiffness_n_m = -1 N/m is out of range")), "support.pad_stiffness_n_m = -1 N/m is out of range");
+  assert.equal(msg.messageOf(new RangeError("too far")), "too far");
+  assert.equal(msg.messageOf("busy: track cache"), "busy: track cache");
+  assert.equal(msg.messageOf(42), "42");
+  assert.equal(msg.messageOf(undefined), "undefined");
+  assert.equal(msg.messageOf(null), "null");
+});
