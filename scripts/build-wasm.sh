@@ -9,7 +9,7 @@ cd "$(dirname "$0")/.."
 t0=$(date +%s)
 echo "build-wasm: cargo build --release --lib (wasm32, $WASM_PATH path)"
 wasm_cargo build --release --lib
-wasm=target/wasm32-unknown-unknown/release/rollnoise.wasm
+wasm="${CARGO_TARGET_DIR:-target}/wasm32-unknown-unknown/release/rollnoise.wasm"
 echo "build-wasm: wasm-bindgen --target web --out-dir www/pkg $wasm"
 wasm-bindgen --target web --out-dir www/pkg "$wasm"
 bytes=$(stat -c %s www/pkg/rollnoise_bg.wasm)

@@ -128,15 +128,6 @@ export const isAuto = (f, defaults) => (f.kind === "number" || f.kind === "integ
 /** Numeric fields that a sweep may vary (not integers, not choices). */
 export const SWEEPABLE = FIELDS.filter((f) => f.kind === "number");
 
-/** Keys whose change invalidates the track report (rail, supports, damping, speed, IRF grid). */
-export function trackKey(p) {
-  const s = p.simulation;
-  return JSON.stringify([p.rail, p.support, p.damping, p.speed_m_s, s.steps_per_bay, s.irf_positions_per_bay, s.irf_length_s, s.irf_frequency_step_hz]);
-}
-
-/** Keys whose change invalidates the wheel report. */
-export const wheelKey = (p) => JSON.stringify([p.wheel, p.speed_m_s]);
-
 // ---- Paths and numbers --------------------------------------------------------------------------
 export const getPath = (obj, key) => key.split(".").reduce((o, k) => o?.[k], obj);
 export function setPath(obj, key, value) {

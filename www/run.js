@@ -3,6 +3,7 @@
 // runs); and the form read against the page state (changed fields, stale results).
 
 import * as P from "./params.js";
+import * as W from "./wasm.js";
 import * as F from "./form.js";
 import { FIG7_RUNS, fig7Chart } from "./fig7.js";
 import { $ } from "./dom.js";
@@ -12,6 +13,27 @@ import { state, page, setJob, beginRun, completeRun, dropRun } from "./state.js"
 import { setStatus, setError, startElapsed, stopElapsed, progressText, PART_LABELS } from "./status.js";
 import { overBudget, clearBudget, holdForBudget } from "./budget.js";
 import { writeUrl } from "./url.js";
+
+/**
+ * The reports a run of `params` computes after the completed run `cur`: those whose inputs changed.
+ * The wasm module answers from its own cache keys (partsToRecompute), so the page never re-implements
+ * them; if it cannot (old parameters that no longer validate), everything is recomputed.
+ */
+function partsFor(cur, params) {
+  let stale = { track: true, wheel: true };
+  if (cur) {
+    try {
+      stale = W.partsToRecompute(cur.params, params);
+    } catch {
+      // recompute everything
+    }
+  }
+  const parts = [];
+  if (!cur?.track || stale.track) parts.push("track");
+  if (!cur?.wheel || stale.wheel) parts.push("wheel");
+  parts.push("simulation");
+  return parts;
+}
 
 // ---- The form against the page state ------------------------------------------------------------
 export const readForm = () => F.readForm(state.defaults);
@@ -48,10 +70,7 @@ export async function run() {
     return holdForBudget(over);
   }
   clearBudget();
-  const parts = [];
-  if (!cur?.track || P.trackKey(cur.params) !== P.trackKey(params)) parts.push("track");
-  if (!cur?.wheel || P.wheelKey(cur.params) !== P.wheelKey(params)) parts.push("wheel");
-  parts.push("simulation");
+  const parts = partsFor(cur, params);
   setError("");
   writeUrl(params);
   const t0 = performance.now();

@@ -105,3 +105,4 @@ export const checkReport = (...a) => call("checkReport", a);
 export const wheelReport = (...a) => call("wheelReport", a);
 export const sweepRange = (...a) => call("sweepRange", a);
 export const costEstimate = (...a) => call("costEstimate", a);
+export const partsToRecompute = (...a) => call("partsToRecompute", a);
