@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# `npm test`: set-up, native tests, the page's unit tests (node), wasm tests in headless Chromium, the wasm build, and the page's
-# end-to-end test in headless Chromium. Stops at the first failure.
+# `npm test`: set-up, the code checks (fmt, clippy, doc), the fast native tests, the slow native
+# reference checks, the page's unit tests (node), wasm tests in headless Chromium, the wasm build, and
+# the page's end-to-end test in headless Chromium. Stops at the first failure.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -15,7 +16,9 @@ step() {
 }
 
 step "setup" bash scripts/setup.sh
+step "code checks (fmt, clippy, doc)" bash scripts/lint.sh
 step "native tests (cargo test)" cargo test
+step "native reference checks" cargo test --test reference
 step "page unit tests (node)" node --test tests/unit/
 step "wasm tests (headless Chromium)" bash scripts/test-wasm.sh
 step "wasm build" bash scripts/build-wasm.sh

@@ -16,7 +16,7 @@
 //!   speed, since the harmonic n of the kernel makes the force line n·v/L whatever v is. With an
 //!   explicit `steps_per_bay` and automatic Q, Q is the largest divisor of S up to 32.
 //! - **IRF length and step.** The moving IRF is tabulated for `T = irf_length_s` with a transform step
-//!   `Δf ≤ 1/(2T)`. T starts at [`IRF_LENGTH_START_S`]; [`crate::track::report::TrackTables`] checks the
+//!   `Δf ≤ 1/(2T)`. T starts at [`IRF_LENGTH_START_S`]; [`crate::workspace::Workspace::kernel_tables`] checks the
 //!   decay of the built kernel and doubles T (up to [`IRF_LENGTH_MAX_S`]) while the tail has not decayed
 //!   ([`crate::track::moving::MovingIrfTable::tail_fraction`]).
 
@@ -172,6 +172,7 @@ impl SimulationGrid {
 }
 
 #[cfg(test)]
+#[allow(clippy::field_reassign_with_default)] // a default set with one or two fields changed reads best so
 mod tests {
     use super::*;
 

@@ -19,6 +19,7 @@ pub mod grid;
 pub mod input;
 pub mod json;
 pub mod model;
+pub mod numerics;
 pub mod params;
 pub mod pipeline;
 pub mod radiation;

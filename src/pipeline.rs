@@ -188,14 +188,8 @@ pub fn simulate(
     }
     let t0 = crate::wall_clock_s();
     let mut timings = SimulationTimings::default();
-    workspace.kernel_tables(params, progress)?;
+    let (table, _) = workspace.kernel_tables(params, progress)?;
     timings.track_tables = crate::wall_clock_s() - t0;
-    let t = crate::wall_clock_s();
-    workspace.esd1(&model.track, progress)?;
-    timings.esd1 = crate::wall_clock_s() - t;
-    let Some(Tables { moving: table, stationary, esd1: esd }) = workspace.cached(params) else {
-        return Err(Error::Setup("the workspace lost its tables".into()));
-    };
     check_kernel_decayed(params, table)?;
 
     let t = crate::wall_clock_s();
@@ -208,6 +202,13 @@ pub fn simulate(
     let smooth_rail = vec![0.0; run_in + recorded];
     let hs = run(&model, table, &smooth_rail, run_in, recorded, &mut |x| progress("rolling, smooth rail", 0.9 + 0.1 * x))?;
     timings.time_stepping = crate::wall_clock_s() - t;
+
+    let t = crate::wall_clock_s();
+    workspace.esd1(&model.track, progress)?;
+    timings.esd1 = crate::wall_clock_s() - t;
+    let Some(Tables { moving: table, stationary, esd1: esd }) = workspace.cached(params) else {
+        return Err(Error::Setup("the workspace lost its tables".into()));
+    };
 
     let t = crate::wall_clock_s();
     let mut report = assemble(&model, &h, &hs, table, stationary, esd, run_in, recorded)?;

@@ -27,7 +27,6 @@
 
 use crate::spectrum::{self, Quantity};
 use num_complex::Complex64;
-use rustfft::FftPlanner;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 use std::fmt;
@@ -261,7 +260,7 @@ impl ContactFilter {
                 let panels = ((span / 0.5).ceil() as usize).max(1);
                 let h = (hi - lo) / panels as f64;
                 (0..panels)
-                    .map(|p| gauss_legendre_8(|k| self.gain_in_band(band_index, k), lo + p as f64 * h, lo + (p + 1) as f64 * h))
+                    .map(|p| crate::numerics::integrate_gauss_legendre_8(|k| self.gain_in_band(band_index, k), lo + p as f64 * h, lo + (p + 1) as f64 * h))
                     .sum()
             }
         }
@@ -273,13 +272,6 @@ impl ContactFilter {
         let b = wavenumber_band(band_index);
         10.0 * (self.gain_integral(band_index, b.lower, b.upper) / (b.upper - b.lower)).log10()
     }
-}
-
-fn gauss_legendre_8(f: impl Fn(f64) -> f64, a: f64, b: f64) -> f64 {
-    const X: [f64; 4] = [0.183_434_642_495_649_8, 0.525_532_409_916_329, 0.796_666_477_413_626_7, 0.960_289_856_497_536_3];
-    const W: [f64; 4] = [0.362_683_783_378_362, 0.313_706_645_877_887_3, 0.222_381_034_453_374_5, 0.101_228_536_290_376_3];
-    let (c, h) = (0.5 * (a + b), 0.5 * (b - a));
-    h * X.iter().zip(&W).map(|(x, w)| w * (f(c - h * x) + f(c + h * x))).sum::<f64>()
 }
 
 /// A roughness spectrum in third-octave wavenumber bands, levels in dB re 1 µm (docs/theory.md §0.3).
@@ -480,7 +472,7 @@ impl RoughnessPsd {
                 spec[n - m] = x.conj();
             }
         }
-        FftPlanner::<f64>::new().plan_fft_inverse(n).process(&mut spec);
+        crate::numerics::fft_inverse(n).process(&mut spec);
         Ok(RoughnessProfile { dx_m, samples_m: spec.iter().map(|c| c.re).collect() })
     }
 }

@@ -16,7 +16,7 @@
 //! Splitting each into a history part and the lag-0 compliance gives, per step,
 //! `δ(f) = δ_free − α_0 f` with `α_0 = w(0; ξ_k) + α_w0 + Δt²/(6M_w)`, and the Hertz law
 //! `f = C_H max(δ, 0)^{3/2}` (eq. 7) is solved for f by safeguarded Newton iteration
-//! ([`crate::contact::solve_step`]).
+//! ([`crate::contact::HertzContact::solve_step`]).
 //!
 //! # Start and run-in
 //! Before t = 0 a static load f = P has always been rolling (the convolution history is P), the
@@ -117,7 +117,7 @@ fn trigonometric_interpolation(q_count: usize, stride: usize) -> Vec<Vec<f64>> {
                     for k in 1..q_count.div_ceil(2) {
                         b += 2.0 * (k as f64 * d).cos();
                     }
-                    if q_count % 2 == 0 && q_count > 1 {
+                    if q_count.is_multiple_of(2) && q_count > 1 {
                         b += (0.5 * n * d).cos();
                     }
                     b / n
@@ -134,6 +134,8 @@ fn trigonometric_interpolation(q_count: usize, stride: usize) -> Vec<Vec<f64>> {
 /// # Errors
 /// [`Error`] for cancellation, non-convergence, non-finite values, loss of contact throughout, or
 /// a table of another track or grid ([`Error::Setup`]).
+// The step number k indexes the roughness and also counts the run-in and the progress.
+#[allow(clippy::needless_range_loop)]
 pub fn run(
     model: &Model,
     table: &MovingIrfTable,
@@ -238,7 +240,7 @@ pub fn run(
     let tolerance = FORCE_TOLERANCE_RELATIVE * p_n;
     let mut f_prev = p_n;
     for k in 0..total {
-        if k % 2048 == 0 && !progress(k as f64 / total as f64) {
+        if k.is_multiple_of(2048) && !progress(k as f64 / total as f64) {
             return Err(Error::Cancelled);
         }
         if k == run_in_steps {

@@ -14,7 +14,6 @@
 //! wavenumber (cycles/m, roughness, see `roughness`).
 
 use num_complex::Complex64;
-use rustfft::FftPlanner;
 use std::fmt;
 
 /// An input that the spectral functions cannot use.
@@ -120,7 +119,7 @@ pub fn welch_psd(signal: &[f64], sample_rate_hz: f64, segment_len: usize) -> Res
     let window_power: f64 = window.iter().map(|w| w * w).sum();
     let hop = n / 2;
     let segments = (signal.len() - n) / hop + 1;
-    let fft = FftPlanner::<f64>::new().plan_fft_forward(n);
+    let fft = crate::numerics::fft_forward(n);
     let mut acc = vec![0.0; n / 2 + 1];
     let mut buf = vec![Complex64::new(0.0, 0.0); n];
     for s in 0..segments {
@@ -165,7 +164,7 @@ pub fn periodogram_psd(signal: &[f64], sample_rate_hz: f64) -> Result<Psd, Spect
     }
     let mean = signal.iter().sum::<f64>() / n as f64;
     let mut buf: Vec<Complex64> = signal.iter().map(|x| Complex64::new(x - mean, 0.0)).collect();
-    FftPlanner::<f64>::new().plan_fft_forward(n).process(&mut buf);
+    crate::numerics::fft_forward(n).process(&mut buf);
     let norm = 1.0 / (sample_rate_hz * n as f64);
     let last = n / 2;
     let psd: Vec<f64> = (0..=last)

@@ -12,37 +12,6 @@ use num_complex::Complex64;
 /// Largest number of bays on each side of the load summed for ESD1.
 const MAX_BAYS: usize = 20_000;
 
-/// Nodes and weights of the n-point Gauss–Legendre rule on [−1, 1] (Newton iteration on P_n).
-pub fn gauss_legendre(n: usize) -> (Vec<f64>, Vec<f64>) {
-    let mut x = vec![0.0; n];
-    let mut w = vec![0.0; n];
-    for i in 0..n.div_ceil(2) {
-        let mut z = (std::f64::consts::PI * (i as f64 + 0.75) / (n as f64 + 0.5)).cos();
-        let mut dp = 1.0;
-        for _ in 0..100 {
-            let (mut p0, mut p1) = (1.0, z);
-            for k in 2..=n {
-                let p2 = ((2 * k - 1) as f64 * z * p1 - (k - 1) as f64 * p0) / k as f64;
-                p0 = p1;
-                p1 = p2;
-            }
-            let pn = if n == 0 { 1.0 } else if n == 1 { z } else { p1 };
-            let pm = if n == 1 { 1.0 } else { p0 };
-            dp = n as f64 * (z * pn - pm) / (z * z - 1.0);
-            let dz = pn / dp;
-            z -= dz;
-            if dz.abs() < 1e-15 {
-                break;
-            }
-        }
-        x[i] = -z;
-        x[n - 1 - i] = z;
-        w[i] = 2.0 / ((1.0 - z * z) * dp * dp);
-        w[n - 1 - i] = w[i];
-    }
-    (x, w)
-}
-
 impl TrackAtFrequency {
     /// `ESD1(ω; x0)` (m³/N²) for a unit force at each of `x0` (m) (paper eq. 2), sharing one Floquet
     /// table and the quadrature nodes.
@@ -53,7 +22,7 @@ impl TrackAtFrequency {
         let bays = ((1e7f64).ln() / (2.0 * decay)).ceil().clamp(4.0, MAX_BAYS as f64) as usize;
         let table = self.floquet(bays);
         let half = bays as i64;
-        let (gx, gw) = gauss_legendre(16);
+        let (gx, gw) = crate::numerics::gauss_legendre(16);
         let l = self.l;
         let nodes: Vec<f64> = gx.iter().map(|t| 0.5 * l * (t + 1.0)).collect();
         let rcv: Vec<[Complex64; 4]> = nodes.iter().map(|&s| self.partial_coefficients(s)).collect();
@@ -151,20 +120,5 @@ impl Esd1Table {
         let i = g.partition_point(|&x| x <= f).min(g.len() - 1).max(1);
         let t = (f.ln() - g[i - 1].ln()) / (g[i].ln() - g[i - 1].ln());
         (v[i - 1].ln() * (1.0 - t) + v[i].ln() * t).exp()
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn gauss_legendre_integrates_polynomials_exactly() {
-        let (x, w) = gauss_legendre(16);
-        for p in 0..32 {
-            let got: f64 = x.iter().zip(&w).map(|(x, w)| w * x.powi(p)).sum();
-            let want = if p % 2 == 1 { 0.0 } else { 2.0 / (p as f64 + 1.0) };
-            assert!((got - want).abs() < 1e-13, "x^{p}: {got} vs {want}");
-        }
     }
 }

@@ -36,7 +36,6 @@
 use crate::damping::stiffness_factor;
 use crate::params::{DampingParams, Params, RailParams, SupportParams};
 use num_complex::Complex64;
-use rustfft::FftPlanner;
 use std::f64::consts::PI;
 
 pub mod decay;
@@ -222,7 +221,7 @@ impl TrackAtFrequency {
     /// Number of θ samples for bay offsets up to `max_offset`. With the Floquet poles subtracted
     /// (the regular case) the remaining integrand is a constant and any N resolves it; N is then the
     /// smallest power of two ≥ max(32, 2·max_offset + 2). Otherwise N must resolve the least
-    /// attenuated wave: `N ≥ 2 max_offset + ln(1/tol)/Re γ_min`; beyond [`N_MAX`] samples the table
+    /// attenuated wave: `N ≥ 2 max_offset + ln(1/tol)/Re γ_min`; beyond `N_MAX` samples the table
     /// reports [`FloquetTable::accurate`] = false.
     pub fn samples_needed(&self, max_offset: usize) -> usize {
         let base = 2.0 * (max_offset as f64 + 1.0);
@@ -263,11 +262,6 @@ fn cosh_inverse_decaying(c: C) -> C {
     w.ln()
 }
 
-thread_local! {
-    /// One FFT planner per thread, so that plans for each N are made once.
-    static PLANNER: std::cell::RefCell<FftPlanner<f64>> = std::cell::RefCell::new(FftPlanner::new());
-}
-
 /// The 16 bay-index transforms `M_pq(Δn)` at one frequency (module docs), for all
 /// `Δn ∈ [−N/2, N/2)`, stored in FFT order.
 #[derive(Clone, Debug)]
@@ -283,7 +277,7 @@ pub struct FloquetTable {
 
 impl FloquetTable {
     fn new(at: &TrackAtFrequency, n: usize) -> FloquetTable {
-        let ifft = PLANNER.with(|p| p.borrow_mut().plan_fft_inverse(n));
+        let ifft = crate::numerics::fft_inverse(n);
         let ks = at.ks;
         let mut m = vec![vec![C::from(0.0); n]; 16];
         let mut inv_d = vec![C::from(0.0); n];
@@ -295,11 +289,11 @@ impl FloquetTable {
         // Source functions Φ_p and receiver functions Ψ_q; p, q = 2j + (0 for '+', 1 for '−').
         let phi = |p: usize, z: C| {
             let a = at.a[p / 2];
-            if p % 2 == 0 { a / (z - a) } else { 1.0 / (1.0 - a * z) }
+            if p.is_multiple_of(2) { a / (z - a) } else { 1.0 / (1.0 - a * z) }
         };
         let psi = |q: usize, z: C| {
             let a = at.a[q / 2];
-            if q % 2 == 0 { a * z / (1.0 - a * z) } else { z / (z - a) }
+            if q.is_multiple_of(2) { a * z / (1.0 - a * z) } else { z / (z - a) }
         };
         let phis: Vec<Vec<C>> = (0..4).map(|p| zs.iter().map(|&z| phi(p, z)).collect()).collect();
         let psis: Vec<Vec<C>> = (0..4).map(|q| zs.iter().map(|&z| psi(q, z)).collect()).collect();
@@ -414,12 +408,12 @@ impl FloquetTable {
         let rcv = self.at.partial_coefficients(s);
         let dn = nx - n0;
         let mut sum = C::from(0.0);
-        for p in 0..4 {
+        for (p, s) in src.iter().enumerate() {
             let mut inner = C::from(0.0);
-            for q in 0..4 {
-                inner += rcv[q] * self.transform(4 * p + q, dn);
+            for (q, r) in rcv.iter().enumerate() {
+                inner += r * self.transform(4 * p + q, dn);
             }
-            sum += src[p] * inner;
+            sum += s * inner;
         }
         self.at.free_beam(x - x0) - self.at.ks * sum
     }

@@ -142,7 +142,7 @@ impl MovingIrfTable {
         let on_grid = key.speed_m_s == 0.0 || (grid_bay / key.track.spacing_m() - 1.0).abs() < 1e-9;
         if !on_grid
             || key.positions_per_bay == 0
-            || key.steps_per_bay % key.positions_per_bay != 0
+            || !key.steps_per_bay.is_multiple_of(key.positions_per_bay)
             || key.lags == 0
             || !(key.time_step_s > 0.0 && key.frequency_step_hz > 0.0)
         {
@@ -325,7 +325,7 @@ impl MovingIrfTable {
             }
         }
         let tail = lag0_tail(key, df);
-        let ifft = rustfft::FftPlanner::<f64>::new().plan_fft_inverse(n);
+        let ifft = crate::numerics::fft_inverse(n);
         let probe = [0usize, q_count / 2];
         let mut frac = 0.0;
         let mut weights = Vec::with_capacity(q_count);
@@ -377,7 +377,7 @@ impl MovingIrfTable {
     /// grid of an n-point FFT, e.g. a Welch spectrum's), by one FFT per position: `out[q][k]`. The
     /// kernel is wrapped modulo n, which leaves its transform at these frequencies exact.
     pub fn receptance_on_fft_grid(&self, n: usize) -> Vec<Vec<C>> {
-        let fft = rustfft::FftPlanner::<f64>::new().plan_fft_forward(n);
+        let fft = crate::numerics::fft_forward(n);
         self.weights
             .iter()
             .map(|w| {
@@ -512,8 +512,8 @@ fn lag_of(idx: usize, lags: usize) -> i64 {
 fn free_beam_along(at: &super::TrackAtFrequency, dx: f64, lags: usize, out: &mut [C]) {
     let step = [(-at.kappa[0] * dx).exp(), (-at.kappa[1] * dx).exp()];
     let mut e = [C::new(1.0, 0.0); 2];
-    for m in 0..lags {
-        out[m] = at.c[0] * e[0] + at.c[1] * e[1];
+    for o in out.iter_mut().take(lags) {
+        *o = at.c[0] * e[0] + at.c[1] * e[1];
         e[0] *= step[0];
         e[1] *= step[1];
     }

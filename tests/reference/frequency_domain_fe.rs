@@ -27,9 +27,9 @@
 //! stationary kernel's sampling (17.8–20.7 kHz here): it is smaller where the time grid is finer, and
 //! at 300 km/h with `steps_per_bay` = 256 (35.6 kHz) every band is within 0.003 dB.
 
-mod common;
 
-use common::*;
+
+use crate::common::*;
 use rollnoise::model::Model;
 use rollnoise::params::{DampingModel, Params};
 use rollnoise::pipeline::simulate;

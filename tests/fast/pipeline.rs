@@ -55,22 +55,45 @@ fn esd1_matches_free_beam_closed_form_and_brute_quadrature() {
     }
 }
 
-/// Units of eq. 9: a harmonic force of amplitude F0 on the rail makes the velocity field
-/// `iω G(x) F0`; a strip of width w radiating with efficiency σ emits `ρ0 c0 σ w ∫⟨v²⟩ dx =
-/// ρ0 c0 σ w ω² (F0²/2) ESD1`. The implementation's W (W/Hz) integrated over a one-bin PSD of mean
-/// square F0²/2 must give the same power.
+/// Eq. 9 against a brute-force radiated power: a harmonic force `F0 cos ωt` at mid-span; the rail
+/// velocity `v(x, t) = Re(iω G(x|x0) F0 e^{iωt})` sampled in time (16 phases, averaged) and along
+/// ±30 m of rail (3 mm steps, trapezoid), radiating from a strip of width w with unit efficiency:
+/// `P = ρ0 c0 w ∫⟨v²⟩ dx`. The implementation's `W` (W/Hz) times the bin width of a one-bin PSD of
+/// mean square F0²/2 must give the same power (0.1 %: the trapezoid and the truncation at ±30 m,
+/// where the 800 Hz wave has decayed by ≫ 60 dB).
 #[test]
-fn sound_power_density_has_the_units_of_eq_9() {
-    let rad = RadiationParams::default();
+fn sound_power_density_matches_a_brute_force_radiated_power() {
+    let rad = RadiationParams { efficiency: Efficiency::Unity, ..RadiationParams::default() };
     let (w, f, f0, df) = (0.15, 800.0, 1000.0, 4.0);
-    let esd1 = Track::new(&Params::default()).esd1_mean(f, 8);
-    let psd = f0 * f0 / 2.0 / df; // N²/Hz in one bin of width df
-    let power = sound_power_density(&rad, w, f, psd, esd1) * df;
-    let sigma = radiation_efficiency(Efficiency::Cylinder, f, w, rad.sound_speed_m_s);
+    let track = Track::new(&Params::default());
+    let l = track.spacing_m();
+    let x0 = 0.5 * l;
+    let at = track.at(f);
+    let table = at.floquet(60);
     let omega = 2.0 * PI * f;
-    let want = rad.air_density_kg_m3 * rad.sound_speed_m_s * sigma * w * omega * omega * (f0 * f0 / 2.0) * esd1;
-    assert!((power / want - 1.0).abs() < 1e-12);
-    assert!(power > 0.0 && power.is_finite());
+    let dx = 0.003;
+    let n = (30.0 / dx) as i64;
+    let mut integral = 0.0;
+    for i in -n..=n {
+        let x = x0 + i as f64 * dx;
+        let v = Complex64::new(0.0, omega) * table.green(x, x0) * f0;
+        let mean_square: f64 = (0..16)
+            .map(|k| {
+                let phase = 2.0 * PI * k as f64 / 16.0;
+                (v * Complex64::new(phase.cos(), phase.sin())).re.powi(2)
+            })
+            .sum::<f64>()
+            / 16.0;
+        integral += mean_square * dx * if i.abs() == n { 0.5 } else { 1.0 };
+    }
+    let want = rad.air_density_kg_m3 * rad.sound_speed_m_s * w * integral;
+    let psd = f0 * f0 / 2.0 / df; // N²/Hz in one bin of width df
+    let got = sound_power_density(&rad, w, f, psd, at.esd1(x0)) * df;
+    assert!((got / want - 1.0).abs() < 1e-3, "eq. 9 {got:.6e} W vs brute force {want:.6e} W");
+    // The cylinder efficiency is below unity at 800 Hz (ka = 1.1) and tends to 1 for ka ≫ 1.
+    let sigma = radiation_efficiency(Efficiency::Cylinder, f, w, rad.sound_speed_m_s);
+    assert!(sigma > 0.1 && sigma < 1.0, "σ(800 Hz) = {sigma}");
+    assert!((radiation_efficiency(Efficiency::Cylinder, 2e5, w, rad.sound_speed_m_s) - 1.0).abs() < 0.01);
 }
 
 /// The ESD1 table's log–log interpolation agrees with direct evaluation within 0.1 dB between its

@@ -20,9 +20,9 @@
 // the browser tests are tests/wasm.rs.
 #![cfg(not(target_arch = "wasm32"))]
 
-mod common;
 
-use common::*;
+
+use crate::common::*;
 use rollnoise::params::{DampingModel, Params};
 use rollnoise::track::Track;
 

@@ -6,9 +6,9 @@
 // the browser tests are tests/wasm.rs.
 #![cfg(not(target_arch = "wasm32"))]
 
-mod common;
 
-use common::*;
+
+use crate::common::*;
 use rollnoise::params::{DampingModel, Params};
 use rollnoise::track::Track;
 use std::f64::consts::PI;

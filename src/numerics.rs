@@ -1,0 +1,102 @@
+//! Numerical building blocks shared by the physics modules: the one Gauss–Legendre quadrature and
+//! the one FFT planner (plans are made once per size and thread, as RustFFT's planner intends).
+
+use rustfft::{Fft, FftPlanner};
+use std::sync::Arc;
+
+/// Nodes and weights of the n-point Gauss–Legendre rule on [−1, 1] (Newton iteration on P_n).
+pub fn gauss_legendre(n: usize) -> (Vec<f64>, Vec<f64>) {
+    let mut x = vec![0.0; n];
+    let mut w = vec![0.0; n];
+    for i in 0..n.div_ceil(2) {
+        let mut z = (std::f64::consts::PI * (i as f64 + 0.75) / (n as f64 + 0.5)).cos();
+        let mut dp = 1.0;
+        for _ in 0..100 {
+            let (mut p0, mut p1) = (1.0, z);
+            for k in 2..=n {
+                let p2 = ((2 * k - 1) as f64 * z * p1 - (k - 1) as f64 * p0) / k as f64;
+                p0 = p1;
+                p1 = p2;
+            }
+            let pn = if n == 0 { 1.0 } else if n == 1 { z } else { p1 };
+            let pm = if n == 1 { 1.0 } else { p0 };
+            dp = n as f64 * (z * pn - pm) / (z * z - 1.0);
+            let dz = pn / dp;
+            z -= dz;
+            if dz.abs() < 1e-15 {
+                break;
+            }
+        }
+        x[i] = -z;
+        x[n - 1 - i] = z;
+        w[i] = 2.0 / ((1.0 - z * z) * dp * dp);
+        w[n - 1 - i] = w[i];
+    }
+    (x, w)
+}
+
+/// `∫_a^b f` by the 8-point Gauss–Legendre rule (exact for polynomials of degree ≤ 15), with the
+/// nodes and weights of [`gauss_legendre`]`(8)` to the last digit.
+pub fn integrate_gauss_legendre_8(f: impl Fn(f64) -> f64, a: f64, b: f64) -> f64 {
+    const X: [f64; 4] = [0.183_434_642_495_649_8, 0.525_532_409_916_329, 0.796_666_477_413_626_7, 0.960_289_856_497_536_3];
+    const W: [f64; 4] = [0.362_683_783_378_362, 0.313_706_645_877_887_3, 0.222_381_034_453_374_5, 0.101_228_536_290_376_3];
+    let (c, h) = (0.5 * (a + b), 0.5 * (b - a));
+    h * X.iter().zip(&W).map(|(x, w)| w * (f(c - h * x) + f(c + h * x))).sum::<f64>()
+}
+
+thread_local! {
+    /// One FFT planner per thread, so that the plan for each size is made once.
+    static PLANNER: std::cell::RefCell<FftPlanner<f64>> = std::cell::RefCell::new(FftPlanner::new());
+}
+
+/// The forward FFT of size n (`X_k = Σ x_j e^{−2πijk/n}`, unnormalised).
+pub fn fft_forward(n: usize) -> Arc<dyn Fft<f64>> {
+    PLANNER.with(|p| p.borrow_mut().plan_fft_forward(n))
+}
+
+/// The inverse FFT of size n (`x_j = Σ X_k e^{+2πijk/n}`, unnormalised).
+pub fn fft_inverse(n: usize) -> Arc<dyn Fft<f64>> {
+    PLANNER.with(|p| p.borrow_mut().plan_fft_inverse(n))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The tabulated 8-point rule is the computed one (to 2 ulp), so the two are one rule.
+    #[test]
+    fn tabulated_8_point_rule_is_the_computed_one() {
+        let (x, w) = gauss_legendre(8);
+        let tab_x = [0.183_434_642_495_649_8, 0.525_532_409_916_329, 0.796_666_477_413_626_7, 0.960_289_856_497_536_3];
+        let tab_w = [0.362_683_783_378_362, 0.313_706_645_877_887_3, 0.222_381_034_453_374_5, 0.101_228_536_290_376_3];
+        for i in 0..4 {
+            assert!((x[4 + i] - tab_x[i]).abs() <= 4.0 * f64::EPSILON, "node {i}: {} vs {}", x[4 + i], tab_x[i]);
+            assert!((w[4 + i] - tab_w[i]).abs() <= 4.0 * f64::EPSILON, "weight {i}: {} vs {}", w[4 + i], tab_w[i]);
+        }
+        // Exact for x^14 on [0, 1]: 1/15.
+        assert!((integrate_gauss_legendre_8(|t| t.powi(14), 0.0, 1.0) - 1.0 / 15.0).abs() < 1e-15);
+    }
+
+    #[test]
+    fn gauss_legendre_integrates_polynomials_exactly() {
+        let (x, w) = gauss_legendre(16);
+        for p in 0..32 {
+            let got: f64 = x.iter().zip(&w).map(|(x, w)| w * x.powi(p)).sum();
+            let want = if p % 2 == 1 { 0.0 } else { 2.0 / (p as f64 + 1.0) };
+            assert!((got - want).abs() < 1e-13, "x^{p}: {got} vs {want}");
+        }
+    }
+
+    #[test]
+    fn fft_round_trip() {
+        use num_complex::Complex64;
+        let n = 48;
+        let mut v: Vec<Complex64> = (0..n).map(|i| Complex64::new((i as f64).sin(), 0.5 * i as f64)).collect();
+        let orig = v.clone();
+        fft_forward(n).process(&mut v);
+        fft_inverse(n).process(&mut v);
+        for (a, b) in v.iter().zip(&orig) {
+            assert!((a / n as f64 - b).norm() < 1e-12);
+        }
+    }
+}
