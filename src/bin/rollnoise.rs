@@ -568,7 +568,6 @@ fn bench(p: &Params, repeat: usize) -> Result<String, String> {
     Ok(serde_json::to_string_pretty(&json!({
         "moving_irf_table": {
             "seconds_min": irf_s,
-            "target_seconds": 0.3,
             "lags": key.lags,
             "positions_per_bay": key.positions_per_bay,
             "frequencies": key.frequency_count(),
@@ -579,7 +578,6 @@ fn bench(p: &Params, repeat: usize) -> Result<String, String> {
         "simulate_reference_run": {
             "what": "Table 1, TSI + 3 dB, seed 1, 1 s after run-in, results to 5 kHz, cold caches",
             "seconds_min": sim_s,
-            "target_seconds": 1.0,
             "stages_s": stages,
             "time_steps_per_run": steps,
             "loop_microseconds_per_step": 1e6 * stages.time_stepping / (2 * steps) as f64,
