@@ -17,7 +17,11 @@ fn main() {
     let bands = third_octave_bands(630.0, 2000.0).unwrap();
     let levels = |t: &MovingIrfTable| {
         let fd = frequency_domain(&model, &local_receptances(t, &f), &f);
-        band_mean_squares(&f, &fd.force_psd_freq_n2_per_hz, &bands).unwrap().into_iter().map(|m| level_db(Quantity::Force, m)).collect::<Vec<_>>()
+        band_mean_squares(&f, &fd.force_psd_freq_n2_per_hz, &bands)
+            .unwrap()
+            .into_iter()
+            .map(|m| level_db(Quantity::Force, m))
+            .collect::<Vec<_>>()
     };
     let at = |q: usize| {
         let mut t = table.clone();
@@ -29,6 +33,9 @@ fn main() {
     };
     println!("band Hz: {:?}", bands.iter().map(|b| b.nominal_hz).collect::<Vec<_>>());
     println!("mean:      {:?}", levels(&table).iter().map(|l| (l * 10.0).round() / 10.0).collect::<Vec<_>>());
-    println!("mid-span:  {:?}", levels(&at(table.weights.len() / 2)).iter().map(|l| (l * 10.0).round() / 10.0).collect::<Vec<_>>());
+    println!(
+        "mid-span:  {:?}",
+        levels(&at(table.weights.len() / 2)).iter().map(|l| (l * 10.0).round() / 10.0).collect::<Vec<_>>()
+    );
     println!("sleeper:   {:?}", levels(&at(0)).iter().map(|l| (l * 10.0).round() / 10.0).collect::<Vec<_>>());
 }

@@ -47,7 +47,11 @@ pub fn to_csv(chart: &line::LineChart) -> String {
 ///
 /// # Errors
 /// An unknown kind or chart name, or a report that does not parse or does not pass the checks.
-pub fn chart_from_json(kind: &str, name: &str, report: &serde_json::Value) -> Result<(line::LineChart, &'static str), String> {
+pub fn chart_from_json(
+    kind: &str,
+    name: &str,
+    report: &serde_json::Value,
+) -> Result<(line::LineChart, &'static str), String> {
     match kind {
         "track" => {
             let r = check::parse(kind, report)?;

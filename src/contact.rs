@@ -201,11 +201,8 @@ impl HertzContact {
         positive("effective_modulus", "Pa", e_star)?;
         positive("curvature_along_rail", "1/m", a_along_rail)?;
         positive("curvature_across_rail", "1/m", b_across_rail)?;
-        let (a_small, b_large) = if a_along_rail <= b_across_rail {
-            (a_along_rail, b_across_rail)
-        } else {
-            (b_across_rail, a_along_rail)
-        };
+        let (a_small, b_large) =
+            if a_along_rail <= b_across_rail { (a_along_rail, b_across_rail) } else { (b_across_rail, a_along_rail) };
         let target = b_large / a_small;
         // Bisection on m in [0, m_hi]: the ratio increases monotonically from 1 at m = 0.
         let m_hi = 1.0 - 1e-13;
@@ -234,8 +231,7 @@ impl HertzContact {
         let minor = major * (1.0 - m).sqrt();
         let delta1 = 3.0 * el.k / (2.0 * PI * major * e_star);
         let c_h = delta1.powf(-1.5);
-        let (along_unit, across_unit) =
-            if a_along_rail <= b_across_rail { (major, minor) } else { (minor, major) };
+        let (along_unit, across_unit) = if a_along_rail <= b_across_rail { (major, minor) } else { (minor, major) };
         Ok(HertzContact { c_h, e_star, m, along_unit, across_unit })
     }
 
@@ -356,10 +352,7 @@ impl HertzContact {
         positive("tolerance", "N", tolerance_n)?;
         if max_iterations == 0 {
             return Err(ContactError::InvalidArgument {
-                name: "max_iterations",
-                unit: "",
-                value: 0.0,
-                allowed: "≥ 1",
+                name: "max_iterations", unit: "", value: 0.0, allowed: "≥ 1"
             });
         }
         let d_free = free_compression_m;

@@ -53,4 +53,3 @@ impl From<ParamError> for Error {
         Error::Params(e)
     }
 }
-

@@ -158,7 +158,8 @@ pub fn run_one(p: &Params) -> Outcome {
         return Outcome::Refused(estimate.message);
     }
     let t0 = std::time::Instant::now();
-    let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| simulate(p, &mut Workspace::new(), &mut |_, _| true)));
+    let result =
+        std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| simulate(p, &mut Workspace::new(), &mut |_, _| true)));
     let elapsed = t0.elapsed().as_secs_f64();
     let bound = HANG_FACTOR * estimate.seconds_estimate + HANG_SLACK_S;
     if elapsed > bound {

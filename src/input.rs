@@ -23,7 +23,13 @@ pub const MAX_ECHO: usize = 80;
 /// otherwise with an exponent (`1e300`, `2.1e11`, `1.23457e-7`). `NaN`, `inf` and `-inf` as such.
 pub fn display_number(v: f64) -> String {
     if !v.is_finite() {
-        return if v.is_nan() { "NaN".into() } else if v > 0.0 { "inf".into() } else { "-inf".into() };
+        return if v.is_nan() {
+            "NaN".into()
+        } else if v > 0.0 {
+            "inf".into()
+        } else {
+            "-inf".into()
+        };
     }
     if v == 0.0 {
         return "0".into();
@@ -233,7 +239,10 @@ impl<'a> JsonText<'a> {
             Ok(v) => Ok((doc, v)),
             Err(e) => Err(match dup.into_inner() {
                 Some((path, key)) => {
-                    let first = doc.locate(&path, Target::Key).map(|(l, c)| format!(" (first on line {l}, column {c})")).unwrap_or_default();
+                    let first = doc
+                        .locate(&path, Target::Key)
+                        .map(|(l, c)| format!(" (first on line {l}, column {c})"))
+                        .unwrap_or_default();
                     let error = ParamError::Invalid {
                         field: path_string(&path),
                         message: format!("given twice in the same object{first}: give each key once"),
@@ -487,7 +496,9 @@ mod tests {
         for ok in ["0", "-1", "20", "0.5", "2.1e11", "1E-3", "1e+2", " 7 "] {
             assert!(parse_number(ok).is_ok(), "{ok}");
         }
-        for bad in ["", " ", "0x10", "Infinity", "inf", "NaN", "+1", ".5", "5.", "1e", "12abc", "1,5", "01", "--1", "1e400"] {
+        for bad in
+            ["", " ", "0x10", "Infinity", "inf", "NaN", "+1", ".5", "5.", "1e", "12abc", "1,5", "01", "--1", "1e400"]
+        {
             assert!(parse_number(bad).is_err(), "{bad}");
         }
         assert!(parse_number("1e400").unwrap_err().contains("largest"));

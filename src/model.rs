@@ -42,8 +42,9 @@ impl Model {
     pub fn new(params: &Params) -> Result<Model, Error> {
         params.validate()?;
         let c = &params.contact;
-        let contact = HertzContact::new(c.youngs_modulus_pa, c.poisson_ratio, params.wheel.radius_m, c.rail_head_radius_m)
-            .map_err(|e| Error::Setup(e.to_string()))?;
+        let contact =
+            HertzContact::new(c.youngs_modulus_pa, c.poisson_ratio, params.wheel.radius_m, c.rail_head_radius_m)
+                .map_err(|e| Error::Setup(e.to_string()))?;
         let roughness = if params.roughness.spectrum == RoughnessSpectrumKind::Smooth {
             None
         } else {

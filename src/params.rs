@@ -289,7 +289,9 @@ impl fmt::Display for ParamError {
                 let message = cut_quoted(message);
                 // One prefix only: a message that already names its field ("roughness spectrum: …",
                 // "roughness.offset_db = …") is not prefixed again.
-                let named = message.strip_prefix(field.as_str()).is_some_and(|rest| rest.is_empty() || rest.starts_with([' ', ':', '.', '[']));
+                let named = message
+                    .strip_prefix(field.as_str())
+                    .is_some_and(|rest| rest.is_empty() || rest.starts_with([' ', ':', '.', '[']));
                 if field.is_empty() || named {
                     write!(f, "{message}")
                 } else {
@@ -327,14 +329,7 @@ fn bound(v: f64) -> String {
 }
 
 /// Check `lo < value ≤ hi` (open lower bound) or `lo ≤ value ≤ hi`, rejecting NaN.
-fn check(
-    field: &str,
-    unit: &'static str,
-    value: f64,
-    lo: f64,
-    lo_open: bool,
-    hi: f64,
-) -> Result<(), ParamError> {
+fn check(field: &str, unit: &'static str, value: f64, lo: f64, lo_open: bool, hi: f64) -> Result<(), ParamError> {
     let ok = value.is_finite() && (if lo_open { value > lo } else { value >= lo }) && value <= hi;
     if ok {
         Ok(())
@@ -448,7 +443,8 @@ impl Params {
     /// metre (docs/theory.md §9).
     pub fn critical_speed_m_s(&self) -> f64 {
         let s = &self.support;
-        let k = s.pad_stiffness_n_m * s.ballast_stiffness_n_m / ((s.pad_stiffness_n_m + s.ballast_stiffness_n_m) * s.spacing_m);
+        let k = s.pad_stiffness_n_m * s.ballast_stiffness_n_m
+            / ((s.pad_stiffness_n_m + s.ballast_stiffness_n_m) * s.spacing_m);
         let ei = self.rail.youngs_modulus_pa * self.rail.moment_of_inertia_m4;
         (4.0 * k * ei / self.rail.mass_per_length_kg_m.powi(2)).powf(0.25)
     }
@@ -498,7 +494,10 @@ impl Params {
                 kind = kind.as_object().and_then(|o| o.get(part)).ok_or_else(unknown)?;
             }
             if kind.is_object() {
-                return Err(ParamError::Invalid { field: key, message: "is a group of parameters, not a value".into() });
+                return Err(ParamError::Invalid {
+                    field: key,
+                    message: "is a group of parameters, not a value".into(),
+                });
             }
             check_kind(kind, &value, &key)?;
             let mut node = &mut tree;
@@ -530,15 +529,18 @@ impl Params {
 /// # Errors
 /// No `=` or an empty key; a number beyond ±1.8e308.
 pub fn parse_override(item: &str) -> Result<(String, Value), ParamError> {
-    let (key, raw) = item
-        .split_once('=')
-        .filter(|(k, _)| !k.trim().is_empty())
-        .ok_or_else(|| ParamError::Invalid { field: String::new(), message: format!("'{}': expected dotted.key=value", cut(item)) })?;
+    let (key, raw) = item.split_once('=').filter(|(k, _)| !k.trim().is_empty()).ok_or_else(|| ParamError::Invalid {
+        field: String::new(),
+        message: format!("'{}': expected dotted.key=value", cut(item)),
+    })?;
     let (key, raw) = (key.trim().to_string(), raw.trim());
     let value = match serde_json::from_str::<Value>(raw) {
         Ok(v) => v,
         Err(_) if crate::input::is_json_number(raw) => {
-            return Err(ParamError::Invalid { field: key, message: format!("{} is beyond the largest number (about 1.8e308)", cut(raw)) })
+            return Err(ParamError::Invalid {
+                field: key,
+                message: format!("{} is beyond the largest number (about 1.8e308)", cut(raw)),
+            })
         }
         Err(_) => Value::String(raw.to_string()),
     };
@@ -640,7 +642,10 @@ fn check_kind(schema: &Value, value: &Value, field: &str) -> Result<(), ParamErr
         Value::Array(_) if value.is_array() => return Ok(()),
         Value::Array(_) => "a list [ … ]".into(),
     };
-    Err(ParamError::Invalid { field: field.to_string(), message: format!("expected {expected}, got {}", describe(value)) })
+    Err(ParamError::Invalid {
+        field: field.to_string(),
+        message: format!("expected {expected}, got {}", describe(value)),
+    })
 }
 
 /// The choices of a string parameter as serde lists them (`` `hysteretic` or `viscous` ``).
@@ -669,10 +674,7 @@ mod tests {
 
     #[test]
     fn negative_stiffness_names_field_unit_and_range() {
-        let e = Params::default()
-            .with_overrides(&["support.pad_stiffness_n_m=-1".into()])
-            .unwrap_err()
-            .to_string();
+        let e = Params::default().with_overrides(&["support.pad_stiffness_n_m=-1".into()]).unwrap_err().to_string();
         assert!(e.contains("support.pad_stiffness_n_m"), "{e}");
         assert!(e.contains("N/m"), "{e}");
         assert!(e.contains("allowed"), "{e}");
@@ -685,10 +687,7 @@ mod tests {
         let mut q = p.clone();
         q.rail.loss_factor = f64::NAN;
         assert!(q.validate().unwrap_err().to_string().contains("rail.loss_factor"));
-        assert!(matches!(
-            p.with_overrides(&["rail.colour=3".into()]),
-            Err(ParamError::UnknownField { .. })
-        ));
+        assert!(matches!(p.with_overrides(&["rail.colour=3".into()]), Err(ParamError::UnknownField { .. })));
         assert!(p.with_overrides(&["rail.loss_factor=abc".into()]).is_err());
         assert!(p.with_overrides(&["rail=1".into()]).is_err());
         assert!(p.with_overrides(&["damping.model=viscous".into()]).is_ok());
@@ -712,14 +711,20 @@ mod tests {
         let e = Params::from_json(text).unwrap_err();
         assert_eq!(e.position(), Some((6, 26)), "{e}");
         assert_eq!(e.field(), "damping.rail_reference_hz");
-        assert_eq!(e.to_string(), "line 6, column 26: damping.rail_reference_hz: expected a number, got the string \"1000\"");
+        assert_eq!(
+            e.to_string(),
+            "line 6, column 26: damping.rail_reference_hz: expected a number, got the string \"1000\""
+        );
 
         let e = Params::from_json(r#"{"damping": {"model": 0}}"#).unwrap_err().to_string();
         assert_eq!(e, "line 1, column 23: damping.model: expected `hysteretic` or `viscous`, got the number 0");
         let e = Params::from_json("{\"damping\":\n {\"model\": \"elastic\"}}").unwrap_err().to_string();
         assert!(e.starts_with("line 2, column 12: damping.model: unknown variant `elastic`"), "{e}");
         let e = Params::from_json("{\"rail\": {\"colour\": 3}}").unwrap_err();
-        assert!(matches!(&e, ParamError::At { error, .. } if matches!(**error, ParamError::UnknownField { .. })), "{e}");
+        assert!(
+            matches!(&e, ParamError::At { error, .. } if matches!(**error, ParamError::UnknownField { .. })),
+            "{e}"
+        );
         assert_eq!(e.to_string(), "line 1, column 11: rail.colour: no such parameter");
         let e = Params::from_json("{\n\"speed_m_s\": 1e300}").unwrap_err().to_string();
         assert_eq!(e, "line 2, column 14: speed_m_s = 1e300 m/s is out of range: allowed 2.77778 … 111.111 m/s");
@@ -731,10 +736,14 @@ mod tests {
     fn json_shape_is_strict() {
         assert_eq!(Params::from_json("\u{feff}{\"speed_m_s\": 50}").unwrap().speed_m_s, 50.0);
         let e = Params::from_json("  [1, 2, 3]").unwrap_err().to_string();
-        assert_eq!(e, "line 1, column 3: the parameters must be a JSON object { \"key\": value, … }, not an array [ … ]");
+        assert_eq!(
+            e,
+            "line 1, column 3: the parameters must be a JSON object { \"key\": value, … }, not an array [ … ]"
+        );
         let e = Params::from_json(r#"{"rail": [2.1e11, 0.02, 18.5e-6, 60, 0.15]}"#).unwrap_err().to_string();
         assert!(e.contains("rail: expected a group of parameters"), "{e}");
-        let e = Params::from_json("{\"rail\": {\"loss_factor\": 0.02,\n \"loss_factor\": 0.03}}").unwrap_err().to_string();
+        let e =
+            Params::from_json("{\"rail\": {\"loss_factor\": 0.02,\n \"loss_factor\": 0.03}}").unwrap_err().to_string();
         assert!(e.starts_with("line 2, column 2: rail.loss_factor: given twice"), "{e}");
         let e = Params::from_json("{\"speed_m_s\": 50, \"speed_m_s\": 50}").unwrap_err().to_string();
         assert!(e.contains("speed_m_s: given twice"), "{e}");
@@ -746,7 +755,10 @@ mod tests {
         let e = Params::from_json_file(run).unwrap_err().to_string();
         assert_eq!(e, "line 2, column 32: wheel.rigid: expected true or false, got the string \"yes\"");
         assert!(Params::from_json_file("{\"params\": {\"speed_m_s\": 50}, \"x\": [1]}").unwrap().speed_m_s == 50.0);
-        assert!(Params::from_json_file("{\"params\": 3}").unwrap_err().to_string().contains("params must be a JSON object"));
+        assert!(Params::from_json_file("{\"params\": 3}")
+            .unwrap_err()
+            .to_string()
+            .contains("params must be a JSON object"));
         assert!(Params::from_json("{\"params\": {}}").is_err());
         // The page's text is not the user's: no position.
         let e = Params::from_json("{\"speed_m_s\": -5}").unwrap_err().without_position().to_string();
@@ -763,7 +775,11 @@ mod tests {
         let item = format!("damping.model={}", "b".repeat(100_000));
         let e = Params::default().with_overrides(&[item]).unwrap_err().to_string();
         assert!(e.len() < 300, "{}", &e[..300]);
-        let custom = ["roughness.spectrum=custom".to_string(), "roughness.custom_wavelengths_mm=[7]".into(), "roughness.custom_levels_db=[1]".into()];
+        let custom = [
+            "roughness.spectrum=custom".to_string(),
+            "roughness.custom_wavelengths_mm=[7]".into(),
+            "roughness.custom_levels_db=[1]".into(),
+        ];
         let e = Params::default().with_overrides(&custom).unwrap_err().to_string();
         assert_eq!(e, "roughness spectrum: 7 mm is not a third-octave wavelength band centre");
         let e = Params::default().with_overrides(&["roughness.offset_db=1e300".into()]).unwrap_err().to_string();

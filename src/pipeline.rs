@@ -15,11 +15,13 @@ use crate::model::Model;
 use crate::params::Params;
 use crate::radiation::sound_power_density;
 use crate::simulation::{run, History};
-use crate::spectrum::{a_weighted_total_db, band_mean_squares, level_db, third_octave_bands, welch_psd, Quantity, ThirdOctaveBand};
+use crate::spectrum::{
+    a_weighted_total_db, band_mean_squares, level_db, third_octave_bands, welch_psd, Quantity, ThirdOctaveBand,
+};
 use crate::track::energy::Esd1Table;
 use crate::track::moving::MovingIrfTable;
-use crate::workspace::{Tables, Workspace, DECAY_CHECK_CONTACT_COMPLIANCE_M_PER_N, MAX_TAIL_FRACTION};
 use crate::warnings::{self, Warning};
+use crate::workspace::{Tables, Workspace, DECAY_CHECK_CONTACT_COMPLIANCE_M_PER_N, MAX_TAIL_FRACTION};
 use serde::{Deserialize, Serialize};
 
 /// Wall-clock time of each stage (s).
@@ -154,7 +156,6 @@ pub struct GridReport {
     pub recorded_steps: usize,
 }
 
-
 fn band_levels(freqs: &[f64], psd: &[f64], bands: &[ThirdOctaveBand], q: Quantity) -> Result<Vec<f64>, Error> {
     Ok(band_mean_squares(freqs, psd, bands)
         .map_err(|e| Error::Setup(e.to_string()))?
@@ -200,7 +201,8 @@ pub fn simulate(
     let t = crate::wall_clock_s();
     let h = run(&model, table, &rough, run_in, recorded, &mut |x| progress("rolling", 0.9 * x))?;
     let smooth_rail = vec![0.0; run_in + recorded];
-    let hs = run(&model, table, &smooth_rail, run_in, recorded, &mut |x| progress("rolling, smooth rail", 0.9 + 0.1 * x))?;
+    let hs =
+        run(&model, table, &smooth_rail, run_in, recorded, &mut |x| progress("rolling, smooth rail", 0.9 + 0.1 * x))?;
     timings.time_stepping = crate::wall_clock_s() - t;
 
     let t = crate::wall_clock_s();
@@ -242,7 +244,14 @@ fn check_kernel_decayed(params: &Params, table: &MovingIrfTable) -> Result<(), E
              the damping.*_reference_hz, which lowers the damping below them), or set simulation.irf_length_s",
             sig(table.key.lags as f64 * table.key.time_step_s),
             sig(100.0 * tail),
-            if wrapped { format!(", and {} % of it wrapped round to negative times", sig(100.0 * table.noncausal_energy_fraction)) } else { String::new() }
+            if wrapped {
+                format!(
+                    ", and {} % of it wrapped round to negative times",
+                    sig(100.0 * table.noncausal_energy_fraction)
+                )
+            } else {
+                String::new()
+            }
         )));
     }
     Ok(())
@@ -286,7 +295,9 @@ fn plausibility(params: &Params, r: &SimulationReport, table: &MovingIrfTable) -
     };
     // Levels may be −∞ (no excitation at all: a smooth rail in the linear models); NaN and +∞ never.
     let all_finite = r.force_psd_n2_per_hz.iter().chain(&r.force_psd_smooth_n2_per_hz).all(|x| x.is_finite())
-        && [r.lwa_time_db, r.lwa_freq_db, r.lwa_local_db, r.lwa_smooth_db].iter().all(|x| !x.is_nan() && *x != f64::INFINITY);
+        && [r.lwa_time_db, r.lwa_freq_db, r.lwa_local_db, r.lwa_smooth_db]
+            .iter()
+            .all(|x| !x.is_nan() && *x != f64::INFINITY);
     if !all_finite {
         return implausible("the spectra contain non-finite values".into());
     }
@@ -378,7 +389,7 @@ pub fn roughness_frequency_range_hz(params: &Params) -> Option<(f64, f64)> {
 /// this speed: their frequency-domain levels are then −∞ (`null`), which is the data's limit, not
 /// the grid's.
 fn roughness_coverage(params: &Params) -> Option<String> {
-        let (lo, hi) = roughness_frequency_range_hz(params)?;
+    let (lo, hi) = roughness_frequency_range_hz(params)?;
     let (band_lo, band_hi) = (50.0 * 10f64.powf(-0.05), crate::grid::top_band_upper_edge_hz());
     (lo > band_lo || hi < band_hi).then(|| {
         format!(

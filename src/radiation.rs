@@ -36,7 +36,12 @@ pub struct RadiationParams {
 
 impl Default for RadiationParams {
     fn default() -> Self {
-        Self { efficiency: Efficiency::Cylinder, air_density_kg_m3: 1.21, sound_speed_m_s: 343.0, train_length_m: 200.0 }
+        Self {
+            efficiency: Efficiency::Cylinder,
+            air_density_kg_m3: 1.21,
+            sound_speed_m_s: 343.0,
+            train_length_m: 200.0,
+        }
     }
 }
 

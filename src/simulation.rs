@@ -194,8 +194,8 @@ pub fn run(
     };
     let u_w0 = elastic.as_ref().map_or(0.0, |e| e.displacement()) + residual * p_n;
     let y_m0 = delta0 + u_w0 + static_rail - roughness_m[0];
-    let mut mass = RigidWheelStepper::new(model.wheel.mass_kg, p_n, dt, y_m0)
-        .map_err(|e| Error::Setup(e.to_string()))?;
+    let mut mass =
+        RigidWheelStepper::new(model.wheel.mass_kg, p_n, dt, y_m0).map_err(|e| Error::Setup(e.to_string()))?;
 
     let mut out = History {
         time_step_s: dt,
@@ -216,7 +216,8 @@ pub fn run(
     // lag-0 weight can come out negative (docs/theory.md §10.1): the hysteretic law is not causal, and
     // the weight is a small difference of large low-frequency terms when the track's static compliance
     // dwarfs its instantaneous one.
-    let alpha_fixed = -mass.instantaneous_coefficient() + elastic.as_ref().map_or(0.0, |e| e.instantaneous_compliance()) + residual;
+    let alpha_fixed =
+        -mass.instantaneous_coefficient() + elastic.as_ref().map_or(0.0, |e| e.instantaneous_compliance()) + residual;
     let worst = kernel.lag0.iter().fold(f64::INFINITY, |a, &w| a.min(w + alpha_fixed));
     if worst.is_nan() || worst <= 0.0 {
         return Err(Error::ModelLimit(format!(
@@ -295,7 +296,10 @@ mod tests {
     fn trigonometric_interpolation_reproduces_samples_and_low_harmonics() {
         let (q, stride) = (16, 8);
         let b = trigonometric_interpolation(q, stride);
-        let f = |t: f64| 1.0 + (2.0 * std::f64::consts::PI * 3.0 * t / q as f64).cos() + 0.3 * (2.0 * std::f64::consts::PI * 7.0 * t / q as f64).sin();
+        let f = |t: f64| {
+            1.0 + (2.0 * std::f64::consts::PI * 3.0 * t / q as f64).cos()
+                + 0.3 * (2.0 * std::f64::consts::PI * 7.0 * t / q as f64).sin()
+        };
         let samples: Vec<f64> = (0..q).map(|i| f(i as f64)).collect();
         for (p, row) in b.iter().enumerate() {
             let t = p as f64 / stride as f64;

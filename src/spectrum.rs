@@ -79,10 +79,7 @@ fn check_signal(signal: &[f64], sample_rate_hz: f64) -> Result<(), SpectrumError
         return Err(SpectrumError::InvalidScalar { what: "sample_rate_hz", value: sample_rate_hz });
     }
     if let Some(i) = signal.iter().position(|x| !x.is_finite()) {
-        return Err(SpectrumError::InvalidArray {
-            what: "signal",
-            message: format!("sample {i} is not finite"),
-        });
+        return Err(SpectrumError::InvalidArray { what: "signal", message: format!("sample {i} is not finite") });
     }
     Ok(())
 }
@@ -113,9 +110,8 @@ pub fn welch_psd(signal: &[f64], sample_rate_hz: f64, segment_len: usize) -> Res
     }
     let n = segment_len;
     let mean = signal.iter().sum::<f64>() / signal.len() as f64;
-    let window: Vec<f64> = (0..n)
-        .map(|i| 0.5 * (1.0 - (2.0 * std::f64::consts::PI * i as f64 / n as f64).cos()))
-        .collect();
+    let window: Vec<f64> =
+        (0..n).map(|i| 0.5 * (1.0 - (2.0 * std::f64::consts::PI * i as f64 / n as f64).cos())).collect();
     let window_power: f64 = window.iter().map(|w| w * w).sum();
     let hop = n / 2;
     let segments = (signal.len() - n) / hop + 1;
@@ -133,18 +129,10 @@ pub fn welch_psd(signal: &[f64], sample_rate_hz: f64, segment_len: usize) -> Res
         }
     }
     let norm = 1.0 / (sample_rate_hz * window_power * segments as f64);
-    let psd: Vec<f64> = acc
-        .iter()
-        .enumerate()
-        .map(|(k, a)| a * norm * if k == 0 || k == n / 2 { 1.0 } else { 2.0 })
-        .collect();
+    let psd: Vec<f64> =
+        acc.iter().enumerate().map(|(k, a)| a * norm * if k == 0 || k == n / 2 { 1.0 } else { 2.0 }).collect();
     let df = sample_rate_hz / n as f64;
-    Ok(Psd {
-        frequencies_hz: (0..=n / 2).map(|k| k as f64 * df).collect(),
-        psd,
-        resolution_hz: df,
-        segments,
-    })
+    Ok(Psd { frequencies_hz: (0..=n / 2).map(|k| k as f64 * df).collect(), psd, resolution_hz: df, segments })
 }
 
 /// One-sided periodogram of the whole record with a rectangular window (record mean removed),
@@ -174,12 +162,7 @@ pub fn periodogram_psd(signal: &[f64], sample_rate_hz: f64) -> Result<Psd, Spect
         })
         .collect();
     let df = sample_rate_hz / n as f64;
-    Ok(Psd {
-        frequencies_hz: (0..=last).map(|k| k as f64 * df).collect(),
-        psd,
-        resolution_hz: df,
-        segments: 1,
-    })
+    Ok(Psd { frequencies_hz: (0..=last).map(|k| k as f64 * df).collect(), psd, resolution_hz: df, segments: 1 })
 }
 
 /// One third-octave band, base 10 (docs/theory.md §0.1): centre `1000·10^(n/10)`, edges `f_c·10^(±1/20)`.
@@ -242,7 +225,10 @@ pub fn third_octave_index(frequency_hz: f64) -> Result<i32, SpectrumError> {
 ///
 /// # Errors
 /// As [`third_octave_index`] for either end; the lower end above the upper.
-pub fn third_octave_bands(lowest_nominal_hz: f64, highest_nominal_hz: f64) -> Result<Vec<ThirdOctaveBand>, SpectrumError> {
+pub fn third_octave_bands(
+    lowest_nominal_hz: f64,
+    highest_nominal_hz: f64,
+) -> Result<Vec<ThirdOctaveBand>, SpectrumError> {
     let lo = third_octave_index(lowest_nominal_hz)?;
     let hi = third_octave_index(highest_nominal_hz)?;
     if lo > hi {
@@ -303,10 +289,7 @@ fn check_axis(axis: &[f64], values: &[f64]) -> Result<(), SpectrumError> {
         return Err(SpectrumError::InvalidArray { what: "frequencies/psd", message: "non-finite value".into() });
     }
     if axis.windows(2).any(|w| w[1] <= w[0]) {
-        return Err(SpectrumError::InvalidArray {
-            what: "frequencies",
-            message: "must increase strictly".into(),
-        });
+        return Err(SpectrumError::InvalidArray { what: "frequencies", message: "must increase strictly".into() });
     }
     Ok(())
 }
@@ -371,7 +354,11 @@ fn integrate_cells(edges: &[f64], psd: &[f64], lo: f64, hi: f64) -> f64 {
 ///
 /// # Errors
 /// As [`integrate_psd`].
-pub fn band_mean_squares(frequencies_hz: &[f64], psd: &[f64], bands: &[ThirdOctaveBand]) -> Result<Vec<f64>, SpectrumError> {
+pub fn band_mean_squares(
+    frequencies_hz: &[f64],
+    psd: &[f64],
+    bands: &[ThirdOctaveBand],
+) -> Result<Vec<f64>, SpectrumError> {
     check_axis(frequencies_hz, psd)?;
     let edges = cell_edges(frequencies_hz);
     Ok(bands.iter().map(|b| integrate_cells(&edges, psd, b.lower_hz, b.upper_hz)).collect())
@@ -390,8 +377,7 @@ pub fn a_weighting_db(frequency_hz: f64) -> f64 {
     const F4: f64 = 12194.217;
     const A1000: f64 = -2.000;
     let f2 = frequency_hz * frequency_hz;
-    let ra = F4 * F4 * f2 * f2
-        / ((f2 + F1 * F1) * ((f2 + F2 * F2) * (f2 + F3 * F3)).sqrt() * (f2 + F4 * F4));
+    let ra = F4 * F4 * f2 * f2 / ((f2 + F1 * F1) * ((f2 + F2 * F2) * (f2 + F3 * F3)).sqrt() * (f2 + F4 * F4));
     20.0 * ra.log10() - A1000
 }
 
@@ -412,8 +398,7 @@ pub fn a_weighted_total_db(levels_db: &[f64], bands: &[ThirdOctaveBand]) -> Resu
             message: format!("lengths {} and {} differ", levels_db.len(), bands.len()),
         });
     }
-    let weighted: Vec<f64> =
-        levels_db.iter().zip(bands).map(|(l, b)| l + a_weighting_db(b.centre_hz)).collect();
+    let weighted: Vec<f64> = levels_db.iter().zip(bands).map(|(l, b)| l + a_weighting_db(b.centre_hz)).collect();
     Ok(energetic_sum_db(&weighted))
 }
 
@@ -488,8 +473,8 @@ mod tests {
     fn nominal_centres_follow_the_preferred_series() {
         let got: Vec<f64> = (-13..=7).map(|n| third_octave_band(n).nominal_hz).collect();
         let want = [
-            50.0, 63.0, 80.0, 100.0, 125.0, 160.0, 200.0, 250.0, 315.0, 400.0, 500.0, 630.0, 800.0, 1000.0,
-            1250.0, 1600.0, 2000.0, 2500.0, 3150.0, 4000.0, 5000.0,
+            50.0, 63.0, 80.0, 100.0, 125.0, 160.0, 200.0, 250.0, 315.0, 400.0, 500.0, 630.0, 800.0, 1000.0, 1250.0,
+            1600.0, 2000.0, 2500.0, 3150.0, 4000.0, 5000.0,
         ];
         assert_eq!(got, want);
         assert_eq!(nominal_label(31.5), "31.5");

@@ -54,7 +54,8 @@ pub fn parse_range(spec: &str, log_flag: bool) -> Result<SweepRange, String> {
     if !(3..=4).contains(&parts.len()) || (parts.len() == 4 && parts[3] != "log" && parts[3] != "lin") {
         return Err(format!("--set-range {shown}: expected key=lo:hi:n or key=lo:hi:n:log"));
     }
-    let num = |s: &str, what: &str| crate::input::parse_number(s).map_err(|e| format!("--set-range {shown}: {what}: {e}"));
+    let num =
+        |s: &str, what: &str| crate::input::parse_number(s).map_err(|e| format!("--set-range {shown}: {what}: {e}"));
     let lo = num(parts[0], "lo")?;
     let hi = num(parts[1], "hi")?;
     let n: usize = parts[2]
@@ -77,7 +78,11 @@ pub fn parse_range(spec: &str, log_flag: bool) -> Result<SweepRange, String> {
     let values = (0..n)
         .map(|i| {
             let t = i as f64 / (n - 1) as f64;
-            if log { lo * (hi / lo).powf(t) } else { lo + (hi - lo) * t }
+            if log {
+                lo * (hi / lo).powf(t)
+            } else {
+                lo + (hi - lo) * t
+            }
         })
         .collect();
     Ok(SweepRange { key: key.trim().to_string(), values, log })

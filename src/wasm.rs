@@ -11,8 +11,8 @@
 //! (from a progress callback) is refused with "busy: …" instead of panicking.
 
 use crate::charts::{line, simulation as sim_charts, track as track_charts};
-use crate::params::Params;
 use crate::json::WithTimings;
+use crate::params::Params;
 use crate::pipeline::simulate;
 use crate::track::log_grid;
 use crate::track::report::track_report;
@@ -32,9 +32,7 @@ pub fn start() {
 pub const BUSY: &str = "busy: another computation is running in this instance";
 
 fn to_js<T: serde::Serialize>(value: &T) -> Result<JsValue, JsError> {
-    value
-        .serialize(&serde_wasm_bindgen::Serializer::json_compatible())
-        .map_err(|e| JsError::new(&e.to_string()))
+    value.serialize(&serde_wasm_bindgen::Serializer::json_compatible()).map_err(|e| JsError::new(&e.to_string()))
 }
 
 // ---- Argument checks ------------------------------------------------------------------------------
@@ -70,7 +68,11 @@ fn js_number(x: f64) -> String {
     if x.is_nan() {
         "NaN".into()
     } else if x.is_infinite() {
-        if x > 0.0 { "Infinity".into() } else { "-Infinity".into() }
+        if x > 0.0 {
+            "Infinity".into()
+        } else {
+            "-Infinity".into()
+        }
     } else if x == x.trunc() && x.abs() < 1e21 {
         format!("{x:.0}")
     } else {
@@ -115,7 +117,10 @@ fn arg_progress(func: &str, v: &JsValue) -> Result<Option<js_sys::Function>, JsE
     if v.is_undefined() || v.is_null() {
         return Ok(None);
     }
-    v.clone().dyn_into::<js_sys::Function>().map(Some).map_err(|_| arg_error(func, "progress", "a function (stage, fraction) or null", v))
+    v.clone()
+        .dyn_into::<js_sys::Function>()
+        .map(Some)
+        .map_err(|_| arg_error(func, "progress", "a function (stage, fraction) or null", v))
 }
 
 fn arg_canvas(func: &str, v: &JsValue) -> Result<HtmlCanvasElement, JsError> {
@@ -252,7 +257,11 @@ fn grid_from_js(func: &str, fmin_hz: &JsValue, fmax_hz: &JsValue, points: &JsVal
     let fmin = arg_f64(func, "fmin_hz", fmin_hz, 1.0, 1e5, "a frequency in Hz from 1 to 1e5")?;
     let fmax = arg_f64(func, "fmax_hz", fmax_hz, 1.0, 1e5, "a frequency in Hz from 1 to 1e5")?;
     if fmax <= fmin {
-        return Err(JsError::new(&format!("{func}: fmax_hz = {} must be above fmin_hz = {}", js_number(fmax), js_number(fmin))));
+        return Err(JsError::new(&format!(
+            "{func}: fmax_hz = {} must be above fmin_hz = {}",
+            js_number(fmax),
+            js_number(fmin)
+        )));
     }
     let points = arg_count(func, "points", points, 2, MAX_GRID_POINTS)?;
     Ok(log_grid(fmin, fmax, points))
@@ -263,7 +272,6 @@ fn grid_from_js(func: &str, fmin_hz: &JsValue, fmax_hz: &JsValue, points: &JsVal
 /// The functions JS sees (their JS names are camelCase), every argument a `JsValue` checked here.
 pub mod js {
     use super::*;
-
 
     /// The default parameters (Table 1) as a plain object.
     #[wasm_bindgen]
@@ -341,8 +349,8 @@ pub mod js {
             let grid = grid_from_js(f, &fmin_hz, &fmax_hz, &points)?;
             let progress = arg_progress(f, &progress)?;
             let mut ws = self.inner.try_borrow_mut().map_err(|_| JsError::new(BUSY))?;
-            let (report, timings) =
-                track_report(&p, &grid, &mut ws, &mut progress_fn(progress.as_ref())).map_err(|e| JsError::new(&e.to_string()))?;
+            let (report, timings) = track_report(&p, &grid, &mut ws, &mut progress_fn(progress.as_ref()))
+                .map_err(|e| JsError::new(&e.to_string()))?;
             to_js(&WithTimings { report: &report, timings_s: &timings })
         }
 
@@ -413,7 +421,13 @@ pub mod js {
         Ok(names.iter().map(|s| s.to_string()).collect())
     }
 
-    fn chart_of(func: &str, kind: &str, name: &str, arg: &str, report: &JsValue) -> Result<(line::LineChart, &'static str), JsError> {
+    fn chart_of(
+        func: &str,
+        kind: &str,
+        name: &str,
+        arg: &str,
+        report: &JsValue,
+    ) -> Result<(line::LineChart, &'static str), JsError> {
         let v = report_from_js(func, arg, kind, report)?;
         crate::charts::chart_from_json(kind, name, &v).map_err(|e| JsError::new(&e))
     }
@@ -529,7 +543,14 @@ pub fn draw_chart_js(
     reference: JsValue,
     pixel_ratio: Option<f64>,
 ) -> Result<JsValue, JsError> {
-    js::draw_chart_js(canvas.into(), kind.into(), name.into(), report, reference, pixel_ratio.map_or(JsValue::UNDEFINED, JsValue::from_f64))
+    js::draw_chart_js(
+        canvas.into(),
+        kind.into(),
+        name.into(),
+        report,
+        reference,
+        pixel_ratio.map_or(JsValue::UNDEFINED, JsValue::from_f64),
+    )
 }
 
 /// [`js::chart_csv`] with typed arguments.

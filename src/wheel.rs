@@ -43,7 +43,11 @@ impl fmt::Display for WheelError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             WheelError::InvalidMode { index, field, value, allowed } => {
-                write!(f, "wheel modes[{index}].{field} = {} is out of range: allowed {allowed}", crate::input::display_number(*value))
+                write!(
+                    f,
+                    "wheel modes[{index}].{field} = {} is out of range: allowed {allowed}",
+                    crate::input::display_number(*value)
+                )
             }
             WheelError::InvalidArgument { name, unit, value, allowed } => {
                 write!(f, "{name} = {} {unit} is out of range: allowed {allowed}", crate::input::display_number(*value))
@@ -207,10 +211,7 @@ pub fn elastic_irf(modes: &[WheelMode], tau_s: f64) -> f64 {
 /// Rotating elastic impulse response `Σ_r h_r(τ) cos(n_r Ω τ)` (m/(N·s)) (docs/theory.md §3; paper
 /// Fig. 5): its Fourier transform is [`rotating_elastic_receptance`].
 pub fn rotating_elastic_irf(modes: &[WheelMode], tau_s: f64, rotation_rad_s: f64) -> f64 {
-    modes
-        .iter()
-        .map(|m| modal_irf(m, tau_s) * (m.nodal_diameters as f64 * rotation_rad_s * tau_s).cos())
-        .sum()
+    modes.iter().map(|m| modal_irf(m, tau_s) * (m.nodal_diameters as f64 * rotation_rad_s * tau_s).cos()).sum()
 }
 
 /// One complex first-order component `y' = μ y + c f` of the rotating elastic wheel; the
@@ -414,7 +415,14 @@ impl RigidWheelStepper {
                 allowed: "finite",
             });
         }
-        Ok(Self { mass: mass_kg, preload: preload_n, dt: dt_s, y: initial_displacement_m, v: 0.0, force_prev: preload_n })
+        Ok(Self {
+            mass: mass_kg,
+            preload: preload_n,
+            dt: dt_s,
+            y: initial_displacement_m,
+            v: 0.0,
+            force_prev: preload_n,
+        })
     }
 
     /// The coefficient of the current force in `y_m,k`: `−Δt²/(6M)` (m/N).
@@ -507,7 +515,10 @@ impl Wheel {
         let t: Vec<f64> = (0..4000).map(|i| i as f64 * 5e-6).collect();
         WheelReport {
             receptance_stationary_m_per_n: f.iter().map(|&f| point_receptance(m, modes, w(f)).norm()).collect(),
-            receptance_rotating_m_per_n: f.iter().map(|&f| rotating_point_receptance(m, modes, w(f), omega_rot).norm()).collect(),
+            receptance_rotating_m_per_n: f
+                .iter()
+                .map(|&f| rotating_point_receptance(m, modes, w(f), omega_rot).norm())
+                .collect(),
             receptance_rigid_m_per_n: f.iter().map(|&f| 1.0 / (m * w(f) * w(f))).collect(),
             irf_stationary_m_per_n_s: t.iter().map(|&t| elastic_irf(modes, t)).collect(),
             irf_rotating_m_per_n_s: t.iter().map(|&t| rotating_elastic_irf(modes, t, omega_rot)).collect(),

@@ -113,7 +113,8 @@ impl Workspace {
             while auto
                 && table.tail_fraction(DECAY_CHECK_CONTACT_COMPLIANCE_M_PER_N) > MAX_TAIL_FRACTION
                 && 2.0 * g.irf_length_s <= crate::grid::IRF_LENGTH_MAX_S * (1.0 + 1e-9)
-                && crate::cost::estimate_grid(params, &g.with_longer_irf(params), crate::cost::Budget::this_platform()).ok
+                && crate::cost::estimate_grid(params, &g.with_longer_irf(params), crate::cost::Budget::this_platform())
+                    .ok
             {
                 g = g.with_longer_irf(params);
                 let longer = MovingIrfKey::for_grid(params, &g);

@@ -9,7 +9,10 @@
 //! --mode no-install` (see README). Natively this file compiles to nothing.
 #![cfg(target_arch = "wasm32")]
 
-use rollnoise::wasm::{chart_csv, chart_names, defaults, draw_chart_js, parts_to_recompute, sweep_range, validate, wheel_report_js, Workspace};
+use rollnoise::wasm::{
+    chart_csv, chart_names, defaults, draw_chart_js, parts_to_recompute, sweep_range, validate, wheel_report_js,
+    Workspace,
+};
 use wasm_bindgen::prelude::*;
 use wasm_bindgen_test::*;
 
@@ -58,7 +61,13 @@ thread_local! {
 }
 
 /// `workspace.trackReport(params, fmin_hz, fmax_hz, points, progress)` on the shared workspace.
-fn ws_track(params: JsValue, fmin_hz: JsValue, fmax_hz: JsValue, points: JsValue, progress: JsValue) -> Result<JsValue, JsError> {
+fn ws_track(
+    params: JsValue,
+    fmin_hz: JsValue,
+    fmax_hz: JsValue,
+    points: JsValue,
+    progress: JsValue,
+) -> Result<JsValue, JsError> {
     WORKSPACE.with(|w| w.track_report(params, fmin_hz, fmax_hz, points, progress))
 }
 
@@ -68,7 +77,13 @@ fn ws_simulate(params: JsValue, progress: JsValue) -> Result<JsValue, JsError> {
 }
 
 /// [`ws_track`] with typed arguments.
-fn track_report_js(params: JsValue, fmin_hz: f64, fmax_hz: f64, points: usize, progress: js_sys::Function) -> Result<JsValue, JsError> {
+fn track_report_js(
+    params: JsValue,
+    fmin_hz: f64,
+    fmax_hz: f64,
+    points: usize,
+    progress: js_sys::Function,
+) -> Result<JsValue, JsError> {
     ws_track(params, fmin_hz.into(), fmax_hz.into(), (points as f64).into(), progress.into())
 }
 
@@ -174,7 +189,8 @@ fn assert_every_chart_draws(kind: &str, report: &JsValue) {
         assert!(lines.next().unwrap_or_default().starts_with("series,"), "{kind}/{name}: csv header in {csv}");
         let rows: Vec<&str> = lines.collect();
         assert!(rows.len() > 10, "{kind}/{name}: {} csv rows", rows.len());
-        let xs: Vec<f64> = rows.iter().map(|r| r.rsplitn(3, ',').nth(1).and_then(|x| x.parse().ok()).unwrap_or(f64::NAN)).collect();
+        let xs: Vec<f64> =
+            rows.iter().map(|r| r.rsplitn(3, ',').nth(1).and_then(|x| x.parse().ok()).unwrap_or(f64::NAN)).collect();
         assert!(xs.iter().all(|x| x.is_finite()), "{kind}/{name}: csv x not all numbers");
     }
 }
@@ -229,7 +245,8 @@ fn bad_params_are_rejected_by_every_export_with_the_field_name() {
     assert_eq!(recorded_stages(&progress).length(), 0, "progress reported for rejected params");
 
     // The frequency grid of trackReport is checked too.
-    let message = error_message(track_report_js(short_params(), 5000.0, 20.0, 32, no_progress()).expect_err("fmin > fmax"));
+    let message =
+        error_message(track_report_js(short_params(), 5000.0, 20.0, 32, no_progress()).expect_err("fmin > fmax"));
     assert!(message.contains("fmin_hz"), "{message}");
     let message = error_message(track_report_js(short_params(), 20.0, 5000.0, 1, no_progress()).expect_err("1 point"));
     assert!(message.contains("points"), "{message}");
@@ -267,7 +284,10 @@ fn track_report_is_finite_on_its_grid_and_every_track_chart_draws() {
     );
     assert_finite_arrays(&r, &["gamma1_re", "gamma1_im", "gamma2_re", "gamma2_im"], points, false);
     let bands = floats(&r, "decay_band_hz");
-    assert!(!bands.is_empty() && bands.iter().all(|b| *b >= 20.0 * 0.99 && *b <= 5000.0 * 1.01), "decay bands {bands:?}");
+    assert!(
+        !bands.is_empty() && bands.iter().all(|b| *b >= 20.0 * 0.99 && *b <= 5000.0 * 1.01),
+        "decay bands {bands:?}"
+    );
     for key in ["decay_rate_en15461_db_per_m", "iso3095_limit_db_per_m"] {
         let v: Vec<Option<f64>> = serde_wasm_bindgen::from_value(get(&r, key)).unwrap_or_else(|e| panic!("{key}: {e}"));
         assert_eq!(v.len(), bands.len(), "{key} length");
@@ -437,7 +457,10 @@ fn workspace_reuses_its_tables_and_says_what_is_stale() {
     let stale = ws.stale(q.clone()).unwrap();
     assert_eq!((get(&stale, "kernel_tables"), get(&stale, "esd1")), (JsValue::FALSE, JsValue::FALSE));
     let parts = parts_to_recompute(p.clone(), q.clone()).map_err(error_message).unwrap();
-    assert_eq!((get(&parts, "track"), get(&parts, "wheel"), get(&parts, "simulation")), (JsValue::FALSE, JsValue::FALSE, JsValue::TRUE));
+    assert_eq!(
+        (get(&parts, "track"), get(&parts, "wheel"), get(&parts, "simulation")),
+        (JsValue::FALSE, JsValue::FALSE, JsValue::TRUE)
+    );
     ws.simulate(q, JsValue::NULL).unwrap();
     assert_eq!(number(&ws.builds().unwrap(), "kernel_tables"), 2.0, "a roughness change rebuilt the kernels");
 
@@ -544,43 +567,97 @@ mod garbage {
     fn params_and_grids_are_type_checked() {
         let ok = || js::defaults().unwrap();
         // (A plain object is a parameter set: its missing keys take their defaults.)
-        let bad_params: Vec<JsValue> = with(junk(), vec![f(5.0), s("{}")]).into_iter().filter(|v| !(v.is_object() && !js_sys::Array::is_array(v) && !v.is_function())).collect();
+        let bad_params: Vec<JsValue> = with(junk(), vec![f(5.0), s("{}")])
+            .into_iter()
+            .filter(|v| !(v.is_object() && !js_sys::Array::is_array(v) && !v.is_function()))
+            .collect();
         // The parameter object: not an object, or an object that is not a parameter set.
-        refuses("validate(params)", "validate: params must be a parameter object", bad_params.clone(), |v| js::validate(v).map(|_| JsValue::NULL));
+        refuses("validate(params)", "validate: params must be a parameter object", bad_params.clone(), |v| {
+            js::validate(v).map(|_| JsValue::NULL)
+        });
         refuses("wheelReport(params)", "wheelReport: params must be", bad_params.clone(), js::wheel_report_js);
         js::validate(js_sys::Object::new().into()).map_err(message).expect("an empty object is the defaults");
         let m = message(js::validate(js_sys::JSON::parse(r#"{"rail": 5}"#).unwrap()).unwrap_err());
         assert!(m.starts_with("rail: ") && m.contains('5'), "{m}");
-        let m = message(js::validate(js_sys::JSON::parse(r#"{"simulation": {"steps_per_bay": "many"}}"#).unwrap()).unwrap_err());
+        let m = message(
+            js::validate(js_sys::JSON::parse(r#"{"simulation": {"steps_per_bay": "many"}}"#).unwrap()).unwrap_err(),
+        );
         assert!(m.starts_with("simulation.steps_per_bay: ") && m.contains("many"), "{m}");
         let cyclic = js::defaults().unwrap();
         put(&cyclic, "me", cyclic.clone());
-        assert_eq!(message(js::validate(cyclic).unwrap_err()), "validate: params cannot be read as JSON: it contains a cycle (an object inside itself)");
+        assert_eq!(
+            message(js::validate(cyclic).unwrap_err()),
+            "validate: params cannot be read as JSON: it contains a cycle (an object inside itself)"
+        );
 
         // trackReport grids: 1 Hz ≤ fmin < fmax ≤ 1e5 Hz, 2 … 20000 points.
-        let grid = |fmin: JsValue, fmax: JsValue, points: JsValue| super::ws_track(ok(), fmin, fmax, points, JsValue::NULL);
-        refuses("trackReport(params)", "trackReport: params must be", bad_params.clone(), |v| super::ws_track(v, f(20.0), f(5000.0), f(10.0), JsValue::NULL));
-        refuses("fmin_hz", "trackReport: fmin_hz must be a frequency in Hz from 1 to 1e5", with(junk(), vec![f(f64::NAN), f(-1.0), f(0.0), f(1e-300), f(0.5), f(f64::INFINITY), s("20")]), |v| grid(v, f(5000.0), f(10.0)));
-        refuses("fmax_hz", "trackReport: fmax_hz must be a frequency in Hz from 1 to 1e5", with(junk(), vec![f(f64::INFINITY), f(f64::NAN), f(1e6), s("5000")]), |v| grid(f(20.0), v, f(10.0)));
-        refuses("fmax ≤ fmin", "trackReport: fmax_hz = 20 must be above fmin_hz = 20", vec![f(20.0)], |v| grid(f(20.0), v, f(10.0)));
-        let points = with(junk(), vec![f(4294967346.0), f(4294967296.0), f(1.5), f(-1.0), f(1.0), f(20001.0), f(100000.0), f(f64::NAN), f(f64::INFINITY), s("50")]);
-        refuses("points", "trackReport: points must be a whole number from 2 to 20000", points.clone(), |v| grid(f(20.0), f(5000.0), v));
+        let grid =
+            |fmin: JsValue, fmax: JsValue, points: JsValue| super::ws_track(ok(), fmin, fmax, points, JsValue::NULL);
+        refuses("trackReport(params)", "trackReport: params must be", bad_params.clone(), |v| {
+            super::ws_track(v, f(20.0), f(5000.0), f(10.0), JsValue::NULL)
+        });
+        refuses(
+            "fmin_hz",
+            "trackReport: fmin_hz must be a frequency in Hz from 1 to 1e5",
+            with(junk(), vec![f(f64::NAN), f(-1.0), f(0.0), f(1e-300), f(0.5), f(f64::INFINITY), s("20")]),
+            |v| grid(v, f(5000.0), f(10.0)),
+        );
+        refuses(
+            "fmax_hz",
+            "trackReport: fmax_hz must be a frequency in Hz from 1 to 1e5",
+            with(junk(), vec![f(f64::INFINITY), f(f64::NAN), f(1e6), s("5000")]),
+            |v| grid(f(20.0), v, f(10.0)),
+        );
+        refuses("fmax ≤ fmin", "trackReport: fmax_hz = 20 must be above fmin_hz = 20", vec![f(20.0)], |v| {
+            grid(f(20.0), v, f(10.0))
+        });
+        let points = with(
+            junk(),
+            vec![
+                f(4294967346.0),
+                f(4294967296.0),
+                f(1.5),
+                f(-1.0),
+                f(1.0),
+                f(20001.0),
+                f(100000.0),
+                f(f64::NAN),
+                f(f64::INFINITY),
+                s("50"),
+            ],
+        );
+        refuses("points", "trackReport: points must be a whole number from 2 to 20000", points.clone(), |v| {
+            grid(f(20.0), f(5000.0), v)
+        });
         let m = message(grid(f(20.0), f(5000.0), f(4294967346.0)).unwrap_err());
         assert!(m.ends_with("got the number 4294967346"), "{m}");
         let m = message(super::ws_track(ok(), f(20.0), f(f64::INFINITY), f(50.0), JsValue::NULL).unwrap_err());
         assert_eq!(m, "trackReport: fmax_hz must be a frequency in Hz from 1 to 1e5, got the number Infinity");
-        refuses("trackReport(points)", "trackReport: points must be a whole number", points, |v| super::ws_track(ok(), f(20.0), f(5000.0), v, JsValue::NULL));
+        refuses("trackReport(points)", "trackReport: points must be a whole number", points, |v| {
+            super::ws_track(ok(), f(20.0), f(5000.0), v, JsValue::NULL)
+        });
         let not_functions = vec![f(5.0), s("progress"), js_sys::Object::new().into(), JsValue::TRUE];
-        refuses("trackReport(progress)", "trackReport: progress must be a function", not_functions.clone(), |v| super::ws_track(ok(), f(20.0), f(5000.0), f(10.0), v));
-        refuses("simulate(progress)", "simulate: progress must be a function", not_functions, |v| super::ws_simulate(short_params(), v));
+        refuses("trackReport(progress)", "trackReport: progress must be a function", not_functions.clone(), |v| {
+            super::ws_track(ok(), f(20.0), f(5000.0), f(10.0), v)
+        });
+        refuses("simulate(progress)", "simulate: progress must be a function", not_functions, |v| {
+            super::ws_simulate(short_params(), v)
+        });
         refuses("simulate(params)", "simulate: params must be", bad_params, |v| super::ws_simulate(v, JsValue::NULL));
 
         // costEstimate: the same parameter checks; the defaults fit the browser's budget, a 0.4 s
         // IRF does not (and simulate refuses it with the same message).
-        refuses("costEstimate(params)", "costEstimate: params must be", junk().into_iter().filter(|v| !v.is_object() || js_sys::Array::is_array(v) || v.is_function()).collect(), js::cost_estimate);
+        refuses(
+            "costEstimate(params)",
+            "costEstimate: params must be",
+            junk().into_iter().filter(|v| !v.is_object() || js_sys::Array::is_array(v) || v.is_function()).collect(),
+            js::cost_estimate,
+        );
         let est = js::cost_estimate(ok()).unwrap();
         assert_eq!(key(&est, "ok"), JsValue::TRUE);
-        assert!(key(&est, "seconds_estimate").as_f64().unwrap() > 0.0 && key(&est, "memory_bytes").as_f64().unwrap() > 0.0);
+        assert!(
+            key(&est, "seconds_estimate").as_f64().unwrap() > 0.0 && key(&est, "memory_bytes").as_f64().unwrap() > 0.0
+        );
         let big = ok();
         put(&key(&big, "simulation"), "irf_length_s", f(0.4));
         let est = js::cost_estimate(big.clone()).unwrap();
@@ -601,83 +678,166 @@ mod garbage {
     fn chart_exports_are_type_checked() {
         let wheel = js::wheel_report_js(js::defaults().unwrap()).unwrap();
         // chartNames(5), chartNames({}) used to read memory out of bounds.
-        refuses("chartNames(kind)", "chartNames: kind must be \"track\", \"simulation\" or \"wheel\"", with(with(junk(), numbers()), vec![s("sound"), s("")]), |v| {
-            js::chart_names(v).map(|n| JsValue::from(n.len()))
-        });
+        refuses(
+            "chartNames(kind)",
+            "chartNames: kind must be \"track\", \"simulation\" or \"wheel\"",
+            with(with(junk(), numbers()), vec![s("sound"), s("")]),
+            |v| js::chart_names(v).map(|n| JsValue::from(n.len())),
+        );
         assert_eq!(js::chart_names(s("wheel")).unwrap(), vec!["wheel_receptance", "wheel_irf"]);
 
         // sweepRange(5, false) likewise.
-        refuses("sweepRange(spec)", "sweepRange: spec must be a string", with(junk(), numbers()), |v| js::sweep_range(v, JsValue::FALSE));
-        refuses("sweepRange(log)", "sweepRange: log must be true or false", vec![JsValue::NULL, f(1.0), s("log"), js_sys::Object::new().into()], |v| {
-            js::sweep_range(s("speed_m_s=10:20:3"), v)
+        refuses("sweepRange(spec)", "sweepRange: spec must be a string", with(junk(), numbers()), |v| {
+            js::sweep_range(v, JsValue::FALSE)
         });
-        refuses("sweepRange(malformed)", "--set-range", vec![s("speed_m_s=1:2:100000"), s("x"), s("x=a:b:c"), s("x=0:1:3:log")], |v| js::sweep_range(v, JsValue::FALSE));
+        refuses(
+            "sweepRange(log)",
+            "sweepRange: log must be true or false",
+            vec![JsValue::NULL, f(1.0), s("log"), js_sys::Object::new().into()],
+            |v| js::sweep_range(s("speed_m_s=10:20:3"), v),
+        );
+        refuses(
+            "sweepRange(malformed)",
+            "--set-range",
+            vec![s("speed_m_s=1:2:100000"), s("x"), s("x=a:b:c"), s("x=0:1:3:log")],
+            |v| js::sweep_range(v, JsValue::FALSE),
+        );
         let r = js::sweep_range(s("speed_m_s=10:20:3"), JsValue::UNDEFINED).unwrap();
         assert_eq!(js_sys::Array::from(&key(&r, "values")).length(), 3);
 
         // checkReport, chartCsv and drawChart: kind, name, report.
         let kinds = with(junk(), vec![f(5.0), s("sound")]);
-        refuses("checkReport(kind)", "checkReport: kind must be", kinds.clone(), |v| js::check_report(v, wheel.clone()).map(|_| JsValue::NULL));
-        refuses("checkReport(report)", "checkReport: report must be a wheel report object", with(junk(), vec![f(5.0), s("{}")]).into_iter().filter(|v| !v.is_object() || js_sys::Array::is_array(v) || v.is_function()).collect(), |v| {
+        refuses("checkReport(kind)", "checkReport: kind must be", kinds.clone(), |v| {
+            js::check_report(v, wheel.clone()).map(|_| JsValue::NULL)
+        });
+        refuses(
+            "checkReport(report)",
+            "checkReport: report must be a wheel report object",
+            with(junk(), vec![f(5.0), s("{}")])
+                .into_iter()
+                .filter(|v| !v.is_object() || js_sys::Array::is_array(v) || v.is_function())
+                .collect(),
+            |v| js::check_report(s("wheel"), v).map(|_| JsValue::NULL),
+        );
+        refuses("checkReport({})", "wheel report: missing field", vec![js_sys::Object::new().into()], |v| {
             js::check_report(s("wheel"), v).map(|_| JsValue::NULL)
         });
-        refuses("checkReport({})", "wheel report: missing field", vec![js_sys::Object::new().into()], |v| js::check_report(s("wheel"), v).map(|_| JsValue::NULL));
         js::check_report(s("wheel"), wheel.clone()).unwrap();
         // A cycle, and nesting deeper than any report: Errors, not a recursion through the wasm stack.
         let cyclic = copy(&wheel);
         put(&cyclic, "self", cyclic.clone());
-        let deep = js_sys::Function::new_no_args("let o = {}; for (let i = 0; i < 100000; i++) o = {o}; return o;").call0(&JsValue::NULL).unwrap();
+        let deep = js_sys::Function::new_no_args("let o = {}; for (let i = 0; i < 100000; i++) o = {o}; return o;")
+            .call0(&JsValue::NULL)
+            .unwrap();
         let t0 = js_sys::Date::now();
         let cycle = "cannot be read as JSON: it contains a cycle (an object inside itself)";
-        refuses("checkReport(cyclic)", &format!("checkReport: report {cycle}"), vec![cyclic.clone()], |v| js::check_report(s("wheel"), v).map(|_| JsValue::NULL));
-        refuses("drawChart(cyclic)", &format!("drawChart: report {cycle}"), vec![cyclic.clone()], |v| js::draw_chart_js(make_canvas(100, 100).into(), s("wheel"), s("wheel_irf"), v, JsValue::NULL, JsValue::UNDEFINED));
+        refuses("checkReport(cyclic)", &format!("checkReport: report {cycle}"), vec![cyclic.clone()], |v| {
+            js::check_report(s("wheel"), v).map(|_| JsValue::NULL)
+        });
+        refuses("drawChart(cyclic)", &format!("drawChart: report {cycle}"), vec![cyclic.clone()], |v| {
+            js::draw_chart_js(
+                make_canvas(100, 100).into(),
+                s("wheel"),
+                s("wheel_irf"),
+                v,
+                JsValue::NULL,
+                JsValue::UNDEFINED,
+            )
+        });
         let params = js::defaults().unwrap();
         put(&key(&params, "rail"), "me", params.clone());
-        refuses("validate(cyclic)", &format!("validate: params {cycle}"), vec![params], |v| js::validate(v).map(|_| JsValue::NULL));
-        refuses("checkReport(deep)", "checkReport: report cannot be read as JSON: it is nested deeper than 32 levels", vec![deep], |v| js::check_report(s("wheel"), v).map(|_| JsValue::NULL));
+        refuses("validate(cyclic)", &format!("validate: params {cycle}"), vec![params], |v| {
+            js::validate(v).map(|_| JsValue::NULL)
+        });
+        refuses(
+            "checkReport(deep)",
+            "checkReport: report cannot be read as JSON: it is nested deeper than 32 levels",
+            vec![deep],
+            |v| js::check_report(s("wheel"), v).map(|_| JsValue::NULL),
+        );
         // A shared array referenced twice per level, 28 levels (no cycle, 2²⁸ paths): refused by the
         // limit on values read instead of being expanded (JSON.stringify would take minutes).
-        let dag = js_sys::Function::new_no_args("let o = [1, 2, 3]; for (let i = 0; i < 28; i++) o = [o, o]; return {frequency_hz: o};").call0(&JsValue::NULL).unwrap();
-        refuses("checkReport(dag)", "checkReport: report cannot be read as JSON: it holds more than 5000000 values", vec![dag], |v| js::check_report(s("wheel"), v).map(|_| JsValue::NULL));
+        let dag = js_sys::Function::new_no_args(
+            "let o = [1, 2, 3]; for (let i = 0; i < 28; i++) o = [o, o]; return {frequency_hz: o};",
+        )
+        .call0(&JsValue::NULL)
+        .unwrap();
+        refuses(
+            "checkReport(dag)",
+            "checkReport: report cannot be read as JSON: it holds more than 5000000 values",
+            vec![dag],
+            |v| js::check_report(s("wheel"), v).map(|_| JsValue::NULL),
+        );
         let ms = js_sys::Date::now() - t0;
         // Expanding the shared tree would take minutes; refusing it takes about a second here (3.3 s
         // on a busy machine once failed a 3 s bound): the bound tells the two apart without timing
         // the machine.
         assert!(ms < 60_000.0, "refusing cycles, deep nesting and a huge shared tree took {ms} ms");
-        refuses("chartCsv(kind)", "chartCsv: kind must be", kinds.clone(), |v| js::chart_csv(v, s("wheel_irf"), wheel.clone()).map(JsValue::from));
-        refuses("chartCsv(name)", "chartCsv: name must be a chart name", with(junk(), vec![f(5.0)]), |v| js::chart_csv(s("wheel"), v, wheel.clone()).map(JsValue::from));
-        refuses("chartCsv(unknown name)", "no wheel chart nope", vec![s("nope")], |v| js::chart_csv(s("wheel"), v, wheel.clone()).map(JsValue::from));
-        refuses("chartCsv(report)", "chartCsv: report must be a wheel report object", vec![JsValue::NULL, JsValue::UNDEFINED, f(5.0), s("x"), js_sys::Array::new().into()], |v| {
-            js::chart_csv(s("wheel"), s("wheel_irf"), v).map(JsValue::from)
+        refuses("chartCsv(kind)", "chartCsv: kind must be", kinds.clone(), |v| {
+            js::chart_csv(v, s("wheel_irf"), wheel.clone()).map(JsValue::from)
         });
+        refuses("chartCsv(name)", "chartCsv: name must be a chart name", with(junk(), vec![f(5.0)]), |v| {
+            js::chart_csv(s("wheel"), v, wheel.clone()).map(JsValue::from)
+        });
+        refuses("chartCsv(unknown name)", "no wheel chart nope", vec![s("nope")], |v| {
+            js::chart_csv(s("wheel"), v, wheel.clone()).map(JsValue::from)
+        });
+        refuses(
+            "chartCsv(report)",
+            "chartCsv: report must be a wheel report object",
+            vec![JsValue::NULL, JsValue::UNDEFINED, f(5.0), s("x"), js_sys::Array::new().into()],
+            |v| js::chart_csv(s("wheel"), s("wheel_irf"), v).map(JsValue::from),
+        );
         assert!(js::chart_csv(s("wheel"), s("wheel_irf"), wheel.clone()).unwrap().lines().count() > 100);
 
         let canvas = make_canvas(480, 300);
-        let draw = |c: JsValue, kind: JsValue, name: JsValue, report: JsValue, reference: JsValue, ratio: JsValue| js::draw_chart_js(c, kind, name, report, reference, ratio);
+        let draw = |c: JsValue, kind: JsValue, name: JsValue, report: JsValue, reference: JsValue, ratio: JsValue| {
+            js::draw_chart_js(c, kind, name, report, reference, ratio)
+        };
         let div: JsValue = web_sys::window().unwrap().document().unwrap().create_element("div").unwrap().into();
-        refuses("drawChart(canvas)", "drawChart: canvas must be a <canvas> element", with(junk(), vec![f(5.0), s("canvas"), div]), |v| {
-            draw(v, s("wheel"), s("wheel_irf"), wheel.clone(), JsValue::NULL, JsValue::UNDEFINED)
+        refuses(
+            "drawChart(canvas)",
+            "drawChart: canvas must be a <canvas> element",
+            with(junk(), vec![f(5.0), s("canvas"), div]),
+            |v| draw(v, s("wheel"), s("wheel_irf"), wheel.clone(), JsValue::NULL, JsValue::UNDEFINED),
+        );
+        refuses("drawChart(kind)", "drawChart: kind must be", kinds, |v| {
+            draw(canvas.clone().into(), v, s("wheel_irf"), wheel.clone(), JsValue::NULL, JsValue::UNDEFINED)
         });
-        refuses("drawChart(kind)", "drawChart: kind must be", kinds, |v| draw(canvas.clone().into(), v, s("wheel_irf"), wheel.clone(), JsValue::NULL, JsValue::UNDEFINED));
-        refuses("drawChart(name)", "drawChart: name must be", with(junk(), vec![f(1.0)]), |v| draw(canvas.clone().into(), s("wheel"), v, wheel.clone(), JsValue::NULL, JsValue::UNDEFINED));
-        refuses("drawChart(report)", "drawChart: report must be a wheel report object", vec![JsValue::NULL, f(5.0), s("x"), js_sys::Array::new().into()], |v| {
-            draw(canvas.clone().into(), s("wheel"), s("wheel_irf"), v, JsValue::NULL, JsValue::UNDEFINED)
+        refuses("drawChart(name)", "drawChart: name must be", with(junk(), vec![f(1.0)]), |v| {
+            draw(canvas.clone().into(), s("wheel"), v, wheel.clone(), JsValue::NULL, JsValue::UNDEFINED)
         });
-        refuses("drawChart(reference)", "drawChart: reference must be a wheel report object", vec![f(5.0), s("x"), JsValue::TRUE], |v| {
-            draw(canvas.clone().into(), s("wheel"), s("wheel_irf"), wheel.clone(), v, JsValue::UNDEFINED)
-        });
-        refuses("drawChart(pixel_ratio)", "drawChart: pixel_ratio must be a device pixel ratio", vec![f(f64::NAN), f(0.0), f(-1.0), f(f64::INFINITY), f(1e9), s("2"), JsValue::TRUE], |v| {
-            draw(canvas.clone().into(), s("wheel"), s("wheel_irf"), wheel.clone(), JsValue::NULL, v)
-        });
+        refuses(
+            "drawChart(report)",
+            "drawChart: report must be a wheel report object",
+            vec![JsValue::NULL, f(5.0), s("x"), js_sys::Array::new().into()],
+            |v| draw(canvas.clone().into(), s("wheel"), s("wheel_irf"), v, JsValue::NULL, JsValue::UNDEFINED),
+        );
+        refuses(
+            "drawChart(reference)",
+            "drawChart: reference must be a wheel report object",
+            vec![f(5.0), s("x"), JsValue::TRUE],
+            |v| draw(canvas.clone().into(), s("wheel"), s("wheel_irf"), wheel.clone(), v, JsValue::UNDEFINED),
+        );
+        refuses(
+            "drawChart(pixel_ratio)",
+            "drawChart: pixel_ratio must be a device pixel ratio",
+            vec![f(f64::NAN), f(0.0), f(-1.0), f(f64::INFINITY), f(1e9), s("2"), JsValue::TRUE],
+            |v| draw(canvas.clone().into(), s("wheel"), s("wheel_irf"), wheel.clone(), JsValue::NULL, v),
+        );
         for (w, h) in [(0, 0), (1, 1), (15, 400)] {
             let tiny = make_canvas(w, h);
-            let m = message(draw(tiny.into(), s("wheel"), s("wheel_irf"), wheel.clone(), JsValue::NULL, JsValue::UNDEFINED).unwrap_err());
+            let m = message(
+                draw(tiny.into(), s("wheel"), s("wheel_irf"), wheel.clone(), JsValue::NULL, JsValue::UNDEFINED)
+                    .unwrap_err(),
+            );
             assert!(m.contains("at least 16×16"), "{w}×{h}: {m}");
         }
 
         // And then a valid drawing works.
         assert_eq!(non_white_pixels(&canvas), 0);
-        let info = draw(canvas.clone().into(), s("wheel"), s("wheel_receptance"), wheel.clone(), wheel.clone(), f(2.0)).unwrap();
+        let info = draw(canvas.clone().into(), s("wheel"), s("wheel_receptance"), wheel.clone(), wheel.clone(), f(2.0))
+            .unwrap();
         assert!(key(&info, "caption").as_string().unwrap().len() > 20);
         assert!(non_white_pixels(&canvas) > 1000);
     }
@@ -694,13 +854,22 @@ mod garbage {
                 return;
             }
             let p = js::defaults().unwrap();
-            log.push(super::ws_simulate(p.clone(), JsValue::NULL).map(|_| "simulate ran".to_string()).unwrap_or_else(message));
-            log.push(super::ws_track(p, f(20.0), f(5000.0), f(10.0), JsValue::NULL).map(|_| "trackReport ran".to_string()).unwrap_or_else(message));
+            log.push(
+                super::ws_simulate(p.clone(), JsValue::NULL)
+                    .map(|_| "simulate ran".to_string())
+                    .unwrap_or_else(message),
+            );
+            log.push(
+                super::ws_track(p, f(20.0), f(5000.0), f(10.0), JsValue::NULL)
+                    .map(|_| "trackReport ran".to_string())
+                    .unwrap_or_else(message),
+            );
             // Calls that hold no cache are fine meanwhile.
             log.push(js::chart_names(s("track")).map(|n| format!("{} names", n.len())).unwrap_or_else(message));
         });
         let progress: &js_sys::Function = inner.as_ref().unchecked_ref();
-        let out = super::ws_track(short_params(), f(20.0), f(5000.0), f(12.0), progress.clone().into()).expect("the outer run finishes");
+        let out = super::ws_track(short_params(), f(20.0), f(5000.0), f(12.0), progress.clone().into())
+            .expect("the outer run finishes");
         assert_eq!(js_sys::Array::from(&key(&out, "frequency_hz")).length(), 12);
         let seen = seen.borrow().clone();
         assert_eq!(seen.len(), 6, "{seen:?}");
@@ -731,20 +900,56 @@ mod garbage {
         put(&nan_force, "mean_force_n", f(f64::NAN));
         let canvas = make_canvas(480, 300);
         for (kind, good, bad, names, want) in [
-            ("simulation", &sim, &empty_axis, ["force_spectrum", "force_time"], "simulation report: frequency_hz is empty"),
-            ("track", &track, &short_irf, ["moving_irf", "receptance"], "track report: moving_irf.midspan_m_per_n_s has 3 values but its axis moving_irf.time_s has"),
-            ("simulation", &sim, &nan_force, ["sound_power", "vibration"], "simulation report: mean_force_n: invalid type: null"),
+            (
+                "simulation",
+                &sim,
+                &empty_axis,
+                ["force_spectrum", "force_time"],
+                "simulation report: frequency_hz is empty",
+            ),
+            (
+                "track",
+                &track,
+                &short_irf,
+                ["moving_irf", "receptance"],
+                "track report: moving_irf.midspan_m_per_n_s has 3 values but its axis moving_irf.time_s has",
+            ),
+            (
+                "simulation",
+                &sim,
+                &nan_force,
+                ["sound_power", "vibration"],
+                "simulation report: mean_force_n: invalid type: null",
+            ),
         ] {
             let m = message(js::check_report(s(kind), bad.clone()).unwrap_err());
             assert!(m.starts_with(want), "{m}");
             for name in names {
                 for (report, reference) in [(bad, JsValue::NULL), (good, bad.clone())] {
-                    let m = message(js::draw_chart_js(canvas.clone().into(), s(kind), s(name), report.clone(), reference, JsValue::UNDEFINED).unwrap_err());
+                    let m = message(
+                        js::draw_chart_js(
+                            canvas.clone().into(),
+                            s(kind),
+                            s(name),
+                            report.clone(),
+                            reference,
+                            JsValue::UNDEFINED,
+                        )
+                        .unwrap_err(),
+                    );
                     assert!(m.starts_with(want), "{kind} {name}: {m}");
                 }
                 let m = message(js::chart_csv(s(kind), s(name), bad.clone()).unwrap_err());
                 assert!(m.starts_with(want), "{m}");
-                js::draw_chart_js(canvas.clone().into(), s(kind), s(name), good.clone(), good.clone(), JsValue::UNDEFINED).expect("the real report draws");
+                js::draw_chart_js(
+                    canvas.clone().into(),
+                    s(kind),
+                    s(name),
+                    good.clone(),
+                    good.clone(),
+                    JsValue::UNDEFINED,
+                )
+                .expect("the real report draws");
             }
             js::check_report(s(kind), good.clone()).unwrap();
         }

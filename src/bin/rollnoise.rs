@@ -5,8 +5,11 @@
 //! stderr with a non-zero exit.
 
 use clap::{Args, Parser, Subcommand};
-use rollnoise::charts::{chart_from_json, to_csv, to_svg, simulation as sim_charts, track as track_charts, wheel as wheel_charts};
+use rollnoise::charts::{
+    chart_from_json, simulation as sim_charts, to_csv, to_svg, track as track_charts, wheel as wheel_charts,
+};
 use rollnoise::input::{cut, display_number, is_json_number, JsonText};
+use rollnoise::json::WithTimings;
 use rollnoise::params::{parse_override, Params};
 use rollnoise::pipeline::simulate;
 use rollnoise::sweep::{parse_range, SweepPoint};
@@ -14,7 +17,6 @@ use rollnoise::track::log_grid;
 use rollnoise::track::moving::{MovingIrfKey, MovingIrfTable};
 use rollnoise::track::report::track_report;
 use rollnoise::workspace::Workspace;
-use rollnoise::json::WithTimings;
 use serde_json::{json, Value};
 use std::process::ExitCode;
 
@@ -73,7 +75,11 @@ fn number(s: &str) -> Result<f64, String> {
     if !is_json_number(s.trim()) {
         return Err("expected a number such as 20, -1, 0.5 or 2.1e11".into());
     }
-    s.trim().parse::<f64>().ok().filter(|x| x.is_finite()).ok_or_else(|| "beyond the largest number (about 1.8e308)".into())
+    s.trim()
+        .parse::<f64>()
+        .ok()
+        .filter(|x| x.is_finite())
+        .ok_or_else(|| "beyond the largest number (about 1.8e308)".into())
 }
 
 /// One parameter set on the command line: the option that set it (for messages) and its
@@ -212,7 +218,10 @@ enum PlotWhat {
 fn read_text(path: &str, what: &str) -> Result<String, String> {
     let bytes = std::fs::read(path).map_err(|e| format!("{what} {path}: {e}"))?;
     String::from_utf8(bytes).map_err(|e| {
-        format!("{what} {path}: not UTF-8 text (byte {} is not valid UTF-8; save the file as UTF-8)", e.utf8_error().valid_up_to())
+        format!(
+            "{what} {path}: not UTF-8 text (byte {} is not valid UTF-8; save the file as UTF-8)",
+            e.utf8_error().valid_up_to()
+        )
     })
 }
 
@@ -314,7 +323,8 @@ fn simulate_json(p: &Params) -> Result<Value, String> {
     Ok(v)
 }
 
-const COMPARED: [&str; 6] = ["lwa_time_db", "lwa_freq_db", "lwa_local_db", "lwa_smooth_db", "mean_force_n", "max_force_n"];
+const COMPARED: [&str; 6] =
+    ["lwa_time_db", "lwa_freq_db", "lwa_local_db", "lwa_smooth_db", "mean_force_n", "max_force_n"];
 
 /// A saved `simulate` output for `--compare`: an object with `params` and the compared levels
 /// (numbers, or `null` for −∞ dB).
@@ -346,12 +356,22 @@ fn compare(this: &Value, other: &Value) -> Value {
     Value::Object(out)
 }
 
-fn sweep(params: &ParamArgs, sim: &SimArgs, spec: &str, log: bool, threads: Option<usize>) -> Result<Vec<SweepPoint>, String> {
+fn sweep(
+    params: &ParamArgs,
+    sim: &SimArgs,
+    spec: &str,
+    log: bool,
+    threads: Option<usize>,
+) -> Result<Vec<SweepPoint>, String> {
     let range = parse_range(spec, log)?;
     let flags = sim.overrides();
     for (source, item) in user_settings(params).iter().chain(&flags) {
         if parse_override(item).is_ok_and(|(k, _)| k == range.key) {
-            return Err(format!("--set-range {} conflicts with {source}: the sweep sets {}", cut(spec), cut(&range.key)));
+            return Err(format!(
+                "--set-range {} conflicts with {source}: the sweep sets {}",
+                cut(spec),
+                cut(&range.key)
+            ));
         }
     }
     let base = load_with(params, &flags)?;
@@ -555,7 +575,8 @@ fn timed<T>(repeat: usize, mut f: impl FnMut() -> Result<T, String>) -> Result<(
 fn bench(p: &Params, repeat: usize) -> Result<String, String> {
     let key = MovingIrfKey::for_params(p);
     let (irf_s, table) = timed(repeat, || MovingIrfTable::build(&key, &mut |_| true).map_err(|e| e.to_string()))?;
-    let (sim_s, (report, stages)) = timed(repeat, || simulate(p, &mut Workspace::new(), &mut |_, _| true).map_err(|e| e.to_string()))?;
+    let (sim_s, (report, stages)) =
+        timed(repeat, || simulate(p, &mut Workspace::new(), &mut |_, _| true).map_err(|e| e.to_string()))?;
     let steps = report.grid.recorded_steps + report.grid.run_in_steps;
     let mut workspace = Workspace::new();
     simulate(p, &mut workspace, &mut |_, _| true).map_err(|e| e.to_string())?;
@@ -563,7 +584,13 @@ fn bench(p: &Params, repeat: usize) -> Result<String, String> {
     q.roughness.offset_db -= 13.0;
     let (rerun_s, _) = timed(repeat, || simulate(&q, &mut workspace, &mut |_, _| true).map_err(|e| e.to_string()))?;
     let t = std::time::Instant::now();
-    let points = sweep(&ParamArgs { params: None, set: vec![] }, &SimArgs { smooth: false, roughness_offset_db: None, duration_s: None, seed: None, rigid_wheel: false }, "support.pad_stiffness_n_m=1e8:2e9:8", false, None)?;
+    let points = sweep(
+        &ParamArgs { params: None, set: vec![] },
+        &SimArgs { smooth: false, roughness_offset_db: None, duration_s: None, seed: None, rigid_wheel: false },
+        "support.pad_stiffness_n_m=1e8:2e9:8",
+        false,
+        None,
+    )?;
     let sweep_s = t.elapsed().as_secs_f64();
     Ok(serde_json::to_string_pretty(&json!({
         "moving_irf_table": {

@@ -59,13 +59,19 @@ impl Checker {
     /// An axis: `min_len` or more values, all finite, strictly increasing, and ≥ `lower` if given.
     pub fn axis(&mut self, name: &str, v: &[f64], min_len: usize, lower: Option<f64>) {
         if v.len() < min_len {
-            let need = if min_len == 1 { "at least one value".to_string() } else { format!("at least {min_len} values") };
-            self.push(if v.is_empty() { format!("{name} is empty (an axis needs {need})") } else { format!("{name} has {} values (an axis needs {need})", v.len()) });
+            let need =
+                if min_len == 1 { "at least one value".to_string() } else { format!("at least {min_len} values") };
+            self.push(if v.is_empty() {
+                format!("{name} is empty (an axis needs {need})")
+            } else {
+                format!("{name} has {} values (an axis needs {need})", v.len())
+            });
             return;
         }
         if let Some(i) = v.iter().position(|x| !x.is_finite()) {
             self.push(format!("{name}[{i}] is not a finite number"));
-        } else if let Some(i) = v.windows(2).position(|w| w[1].partial_cmp(&w[0]) != Some(std::cmp::Ordering::Greater)) {
+        } else if let Some(i) = v.windows(2).position(|w| w[1].partial_cmp(&w[0]) != Some(std::cmp::Ordering::Greater))
+        {
             self.push(format!("{name} is not increasing ({name}[{}] = {} after {})", i + 1, v[i + 1], v[i]));
         } else if let (Some(lo), Some(&first)) = (lower, v.first()) {
             if first < lo {

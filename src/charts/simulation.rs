@@ -34,7 +34,8 @@ fn harmonics(r: &SimulationReport) -> Vec<Marker> {
 /// # Errors
 /// An unknown chart name.
 pub fn chart(name: &str, r: &SimulationReport) -> Result<(LineChart, &'static str), String> {
-    let s = |name: &str, x: Vec<f64>, y: Vec<f64>, colour: usize| Series { name: name.into(), x, y, colour, faint: false };
+    let s =
+        |name: &str, x: Vec<f64>, y: Vec<f64>, colour: usize| Series { name: name.into(), x, y, colour, faint: false };
     Ok(match name {
         "force_spectrum" => {
             let (x, y) = narrow(r, &r.force_psd_n2_per_hz, Quantity::Force);
@@ -67,8 +68,18 @@ pub fn chart(name: &str, r: &SimulationReport) -> Result<(LineChart, &'static st
                     x_log: true,
                     series: vec![
                         s("(c) time domain", t.clone(), r.force_level_third_octave_db.clone(), 0),
-                        s("(a) frequency domain, mean receptance", t.clone(), r.force_level_third_octave_freq_db.clone(), 1),
-                        s("(b) frequency domain, local receptance", t.clone(), r.force_level_third_octave_local_db.clone(), 2),
+                        s(
+                            "(a) frequency domain, mean receptance",
+                            t.clone(),
+                            r.force_level_third_octave_freq_db.clone(),
+                            1,
+                        ),
+                        s(
+                            "(b) frequency domain, local receptance",
+                            t.clone(),
+                            r.force_level_third_octave_local_db.clone(),
+                            2,
+                        ),
                         s("(d) smooth rail, time domain", t.clone(), r.force_level_third_octave_smooth_db.clone(), 3),
                     ],
                     markers: harmonics(r),
@@ -88,9 +99,24 @@ pub fn chart(name: &str, r: &SimulationReport) -> Result<(LineChart, &'static st
                 x_log: true,
                 series: vec![
                     s("rail, time domain", r.third_octave_hz.clone(), r.rail_velocity_level_third_octave_db.clone(), 0),
-                    s("rail, frequency domain", r.third_octave_hz.clone(), r.rail_velocity_level_third_octave_freq_db.clone(), 5),
-                    s("wheel, time domain", r.third_octave_hz.clone(), r.wheel_velocity_level_third_octave_db.clone(), 1),
-                    s("wheel, frequency domain", r.third_octave_hz.clone(), r.wheel_velocity_level_third_octave_freq_db.clone(), 4),
+                    s(
+                        "rail, frequency domain",
+                        r.third_octave_hz.clone(),
+                        r.rail_velocity_level_third_octave_freq_db.clone(),
+                        5,
+                    ),
+                    s(
+                        "wheel, time domain",
+                        r.third_octave_hz.clone(),
+                        r.wheel_velocity_level_third_octave_db.clone(),
+                        1,
+                    ),
+                    s(
+                        "wheel, frequency domain",
+                        r.third_octave_hz.clone(),
+                        r.wheel_velocity_level_third_octave_freq_db.clone(),
+                        4,
+                    ),
                 ],
                 markers: harmonics(r),
                 y_span: Some(90.0),

@@ -15,7 +15,13 @@ pub const WHEEL_CHARTS: [&str; 2] = ["wheel_receptance", "wheel_irf"];
 /// # Errors
 /// An unknown chart name.
 pub fn chart(name: &str, r: &WheelReport) -> Result<(LineChart, &'static str), String> {
-    let s = |n: &str, x: &[f64], y: Vec<f64>, c: usize| Series { name: n.into(), x: x.to_vec(), y, colour: c, faint: false };
+    let s = |n: &str, x: &[f64], y: Vec<f64>, c: usize| Series {
+        name: n.into(),
+        x: x.to_vec(),
+        y,
+        colour: c,
+        faint: false,
+    };
     let db = |v: &[f64]| v.iter().map(|x| 20.0 * x.log10()).collect::<Vec<_>>();
     let markers: Vec<Marker> = r.mode_hz.iter().map(|&f| Marker { x: f, label: format!("{f:.0}") }).collect();
     Ok(match name {
@@ -27,7 +33,12 @@ pub fn chart(name: &str, r: &WheelReport) -> Result<(LineChart, &'static str), S
                 x_log: true,
                 series: vec![
                     s("stationary", &r.frequency_hz, db(&r.receptance_stationary_m_per_n), 6),
-                    s(&format!("rotating (Ω/2π = {:.1} Hz)", r.rotation_hz), &r.frequency_hz, db(&r.receptance_rotating_m_per_n), 1),
+                    s(
+                        &format!("rotating (Ω/2π = {:.1} Hz)", r.rotation_hz),
+                        &r.frequency_hz,
+                        db(&r.receptance_rotating_m_per_n),
+                        1,
+                    ),
                     s("rigid mass alone", &r.frequency_hz, db(&r.receptance_rigid_m_per_n), 0),
                 ],
                 markers,

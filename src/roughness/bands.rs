@@ -46,7 +46,10 @@ pub fn wavenumber_band_index(wavelength_mm: f64) -> Result<i32, RoughnessError> 
     let n = x.round();
     if (x - n).abs() > 0.1 {
         return Err(RoughnessError::InvalidSpectrum {
-            message: format!("{} mm is not a third-octave wavelength band centre", crate::input::display_number(wavelength_mm)),
+            message: format!(
+                "{} mm is not a third-octave wavelength band centre",
+                crate::input::display_number(wavelength_mm)
+            ),
         });
     }
     Ok(n as i32)
@@ -76,11 +79,7 @@ impl RoughnessBands {
     /// paper uses +3 dB (default) and −10 dB.
     pub fn iso3095(offset_db: f64) -> Self {
         Self {
-            bands: ISO3095_LIMIT_DB
-                .iter()
-                .enumerate()
-                .map(|(i, l)| (FIRST_BAND + i as i32, l + offset_db))
-                .collect(),
+            bands: ISO3095_LIMIT_DB.iter().enumerate().map(|(i, l)| (FIRST_BAND + i as i32, l + offset_db)).collect(),
         }
     }
 

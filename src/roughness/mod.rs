@@ -42,7 +42,6 @@ pub use bands::*;
 pub use filter::*;
 pub use psd::*;
 
-
 /// First and last wavenumber band numbers used: n = −3 (2000 mm) … 31 (0.8 mm).
 pub const FIRST_BAND: i32 = -3;
 /// Last wavenumber band number used (0.8 mm).

@@ -7,8 +7,8 @@ use serde::Serialize;
 /// Distances from a mid-span source of the 29-point measurement grid used here for the EN 15461
 /// estimate, in sleeper spacings: dense over the first four bays, then widening to 66 bays.
 pub const EN15461_GRID_BAYS: [f64; 29] = [
-    0.0, 0.25, 0.5, 0.75, 1.0, 1.25, 1.5, 1.75, 2.0, 2.5, 3.0, 3.5, 4.0, 5.0, 6.0, 7.0, 8.0, 10.0, 12.0,
-    16.0, 20.0, 24.0, 30.0, 36.0, 42.0, 48.0, 54.0, 60.0, 66.0,
+    0.0, 0.25, 0.5, 0.75, 1.0, 1.25, 1.5, 1.75, 2.0, 2.5, 3.0, 3.5, 4.0, 5.0, 6.0, 7.0, 8.0, 10.0, 12.0, 16.0, 20.0,
+    24.0, 30.0, 36.0, 42.0, 48.0, 54.0, 60.0, 66.0,
 ];
 
 /// ISO 3095:2013 lower limits of the vertical track decay rate (third-octave centre Hz, dB/m).

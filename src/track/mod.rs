@@ -63,11 +63,7 @@ pub struct Track {
 impl Track {
     /// The track of a validated parameter set.
     pub fn new(params: &Params) -> Track {
-        Track {
-            rail: params.rail.clone(),
-            support: params.support.clone(),
-            damping: params.damping.clone(),
-        }
+        Track { rail: params.rail.clone(), support: params.support.clone(), damping: params.damping.clone() }
     }
 
     /// Sleeper spacing L (m).
@@ -79,7 +75,8 @@ impl Track {
     /// mode between two pinned supports one bay apart (docs/theory.md §2). ≈ 1110 Hz for Table 1.
     pub fn pinned_pinned_estimate_hz(&self) -> f64 {
         let l = self.support.spacing_m;
-        PI / (2.0 * l * l) * (self.rail.youngs_modulus_pa * self.rail.moment_of_inertia_m4 / self.rail.mass_per_length_kg_m).sqrt()
+        PI / (2.0 * l * l)
+            * (self.rail.youngs_modulus_pa * self.rail.moment_of_inertia_m4 / self.rail.mass_per_length_kg_m).sqrt()
     }
 
     /// Complex bending stiffness `EI*` (N·m²) at `frequency_hz` under the chosen damping law.
@@ -289,16 +286,25 @@ impl FloquetTable {
         // Source functions Φ_p and receiver functions Ψ_q; p, q = 2j + (0 for '+', 1 for '−').
         let phi = |p: usize, z: C| {
             let a = at.a[p / 2];
-            if p.is_multiple_of(2) { a / (z - a) } else { 1.0 / (1.0 - a * z) }
+            if p.is_multiple_of(2) {
+                a / (z - a)
+            } else {
+                1.0 / (1.0 - a * z)
+            }
         };
         let psi = |q: usize, z: C| {
             let a = at.a[q / 2];
-            if q.is_multiple_of(2) { a * z / (1.0 - a * z) } else { z / (z - a) }
+            if q.is_multiple_of(2) {
+                a * z / (1.0 - a * z)
+            } else {
+                z / (z - a)
+            }
         };
         let phis: Vec<Vec<C>> = (0..4).map(|p| zs.iter().map(|&z| phi(p, z)).collect()).collect();
         let psis: Vec<Vec<C>> = (0..4).map(|q| zs.iter().map(|&z| psi(q, z)).collect()).collect();
         let floquet_poles = at.floquet_poles();
-        let d_prime: Vec<C> = floquet_poles.map_or(vec![], |ps| ps.iter().map(|&z| at.dispersion_derivative(z)).collect());
+        let d_prime: Vec<C> =
+            floquet_poles.map_or(vec![], |ps| ps.iter().map(|&z| at.dispersion_derivative(z)).collect());
         for p in 0..4 {
             for q in 0..4 {
                 // Poles subtracted from the integrand and transformed analytically, (z_p, residue):

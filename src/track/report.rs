@@ -3,8 +3,8 @@
 
 use super::decay::BandDecay;
 use super::Track;
-use crate::params::Params;
 use crate::error::Error;
+use crate::params::Params;
 use serde::{Deserialize, Serialize};
 
 /// The moving impulse response at mid-span and above a sleeper (paper Fig. 3).
@@ -108,7 +108,6 @@ impl Track {
         0.5 * (a + b)
     }
 }
-
 
 /// Build the track report on `frequency_hz` (Hz, > 0) and the time each stage took, reusing the
 /// kernel tables cached in `workspace`. `progress(stage, fraction)` may cancel by returning false.

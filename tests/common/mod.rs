@@ -25,9 +25,7 @@ pub fn db(z: C) -> f64 {
 
 /// `points` log-spaced frequencies from `f0` to `f1` inclusive (written here, not the crate's grid).
 pub fn log_frequencies(f0: f64, f1: f64, points: usize) -> Vec<f64> {
-    (0..points)
-        .map(|i| f0 * (f1 / f0).powf(i as f64 / (points - 1) as f64))
-        .collect()
+    (0..points).map(|i| f0 * (f1 / f0).powf(i as f64 / (points - 1) as f64)).collect()
 }
 
 /// Table 1 with the damping law and the pad stiffness replaced.
@@ -67,9 +65,7 @@ pub fn golden_max(mut a: f64, mut b: f64, iters: usize, mut f: impl FnMut(f64) -
 
 /// Indices of interior strict local maxima of `v`.
 pub fn local_maxima(v: &[f64]) -> Vec<usize> {
-    (1..v.len().saturating_sub(1))
-        .filter(|&i| v[i] > v[i - 1] && v[i] >= v[i + 1])
-        .collect()
+    (1..v.len().saturating_sub(1)).filter(|&i| v[i] > v[i - 1] && v[i] >= v[i + 1]).collect()
 }
 
 /// Mask of grid points near sharp minima, to be skipped in dB comparisons: a point is skipped when the
@@ -82,10 +78,7 @@ pub fn near_sharp_minimum(reference_db: &[f64], half_width: usize, depth_db: f64
         .map(|i| {
             let lo = i.saturating_sub(half_width);
             let hi = (i + half_width).min(n - 1);
-            let local_max = reference_db[lo..=hi]
-                .iter()
-                .cloned()
-                .fold(f64::NEG_INFINITY, f64::max);
+            let local_max = reference_db[lo..=hi].iter().cloned().fold(f64::NEG_INFINITY, f64::max);
             reference_db[i] < local_max - depth_db
         })
         .collect()
@@ -109,29 +102,17 @@ pub struct BandMatrix {
 impl BandMatrix {
     pub fn new(n: usize, kl: usize, ku: usize) -> Self {
         let width = 2 * kl + ku + 1;
-        BandMatrix {
-            n,
-            kl,
-            ku,
-            width,
-            a: vec![C::new(0.0, 0.0); n * width],
-        }
+        BandMatrix { n, kl, ku, width, a: vec![C::new(0.0, 0.0); n * width] }
     }
 
     fn idx(&self, r: usize, c: usize) -> usize {
-        debug_assert!(
-            c + self.kl >= r && c <= r + self.kl + self.ku,
-            "({r},{c}) outside band"
-        );
+        debug_assert!(c + self.kl >= r && c <= r + self.kl + self.ku, "({r},{c}) outside band");
         r * self.width + (c + self.kl - r)
     }
 
     /// `A[r][c] += v` (must lie within the original band `r − kl ≤ c ≤ r + ku`).
     pub fn add(&mut self, r: usize, c: usize, v: C) {
-        assert!(
-            c + self.kl >= r && c <= r + self.ku,
-            "entry ({r},{c}) outside the declared band"
-        );
+        assert!(c + self.kl >= r && c <= r + self.ku, "entry ({r},{c}) outside the declared band");
         let i = self.idx(r, c);
         self.a[i] += v;
     }
@@ -227,10 +208,7 @@ impl FiniteTrack {
         let j = (x / h).round();
         assert!((x - j * h).abs() < 1e-9 * l, "x = {x} is not a node (h = {h})");
         let j = self.centre_bay() as i64 * self.elements_per_bay as i64 + j as i64;
-        assert!(
-            j >= 0 && (j as usize) <= self.bays * self.elements_per_bay,
-            "x = {x} is off the track"
-        );
+        assert!(j >= 0 && (j as usize) <= self.bays * self.elements_per_bay, "x = {x} is off the track");
         j as usize
     }
 
@@ -240,13 +218,7 @@ impl FiniteTrack {
     /// Degrees of freedom: rail deflection w and slope θ at every node, plus the half-sleeper
     /// deflection at every support node. Pad `K_p*` between rail and sleeper, sleeper mass `M_s`,
     /// ballast `K_b*` under the sleeper (docs/theory.md §1, not condensed).
-    pub fn receptances(
-        &self,
-        p: &Params,
-        frequency_hz: f64,
-        sources: &[f64],
-        receivers: &[f64],
-    ) -> Vec<Vec<C>> {
+    pub fn receptances(&self, p: &Params, frequency_hz: f64, sources: &[f64], receivers: &[f64]) -> Vec<Vec<C>> {
         let ne = self.elements_per_bay;
         assert!(ne.is_multiple_of(2), "elements per bay must be even");
         let l = p.support.spacing_m;
@@ -323,9 +295,7 @@ impl FiniteTrack {
             })
             .collect();
         a.solve(&mut rhs);
-        rhs.iter()
-            .map(|u| receivers.iter().map(|&x| u[base[self.node_of(x, l)]]).collect())
-            .collect()
+        rhs.iter().map(|u| receivers.iter().map(|&x| u[base[self.node_of(x, l)]]).collect()).collect()
     }
 }
 
@@ -344,12 +314,7 @@ pub fn beam_transfer(k: C, x: f64) -> [[C; 4]; 4] {
     let s2 = (sh + s) / (2.0 * k);
     let s3 = (ch - c) / (2.0 * k * k);
     let s4 = (sh - s) / (2.0 * k * k * k);
-    [
-        [s1, s2, s3, s4],
-        [k4 * s4, s1, s2, s3],
-        [k4 * s3, k4 * s4, s1, s2],
-        [k4 * s2, k4 * s3, k4 * s4, s1],
-    ]
+    [[s1, s2, s3, s4], [k4 * s4, s1, s2, s3], [k4 * s3, k4 * s4, s1, s2], [k4 * s2, k4 * s3, k4 * s4, s1]]
 }
 
 pub fn matmul4(a: &[[C; 4]; 4], b: &[[C; 4]; 4]) -> [[C; 4]; 4] {
@@ -383,7 +348,8 @@ fn complex_stiffnesses(p: &Params, frequency_hz: f64) -> (C, C, C) {
     (
         stiffness_factor(d.model, p.rail.loss_factor, frequency_hz, d.rail_reference_hz),
         s.pad_stiffness_n_m * stiffness_factor(d.model, s.pad_loss_factor, frequency_hz, d.pad_reference_hz),
-        s.ballast_stiffness_n_m * stiffness_factor(d.model, s.ballast_loss_factor, frequency_hz, d.ballast_reference_hz),
+        s.ballast_stiffness_n_m
+            * stiffness_factor(d.model, s.ballast_loss_factor, frequency_hz, d.ballast_reference_hz),
     )
 }
 
@@ -397,13 +363,7 @@ impl Reference {
         let ks = 1.0 / (1.0 / kp + 1.0 / under);
         let m = p.rail.mass_per_length_kg_m;
         let k = decaying_fourth_root(C::new(m * w * w, 0.0) / ei);
-        Reference {
-            ei,
-            m,
-            k,
-            ks,
-            l: p.support.spacing_m,
-        }
+        Reference { ei, m, k, ks, l: p.support.spacing_m }
     }
 
     /// `cosh γ` of the two Floquet waves, from the bay transfer matrix

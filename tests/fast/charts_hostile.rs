@@ -34,11 +34,8 @@ fn reports() -> &'static (Value, Value, Value) {
     })
 }
 
-const KINDS: [(&str, &[&str]); 3] = [
-    ("track", &track::TRACK_CHARTS),
-    ("simulation", &simulation::SIMULATION_CHARTS),
-    ("wheel", &wheel::WHEEL_CHARTS),
-];
+const KINDS: [(&str, &[&str]); 3] =
+    [("track", &track::TRACK_CHARTS), ("simulation", &simulation::SIMULATION_CHARTS), ("wheel", &wheel::WHEEL_CHARTS)];
 
 fn report(kind: &str) -> Value {
     let (t, s, w) = reports();
@@ -86,9 +83,19 @@ fn real_reports_pass_the_checks_and_draw() {
 fn malformed_reports_are_refused_naming_the_key() {
     let cases: Vec<(&str, &str, Value, &str)> = vec![
         ("simulation", "frequency_hz", json!([]), "simulation report: frequency_hz is empty"),
-        ("track", "moving_irf.midspan_m_per_n_s", json!([1e-6, 2e-6, 3e-6]), "track report: moving_irf.midspan_m_per_n_s has 3 values but its axis moving_irf.time_s has"),
+        (
+            "track",
+            "moving_irf.midspan_m_per_n_s",
+            json!([1e-6, 2e-6, 3e-6]),
+            "track report: moving_irf.midspan_m_per_n_s has 3 values but its axis moving_irf.time_s has",
+        ),
         ("track", "frequency_hz", json!([]), "track report: frequency_hz is empty"),
-        ("track", "receptance_sleeper_m_per_n", json!([1e-9]), "receptance_sleeper_m_per_n has 1 values but its axis frequency_hz has 40"),
+        (
+            "track",
+            "receptance_sleeper_m_per_n",
+            json!([1e-9]),
+            "receptance_sleeper_m_per_n has 1 values but its axis frequency_hz has 40",
+        ),
         ("track", "frequency_hz", json!("many"), "track report: frequency_hz: invalid type: string \"many\""),
         ("simulation", "mean_force_n", Value::Null, "simulation report: mean_force_n: invalid type: null"),
         ("simulation", "third_octave_hz", json!([100.0, 80.0]), "third_octave_hz is not increasing"),
@@ -112,7 +119,10 @@ fn malformed_reports_are_refused_naming_the_key() {
     let mut v = report("simulation");
     v.as_object_mut().unwrap().remove("third_octave_hz");
     assert!(check_report("simulation", &v).unwrap_err().contains("missing field `third_octave_hz`"));
-    assert_eq!(check_report("track", &json!(5)).unwrap_err(), "track report: expected an object of results, got a number");
+    assert_eq!(
+        check_report("track", &json!(5)).unwrap_err(),
+        "track report: expected an object of results, got a number"
+    );
     assert!(check_report("sound", &json!({})).unwrap_err().contains("no chart kind \"sound\""));
     assert!(chart_from_json("track", "nope", &report("track")).unwrap_err().contains("no track chart nope"));
 }
@@ -135,7 +145,9 @@ fn arrays(v: &Value, prefix: &str, out: &mut Vec<(String, Vec<Value>)>) {
     if let Value::Object(m) = v {
         for (k, x) in m {
             match x {
-                Value::Array(a) if a.iter().all(|e| e.is_number() || e.is_null()) => out.push((format!("{prefix}{k}"), a.clone())),
+                Value::Array(a) if a.iter().all(|e| e.is_number() || e.is_null()) => {
+                    out.push((format!("{prefix}{k}"), a.clone()))
+                }
                 Value::Object(_) => arrays(x, &format!("{prefix}{k}."), out),
                 _ => {}
             }

@@ -23,19 +23,61 @@ fn assert_has_keys(what: &str, v: &Value, want: &[&str]) -> Vec<String> {
 }
 
 const SIMULATE_KEYS: [&str; 56] = [
-    "contact_loss_fraction", "contact_loss_fraction_smooth", "esd1_mean_m3_per_n2", "excerpt",
-    "force_level_third_octave_db", "force_level_third_octave_freq_db", "force_level_third_octave_local_db",
-    "force_level_third_octave_smooth_db", "force_psd_freq_n2_per_hz", "force_psd_local_n2_per_hz", "force_psd_n2_per_hz",
-    "force_psd_smooth_n2_per_hz", "frequency_hz", "grid", "lw_third_octave_freq_db", "lw_third_octave_local_db",
-    "lw_third_octave_smooth_db", "lw_third_octave_time_db", "lwa_freq_db", "lwa_freq_per_metre_db", "lwa_local_db",
-    "lwa_smooth_db", "lwa_time_db", "lwa_time_per_metre_db", "max_force_n", "max_newton_iterations", "mean_force_n",
-    "min_force_n", "noncausal_energy_fraction", "params", "rail_velocity_level_third_octave_db",
-    "rail_velocity_level_third_octave_freq_db", "rail_velocity_psd_freq_m2_s2_per_hz", "rail_velocity_psd_local_m2_s2_per_hz",
-    "rail_velocity_psd_m2_s2_per_hz", "recorded_steps", "roughness_psd_m2_per_hz", "sleeper_passing_hz",
-    "sound_power_freq_w_per_hz", "sound_power_local_w_per_hz", "sound_power_smooth_w_per_hz", "sound_power_time_w_per_hz",
-    "static_compression_m", "static_rail_deflection_m", "third_octave_hz", "third_octave_nominal_hz", "time_step_s",
-    "timings_s", "warnings", "wheel", "wheel_momentum_force_n", "wheel_velocity_level_third_octave_db",
-    "wheel_velocity_level_third_octave_freq_db", "wheel_velocity_psd_freq_m2_s2_per_hz", "wheel_velocity_psd_local_m2_s2_per_hz",
+    "contact_loss_fraction",
+    "contact_loss_fraction_smooth",
+    "esd1_mean_m3_per_n2",
+    "excerpt",
+    "force_level_third_octave_db",
+    "force_level_third_octave_freq_db",
+    "force_level_third_octave_local_db",
+    "force_level_third_octave_smooth_db",
+    "force_psd_freq_n2_per_hz",
+    "force_psd_local_n2_per_hz",
+    "force_psd_n2_per_hz",
+    "force_psd_smooth_n2_per_hz",
+    "frequency_hz",
+    "grid",
+    "lw_third_octave_freq_db",
+    "lw_third_octave_local_db",
+    "lw_third_octave_smooth_db",
+    "lw_third_octave_time_db",
+    "lwa_freq_db",
+    "lwa_freq_per_metre_db",
+    "lwa_local_db",
+    "lwa_smooth_db",
+    "lwa_time_db",
+    "lwa_time_per_metre_db",
+    "max_force_n",
+    "max_newton_iterations",
+    "mean_force_n",
+    "min_force_n",
+    "noncausal_energy_fraction",
+    "params",
+    "rail_velocity_level_third_octave_db",
+    "rail_velocity_level_third_octave_freq_db",
+    "rail_velocity_psd_freq_m2_s2_per_hz",
+    "rail_velocity_psd_local_m2_s2_per_hz",
+    "rail_velocity_psd_m2_s2_per_hz",
+    "recorded_steps",
+    "roughness_psd_m2_per_hz",
+    "sleeper_passing_hz",
+    "sound_power_freq_w_per_hz",
+    "sound_power_local_w_per_hz",
+    "sound_power_smooth_w_per_hz",
+    "sound_power_time_w_per_hz",
+    "static_compression_m",
+    "static_rail_deflection_m",
+    "third_octave_hz",
+    "third_octave_nominal_hz",
+    "time_step_s",
+    "timings_s",
+    "warnings",
+    "wheel",
+    "wheel_momentum_force_n",
+    "wheel_velocity_level_third_octave_db",
+    "wheel_velocity_level_third_octave_freq_db",
+    "wheel_velocity_psd_freq_m2_s2_per_hz",
+    "wheel_velocity_psd_local_m2_s2_per_hz",
     "wheel_velocity_psd_m2_s2_per_hz",
 ];
 
@@ -47,19 +89,46 @@ fn simulate_json_keeps_its_keys_and_units() {
         "simulate.grid",
         &v["grid"],
         &[
-            "esd1_max_frequency_hz", "frequency_domain_time_step_s", "irf_frequency_step_hz", "irf_lags", "irf_length_auto",
-            "irf_length_s", "irf_positions_per_bay", "irf_tail_fraction", "irf_transform_step_hz", "recorded_steps",
-            "run_in_steps", "sampling_rate_hz", "steps_per_bay", "time_step_s",
+            "esd1_max_frequency_hz",
+            "frequency_domain_time_step_s",
+            "irf_frequency_step_hz",
+            "irf_lags",
+            "irf_length_auto",
+            "irf_length_s",
+            "irf_positions_per_bay",
+            "irf_tail_fraction",
+            "irf_transform_step_hz",
+            "recorded_steps",
+            "run_in_steps",
+            "sampling_rate_hz",
+            "steps_per_bay",
+            "time_step_s",
         ],
     );
-    assert_has_keys("simulate.timings_s", &v["timings_s"], &["esd1", "roughness", "spectra", "time_stepping", "total", "track_tables"]);
-    assert_has_keys("simulate.excerpt", &v["excerpt"], &["force_n", "rail_displacement_m", "time_s", "wheel_displacement_m"]);
+    assert_has_keys(
+        "simulate.timings_s",
+        &v["timings_s"],
+        &["esd1", "roughness", "spectra", "time_stepping", "total", "track_tables"],
+    );
+    assert_has_keys(
+        "simulate.excerpt",
+        &v["excerpt"],
+        &["force_n", "rail_displacement_m", "time_s", "wheel_displacement_m"],
+    );
     assert_has_keys(
         "simulate.wheel",
         &v["wheel"],
         &[
-            "frequency_hz", "irf_rotating_m_per_n_s", "irf_stationary_m_per_n_s", "irf_time_s", "mode_hz", "provenance",
-            "receptance_rigid_m_per_n", "receptance_rotating_m_per_n", "receptance_stationary_m_per_n", "rotation_hz",
+            "frequency_hz",
+            "irf_rotating_m_per_n_s",
+            "irf_stationary_m_per_n_s",
+            "irf_time_s",
+            "mode_hz",
+            "provenance",
+            "receptance_rigid_m_per_n",
+            "receptance_rotating_m_per_n",
+            "receptance_stationary_m_per_n",
+            "rotation_hz",
         ],
     );
     // Units the names promise: N for forces (about the 85 kN preload), dB(A) per wheel, s, Hz.
@@ -81,12 +150,32 @@ fn track_json_keeps_its_keys() {
         "track",
         &v,
         &[
-            "causal_receptance_mean_m_per_n", "decay_band_hz", "decay_rate_db_per_m", "decay_rate_en15461_db_per_m",
-            "esd1_mean_m3_per_n2", "esd1_midspan_m3_per_n2", "esd1_sleeper_m3_per_n2", "frequency_hz", "gamma1_im", "gamma1_re",
-            "gamma2_im", "gamma2_re", "irf_table_bytes", "iso3095_limit_db_per_m", "moving_irf", "moving_receptance_mean_m_per_n",
-            "moving_receptance_midspan_m_per_n", "moving_receptance_sleeper_m_per_n", "noncausal_energy_fraction",
-            "pinned_pinned_estimate_hz", "pinned_pinned_hz", "receptance_midspan_m_per_n", "receptance_sleeper_m_per_n",
-            "sleeper_passing_hz", "timings_s", "warnings",
+            "causal_receptance_mean_m_per_n",
+            "decay_band_hz",
+            "decay_rate_db_per_m",
+            "decay_rate_en15461_db_per_m",
+            "esd1_mean_m3_per_n2",
+            "esd1_midspan_m3_per_n2",
+            "esd1_sleeper_m3_per_n2",
+            "frequency_hz",
+            "gamma1_im",
+            "gamma1_re",
+            "gamma2_im",
+            "gamma2_re",
+            "irf_table_bytes",
+            "iso3095_limit_db_per_m",
+            "moving_irf",
+            "moving_receptance_mean_m_per_n",
+            "moving_receptance_midspan_m_per_n",
+            "moving_receptance_sleeper_m_per_n",
+            "noncausal_energy_fraction",
+            "pinned_pinned_estimate_hz",
+            "pinned_pinned_hz",
+            "receptance_midspan_m_per_n",
+            "receptance_sleeper_m_per_n",
+            "sleeper_passing_hz",
+            "timings_s",
+            "warnings",
         ],
     );
     assert_has_keys("track.timings_s", &v["timings_s"], &["decay", "esd1", "moving_irf", "stationary", "total"]);
@@ -109,12 +198,20 @@ fn plot_writes_svg_charts() {
         let out = Command::new(BIN).args(&args).output().unwrap();
         assert!(out.status.success(), "{args:?}: {}", String::from_utf8_lossy(&out.stderr));
     }
-    let svgs: Vec<_> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().path()).filter(|p| p.extension().is_some_and(|e| e == "svg")).collect();
+    let svgs: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "svg"))
+        .collect();
     assert!(svgs.len() >= 10, "only {} SVG files: {svgs:?}", svgs.len());
     for p in &svgs {
         let body = std::fs::read_to_string(p).unwrap();
         assert!(body.contains("<svg") && body.trim_end().ends_with("</svg>"), "{}: not a complete SVG", p.display());
-        assert!(body.contains("Hz") || body.contains("ms") || body.contains("(s)"), "{}: no axis unit in the chart", p.display());
+        assert!(
+            body.contains("Hz") || body.contains("ms") || body.contains("(s)"),
+            "{}: no axis unit in the chart",
+            p.display()
+        );
     }
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -43,7 +43,8 @@ fn refused(args: &[&str]) -> String {
 
 /// The cheapest command that reads parameters (track at two frequencies).
 fn track(extra: &[&str]) -> Vec<String> {
-    let mut a: Vec<String> = ["track", "--points", "2", "--fmin", "100", "--fmax", "200"].iter().map(|s| s.to_string()).collect();
+    let mut a: Vec<String> =
+        ["track", "--points", "2", "--fmin", "100", "--fmax", "200"].iter().map(|s| s.to_string()).collect();
     a.extend(extra.iter().map(|s| s.to_string()));
     a
 }
@@ -85,7 +86,10 @@ fn damping_model_zero_names_the_key_and_the_choices() {
     let d = dir("model");
     let f = write(&d, "model.json", r#"{"damping": {"model": 0}}"#);
     let err = refused_track(&["--params", &f]);
-    assert!(err.contains("line 1, column 23: damping.model: expected `hysteretic` or `viscous`, got the number 0"), "{err}");
+    assert!(
+        err.contains("line 1, column 23: damping.model: expected `hysteretic` or `viscous`, got the number 0"),
+        "{err}"
+    );
     assert!(!err.contains("expected value"), "{err}");
 }
 
@@ -177,7 +181,10 @@ fn duplicate_keys_are_refused_with_both_places() {
     let d = dir("dup");
     let f = write(&d, "dup.json", "{\"rail\": {\"loss_factor\": 0.02,\n  \"loss_factor\": 0.03}}");
     let err = refused_track(&["--params", &f]);
-    assert!(err.contains("line 2, column 3: rail.loss_factor: given twice in the same object (first on line 1, column 11)"), "{err}");
+    assert!(
+        err.contains("line 2, column 3: rail.loss_factor: given twice in the same object (first on line 1, column 11)"),
+        "{err}"
+    );
     // Anywhere in a saved run, too.
     let f = write(&d, "run.json", "{\"lwa_time_db\": 1, \"lwa_time_db\": 2, \"params\": {}}");
     let err = refused_track(&["--params", &f]);
@@ -187,16 +194,28 @@ fn duplicate_keys_are_refused_with_both_places() {
 #[test]
 fn conflicting_flags_are_refused_naming_both() {
     let err = refused(&["simulate", "--smooth", "--set", "roughness.spectrum=custom"]);
-    assert!(err.contains("--smooth") && err.contains("--set roughness.spectrum=custom") && err.contains("conflicts"), "{err}");
+    assert!(
+        err.contains("--smooth") && err.contains("--set roughness.spectrum=custom") && err.contains("conflicts"),
+        "{err}"
+    );
     let err = refused(&["simulate", "--rigid-wheel", "--set", "wheel.rigid=false"]);
-    assert!(err.contains("--rigid-wheel") && err.contains("--set wheel.rigid=false") && err.contains("conflicts"), "{err}");
+    assert!(
+        err.contains("--rigid-wheel") && err.contains("--set wheel.rigid=false") && err.contains("conflicts"),
+        "{err}"
+    );
     let err = refused(&["simulate", "--set", "speed_m_s=10", "--set", "speed_m_s=20"]);
     assert!(err.contains("--set speed_m_s=10 conflicts with --set speed_m_s=20"), "{err}");
     let err = refused(&["simulate", "--seed", "2", "--set", "roughness.seed=3"]);
     assert!(err.contains("--seed 2") && err.contains("--set roughness.seed=3"), "{err}");
     let err = refused(&["sweep", "--set-range", "support.pad_stiffness_n_m=1e8:2e9:3:lin", "--log"]);
     assert!(err.contains(":lin") && err.contains("--log") && err.contains("conflicts"), "{err}");
-    let err = refused(&["sweep", "--set-range", "support.pad_stiffness_n_m=1e8:2e9:3", "--set", "support.pad_stiffness_n_m=5e8"]);
+    let err = refused(&[
+        "sweep",
+        "--set-range",
+        "support.pad_stiffness_n_m=1e8:2e9:3",
+        "--set",
+        "support.pad_stiffness_n_m=5e8",
+    ]);
     assert!(err.contains("--set-range") && err.contains("--set support.pad_stiffness_n_m=5e8"), "{err}");
     // The same value twice is no conflict.
     let a = track(&["--set", "speed_m_s=50", "--set", "speed_m_s=50.0"]);
@@ -259,7 +278,9 @@ fn assert_sane(v: &serde_json::Value, what: &str) {
         let l = v[k].as_f64().unwrap_or_else(|| panic!("{what}: {k} = {}", v[k]));
         assert!((-100.0..140.0).contains(&l), "{what}: {k} = {l}");
     }
-    for (l, b) in v["lw_third_octave_time_db"].as_array().unwrap().iter().zip(v["third_octave_nominal_hz"].as_array().unwrap()) {
+    for (l, b) in
+        v["lw_third_octave_time_db"].as_array().unwrap().iter().zip(v["third_octave_nominal_hz"].as_array().unwrap())
+    {
         if b.as_f64().unwrap() >= 50.0 {
             assert!(l.is_number(), "{what}: band {b} Hz is {l}");
         }
@@ -295,8 +316,17 @@ fn absurd_track_values_are_refused_at_once() {
         assert!(t.elapsed().as_secs_f64() < 5.0, "{set} took {:?}", t.elapsed());
     }
     let e = refused(&[
-        "track", "--points", "50", "--set", "rail.youngs_modulus_pa=3.1e10", "--set", "rail.moment_of_inertia_m4=3e-6",
-        "--set", "rail.mass_per_length_kg_m=80", "--set", "support.spacing_m=2.2",
+        "track",
+        "--points",
+        "50",
+        "--set",
+        "rail.youngs_modulus_pa=3.1e10",
+        "--set",
+        "rail.moment_of_inertia_m4=3e-6",
+        "--set",
+        "rail.mass_per_length_kg_m=80",
+        "--set",
+        "support.spacing_m=2.2",
     ]);
     assert!(e.contains("rail.youngs_modulus_pa"), "{e}");
 }
@@ -309,8 +339,17 @@ fn runs_above_the_budget_are_refused_before_any_work() {
     let e = refused(&["simulate", "--set", "simulation.steps_per_bay=2048"]);
     assert!(e.contains("would need") && e.contains("simulation.steps_per_bay"), "{e}");
     let e = refused(&[
-        "simulate", "--set", "simulation.irf_length_s=0.5", "--set", "simulation.irf_frequency_step_hz=0.5", "--set",
-        "simulation.steps_per_bay=4096", "--set", "simulation.irf_positions_per_bay=256", "--set", "speed_m_s=100",
+        "simulate",
+        "--set",
+        "simulation.irf_length_s=0.5",
+        "--set",
+        "simulation.irf_frequency_step_hz=0.5",
+        "--set",
+        "simulation.steps_per_bay=4096",
+        "--set",
+        "simulation.irf_positions_per_bay=256",
+        "--set",
+        "speed_m_s=100",
     ]);
     assert!(e.contains("would need") && e.contains("MB of memory"), "{e}");
     let e = refused(&["track", "--points", "100000"]);
@@ -323,7 +362,14 @@ fn runs_above_the_budget_are_refused_before_any_work() {
 /// (8.9 kHz sampling, Nyquist below the top band) is refused naming both fields.
 #[test]
 fn ordinary_values_that_once_failed_are_sane() {
-    for set in ["speed_m_s=10", "speed_m_s=12", "speed_m_s=40", "speed_m_s=38.89", "support.spacing_m=0.65", "simulation.steps_per_bay=160"] {
+    for set in [
+        "speed_m_s=10",
+        "speed_m_s=12",
+        "speed_m_s=40",
+        "speed_m_s=38.89",
+        "support.spacing_m=0.65",
+        "simulation.steps_per_bay=160",
+    ] {
         assert_sane(&simulated(&["--set", set]), set);
     }
     let e = refused(&["simulate", "--set", "simulation.steps_per_bay=64"]);
@@ -343,7 +389,12 @@ fn track_frequencies_below_one_hertz_are_refused_and_the_rest_are_numbers() {
     let (code, out, err) = run(&["track", "--points", "50", "--fmin", "1"]);
     assert_eq!(code, 0, "{err}");
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
-    for key in ["receptance_midspan_m_per_n", "moving_receptance_midspan_m_per_n", "moving_receptance_mean_m_per_n", "esd1_mean_m3_per_n2"] {
+    for key in [
+        "receptance_midspan_m_per_n",
+        "moving_receptance_midspan_m_per_n",
+        "moving_receptance_mean_m_per_n",
+        "esd1_mean_m3_per_n2",
+    ] {
         assert!(v[key].as_array().unwrap().iter().all(|x| x.as_f64().is_some_and(f64::is_finite)), "{key}: {}", v[key]);
     }
 }

@@ -7,9 +7,9 @@
 use rollnoise::cost::{estimate_run, estimate_track, Budget, MAX_TRACK_POINTS};
 use rollnoise::params::Params;
 use rollnoise::pipeline::simulate;
-use rollnoise::Error;
 use rollnoise::track::moving::{MovingIrfKey, MovingIrfTable};
 use rollnoise::workspace::Workspace;
+use rollnoise::Error;
 
 fn with(set: &[&str]) -> Params {
     let owned: Vec<String> = set.iter().map(|s| s.to_string()).collect();

@@ -31,7 +31,11 @@ fn stationary_limit_of_moving_kernel_matches_exact_receptance() {
     let mut key = MovingIrfKey::for_params(&p);
     key.speed_m_s = 0.0;
     let table = build(&key);
-    assert!(table.noncausal_energy_fraction < 1e-4, "viscous kernel must be causal: {}", table.noncausal_energy_fraction);
+    assert!(
+        table.noncausal_energy_fraction < 1e-4,
+        "viscous kernel must be causal: {}",
+        table.noncausal_energy_fraction
+    );
     let track = Track::new(&p);
     let l = p.support.spacing_m;
     for q in [0, key.positions_per_bay / 4, key.positions_per_bay / 2] {
@@ -40,7 +44,12 @@ fn stationary_limit_of_moving_kernel_matches_exact_receptance() {
             let exact = track.at(f).floquet(0).green(x, x).norm();
             let got = table.receptance(q, f).norm();
             let tol = if f <= 3000.0 { 0.1 } else { 0.5 };
-            assert!((db(got) - db(exact)).abs() < tol, "q={q} f={f:.0}: kernel {:.3} dB, exact {:.3} dB", db(got), db(exact));
+            assert!(
+                (db(got) - db(exact)).abs() < tol,
+                "q={q} f={f:.0}: kernel {:.3} dB, exact {:.3} dB",
+                db(got),
+                db(exact)
+            );
         }
     }
 }
@@ -112,12 +121,8 @@ fn forward_speed_splits_the_pinned_pinned_peak() {
     let q = p.grid().irf_positions_per_bay / 2;
     let peak_in = |lo: f64, hi: f64| {
         let grid = rollnoise::track::log_grid(lo, hi, 200);
-        let (i, _) = grid
-            .iter()
-            .map(|&f| table.receptance(q, f).norm())
-            .enumerate()
-            .max_by(|a, b| a.1.total_cmp(&b.1))
-            .unwrap();
+        let (i, _) =
+            grid.iter().map(|&f| table.receptance(q, f).norm()).enumerate().max_by(|a, b| a.1.total_cmp(&b.1)).unwrap();
         grid[i]
     };
     let lower = peak_in(fpp - 2.0 * half_split, fpp - 0.3 * half_split);

@@ -7,10 +7,10 @@
 use num_complex::Complex64;
 use rollnoise::params::{DampingModel, Params};
 use rollnoise::pipeline::simulate;
-use rollnoise::track::energy::Esd1Table;
 use rollnoise::radiation::{radiation_efficiency, sound_power_density, Efficiency, RadiationParams};
-use rollnoise::workspace::Workspace;
+use rollnoise::track::energy::Esd1Table;
 use rollnoise::track::Track;
+use rollnoise::workspace::Workspace;
 use std::f64::consts::PI;
 
 /// ESD1 of a free beam in closed form: with `G∞(u) = c1 e^{−ik|u|} + c2 e^{−k|u|}`,
@@ -21,7 +21,8 @@ fn free_beam_esd1(ei: Complex64, m: f64, f: f64) -> f64 {
     let c0 = -1.0 / (4.0 * ei * k * k * k);
     let c1 = Complex64::i() * c0;
     let c2 = c0;
-    2.0 * (c1.norm_sqr() / (-2.0 * k.im) + c2.norm_sqr() / (2.0 * k.re)
+    2.0 * (c1.norm_sqr() / (-2.0 * k.im)
+        + c2.norm_sqr() / (2.0 * k.re)
         + 2.0 * (c1 * c2.conj() / (Complex64::i() * k + k.conj())).re)
 }
 
@@ -46,7 +47,13 @@ fn esd1_matches_free_beam_closed_form_and_brute_quadrature() {
         let mut sum = 0.0;
         for i in 0..=n {
             let x = x0 + a + i as f64 * h;
-            let wgt = if i == 0 || i == n { 1.0 } else if i % 2 == 1 { 4.0 } else { 2.0 };
+            let wgt = if i == 0 || i == n {
+                1.0
+            } else if i % 2 == 1 {
+                4.0
+            } else {
+                2.0
+            };
             sum += wgt * table.green(x, x0).norm_sqr();
         }
         let brute = sum * h / 3.0;
@@ -165,7 +172,11 @@ fn roughness_and_wheel_changes_do_not_recompute_the_track() {
     p.support.pad_stiffness_n_m = 5e8;
     assert_eq!(workspace.stale(&p), Stale { kernel_tables: true, esd1: true });
     simulate(&p, &mut workspace, &mut |_, _| true).unwrap();
-    assert_eq!(workspace.builds(), Builds { kernel_tables: 4, esd1_tables: 2 }, "a track change must rebuild every table");
+    assert_eq!(
+        workspace.builds(),
+        Builds { kernel_tables: 4, esd1_tables: 2 },
+        "a track change must rebuild every table"
+    );
     // A speed change keeps the track (ESD1) but not the moving kernel.
     p.speed_m_s = 40.0;
     assert_eq!(workspace.stale(&p), Stale { kernel_tables: true, esd1: false });

@@ -89,7 +89,11 @@ fn smooth_rail_response_is_bay_periodic_after_run_in() {
             im -= (f - mean) * ph.sin();
         }
         let e = re * re + im * im;
-        if bin % bays == 0 { on += e } else { off += e }
+        if bin % bays == 0 {
+            on += e
+        } else {
+            off += e
+        }
     }
     assert!(off < 1e-6 * on, "off-harmonic energy fraction {}", off / on);
 }

@@ -23,11 +23,40 @@ fn noise(n: usize, seed: u64) -> Vec<f64> {
 #[test]
 fn a_weighting_matches_iec_61672_table_within_rounding() {
     let table: [(i32, f64); 34] = [
-        (-20, -70.4), (-19, -63.4), (-18, -56.7), (-17, -50.5), (-16, -44.7), (-15, -39.4), (-14, -34.6),
-        (-13, -30.2), (-12, -26.2), (-11, -22.5), (-10, -19.1), (-9, -16.1), (-8, -13.4), (-7, -10.9),
-        (-6, -8.6), (-5, -6.6), (-4, -4.8), (-3, -3.2), (-2, -1.9), (-1, -0.8), (0, 0.0), (1, 0.6),
-        (2, 1.0), (3, 1.2), (4, 1.3), (5, 1.2), (6, 1.0), (7, 0.5), (8, -0.1), (9, -1.1), (10, -2.5),
-        (11, -4.3), (12, -6.6), (13, -9.3),
+        (-20, -70.4),
+        (-19, -63.4),
+        (-18, -56.7),
+        (-17, -50.5),
+        (-16, -44.7),
+        (-15, -39.4),
+        (-14, -34.6),
+        (-13, -30.2),
+        (-12, -26.2),
+        (-11, -22.5),
+        (-10, -19.1),
+        (-9, -16.1),
+        (-8, -13.4),
+        (-7, -10.9),
+        (-6, -8.6),
+        (-5, -6.6),
+        (-4, -4.8),
+        (-3, -3.2),
+        (-2, -1.9),
+        (-1, -0.8),
+        (0, 0.0),
+        (1, 0.6),
+        (2, 1.0),
+        (3, 1.2),
+        (4, 1.3),
+        (5, 1.2),
+        (6, 1.0),
+        (7, 0.5),
+        (8, -0.1),
+        (9, -1.1),
+        (10, -2.5),
+        (11, -4.3),
+        (12, -6.6),
+        (13, -9.3),
     ];
     let mut worst = 0.0f64;
     for (n, want) in table {
@@ -77,10 +106,9 @@ fn welch_satisfies_parseval_exactly_per_segment() {
     let hop = n_seg / 2;
     let k = (x.len() - n_seg) / hop + 1;
     assert_eq!(psd.segments, k);
-    let direct: f64 = (0..k)
-        .map(|s| (0..n_seg).map(|i| ((x[s * hop + i] - mean) * w[i]).powi(2)).sum::<f64>() / w2)
-        .sum::<f64>()
-        / k as f64;
+    let direct: f64 =
+        (0..k).map(|s| (0..n_seg).map(|i| ((x[s * hop + i] - mean) * w[i]).powi(2)).sum::<f64>() / w2).sum::<f64>()
+            / k as f64;
     let rel = (psd.total_power() - direct).abs() / direct;
     assert!(rel < 1e-12, "relative Parseval error {rel:e}");
     // And statistically it is the variance: for 96 segments of white noise the estimate scatters
@@ -114,8 +142,10 @@ fn welch_sinusoid_gives_the_right_band_level() {
     let ms = band_mean_squares(&p.frequencies_hz, &p.psd, &bands).unwrap();
     let levels: Vec<f64> = ms.iter().map(|m| level_db(Quantity::Velocity, *m)).collect();
     let want = amplitude_level_db(Quantity::Velocity, amp / 2f64.sqrt());
-    println!("sinusoid {f0} Hz: 1 kHz band {:.4} dB, expected {want:.4} dB; neighbours {:.1}, {:.1} dB",
-        levels[2], levels[1], levels[3]);
+    println!(
+        "sinusoid {f0} Hz: 1 kHz band {:.4} dB, expected {want:.4} dB; neighbours {:.1}, {:.1} dB",
+        levels[2], levels[1], levels[3]
+    );
     assert!((levels[2] - want).abs() < 0.05);
     assert!(levels[1] < want - 50.0 && levels[3] < want - 50.0);
 }

@@ -6,8 +6,6 @@
 // the browser tests are tests/wasm.rs.
 #![cfg(not(target_arch = "wasm32"))]
 
-
-
 use crate::common::*;
 use rollnoise::params::{DampingModel, Params};
 use rollnoise::track::Track;
@@ -43,14 +41,8 @@ fn with_pad(model: DampingModel, kp: f64) -> Params {
 }
 
 const FREE_BEAM_FREQS: [f64; 6] = [20.0, 90.0, 400.0, 1110.0, 2500.0, 5000.0];
-const FREE_BEAM_POSITIONS: [(f64, f64); 6] = [
-    (0.0, 0.0),
-    (0.3, 0.3),
-    (0.1, 0.45),
-    (1.9, 0.2),
-    (-2.75, 0.0),
-    (3.3, 0.3),
-];
+const FREE_BEAM_POSITIONS: [(f64, f64); 6] =
+    [(0.0, 0.0), (0.3, 0.3), (0.1, 0.45), (1.9, 0.2), (-2.75, 0.0), (3.3, 0.3)];
 
 /// Accuracy floor of the crate's Floquet transforms: `FLOQUET_TOLERANCE` = 1e-8 relative, applied to
 /// intermediate terms of the size of |G∞(0)| (with weak supports the pole part and the rest of the
@@ -117,11 +109,7 @@ fn free_beam_limit(laws: &[(DampingModel, f64)]) {
             let scale = free_beam(&r, 0.0).norm();
             for &(x, x0) in &FREE_BEAM_POSITIONS {
                 let b = born(&r, x, x0);
-                assert!(
-                    b.beta < 0.5,
-                    "{model:?} {f} Hz: supports not weak (β = {})",
-                    b.beta
-                );
+                assert!(b.beta < 0.5, "{model:?} {f} Hz: supports not weak (β = {})", b.beta);
                 let g = table.green(x, x0);
                 let g0 = free_beam(&r, x - x0);
                 let bound = r.ks.norm() * b.s_x * b.y0 / (1.0 - b.beta) + TRANSFORM_FLOOR * scale;
@@ -227,14 +215,7 @@ fn winkler_error(model: DampingModel, l: f64) -> (f64, f64) {
         let omega = 2.0 * PI * f;
         let table = track.at(f).floquet(12);
         let scale = winkler(r.ei, r.m, s, omega, 0.0).norm();
-        for &(x, x0) in &[
-            (0.0, 0.0),
-            (0.5, 0.5),
-            (0.25, 0.25),
-            (3.5, 0.5),
-            (-6.0, 0.0),
-            (10.25, 0.0),
-        ] {
+        for &(x, x0) in &[(0.0, 0.0), (0.5, 0.5), (0.25, 0.25), (3.5, 0.5), (-6.0, 0.0), (10.25, 0.0)] {
             let (x, x0) = (x * l, x0 * l);
             let g = table.green(x, x0);
             let w = winkler(r.ei, r.m, s, omega, x - x0);
@@ -265,11 +246,7 @@ fn dense_supports_approach_the_winkler_beam() {
             e05 < 3e-4,
             "{model:?}: L = 0.05 m differs from the Winkler beam by {e05:.2e} of |G_W(0)| at {f05:.0} Hz"
         );
-        assert!(
-            e10 / e05 > 8.0,
-            "{model:?}: halving L reduced the discreteness error only {:.2}×",
-            e10 / e05
-        );
+        assert!(e10 / e05 > 8.0, "{model:?}: halving L reduced the discreteness error only {:.2}×", e10 / e05);
     }
 }
 
@@ -308,22 +285,14 @@ fn low_frequency_receptance_equals_static_discrete_support_beam() {
         stat.support.pad_loss_factor = 0.0;
         stat.support.ballast_loss_factor = 0.0;
         let fe = |ne: usize| {
-            let t = FiniteTrack {
-                bays: 150,
-                elements_per_bay: ne,
-                absorb_bays: 0,
-                absorb_loss: 0.0,
-            };
+            let t = FiniteTrack { bays: 150, elements_per_bay: ne, absorb_bays: 0, absorb_loss: 0.0 };
             let a = t.receptances(&stat, 0.0, &[0.0], &[0.0])[0][0];
             let b = t.receptances(&stat, 0.0, &[0.5 * L], &[0.5 * L])[0][0];
             (a, b)
         };
         let (s2, m2) = fe(2);
         let (s8, m8) = fe(8);
-        assert!(
-            (s2 - s8).norm() / s8.norm() < 1e-9 && (m2 - m8).norm() / m8.norm() < 1e-9,
-            "static FE not exact"
-        );
+        assert!((s2 - s8).norm() / s8.norm() < 1e-9 && (m2 - m8).norm() / m8.norm() < 1e-9, "static FE not exact");
 
         let ei = p.rail.youngs_modulus_pa * p.rail.moment_of_inertia_m4;
         let k_static = kp * p.support.ballast_stiffness_n_m / (kp + p.support.ballast_stiffness_n_m);
@@ -335,22 +304,10 @@ fn low_frequency_receptance_equals_static_discrete_support_beam() {
             "K_p = {kp:e}: 0.5 Hz sleeper {:.5e} vs static {:.5e} ({e_s:.1e}); mid-span {:.5e} vs {:.5e} ({e_m:.1e}); Winkler {w:.5e} (βL = {:.3}; sleeper/W = {:.3}, mid/W = {:.3})",
             g_sleeper.norm(), s8.re, g_mid.norm(), m8.re, beta * L, s8.re / w, m8.re / w
         );
-        assert!(
-            e_s < 2e-4,
-            "K_p = {kp:e}: above-sleeper receptance at 0.5 Hz {g_sleeper} vs static {s8}"
-        );
-        assert!(
-            e_m < 2e-4,
-            "K_p = {kp:e}: mid-span receptance at 0.5 Hz {g_mid} vs static {m8}"
-        );
-        assert!(
-            s8.re < w && m8.re > w,
-            "the Winkler value should lie between the sleeper and mid-span values"
-        );
-        assert!(
-            (s8.re / w - 1.0).abs() < 0.05 && (m8.re / w - 1.0).abs() < 0.05,
-            "Winkler value {w} vs {s8}, {m8}"
-        );
+        assert!(e_s < 2e-4, "K_p = {kp:e}: above-sleeper receptance at 0.5 Hz {g_sleeper} vs static {s8}");
+        assert!(e_m < 2e-4, "K_p = {kp:e}: mid-span receptance at 0.5 Hz {g_mid} vs static {m8}");
+        assert!(s8.re < w && m8.re > w, "the Winkler value should lie between the sleeper and mid-span values");
+        assert!((s8.re / w - 1.0).abs() < 0.05 && (m8.re / w - 1.0).abs() < 0.05, "Winkler value {w} vs {s8}, {m8}");
     }
     // Dense supports: the Winkler static value itself.
     for model in both_laws() {
@@ -391,17 +348,11 @@ fn pinned_pinned_frequency_matches_closed_form_and_rigid_support_peak() {
     let f_pp = PI / (2.0 * L * L) * (ei / p.rail.mass_per_length_kg_m).sqrt();
     assert!((f_pp - 1110.0).abs() < 1.0, "closed form {f_pp}");
     let est = Track::new(&p).pinned_pinned_estimate_hz();
-    assert!(
-        (est / f_pp - 1.0).abs() < 1e-12,
-        "pinned_pinned_estimate_hz = {est} vs {f_pp}"
-    );
+    assert!((est / f_pp - 1.0).abs() < 1e-12, "pinned_pinned_estimate_hz = {est} vs {f_pp}");
     let mut q = p.clone();
     q.support.spacing_m = 0.5;
     let est_q = Track::new(&q).pinned_pinned_estimate_hz();
-    assert!(
-        (est_q / (f_pp * 0.36 / 0.25) - 1.0).abs() < 1e-12,
-        "f_pp must scale as 1/L²: {est_q}"
-    );
+    assert!((est_q / (f_pp * 0.36 / 0.25) - 1.0).abs() < 1e-12, "f_pp must scale as 1/L²: {est_q}");
 
     for model in both_laws() {
         let mut r = p.clone();
@@ -411,24 +362,15 @@ fn pinned_pinned_frequency_matches_closed_form_and_rigid_support_peak() {
         let freqs: Vec<f64> = (0..=400).map(|i| 1010.0 + 0.5 * i as f64).collect();
         let slice = Track::new(&r).receptance_slice(&freqs);
         let imax = (0..freqs.len())
-            .max_by(|&a, &b| {
-                slice.receptance_midspan_m_per_n[a].total_cmp(&slice.receptance_midspan_m_per_n[b])
-            })
+            .max_by(|&a, &b| slice.receptance_midspan_m_per_n[a].total_cmp(&slice.receptance_midspan_m_per_n[b]))
             .unwrap();
         let f_grid = freqs[imax];
         let track = Track::new(&r);
-        let f_peak = golden_max(f_grid - 0.5, f_grid + 0.5, 30, |f| {
-            track.at(f).floquet(0).green(0.5 * L, 0.5 * L).norm()
-        });
+        let f_peak =
+            golden_max(f_grid - 0.5, f_grid + 0.5, 30, |f| track.at(f).floquet(0).green(0.5 * L, 0.5 * L).norm());
         println!("{model:?}, rigid-like supports: mid-span peak {f_peak:.3} Hz (slice grid {f_grid} Hz) vs f_pp {f_pp:.3} Hz ({:+.2e})", f_peak / f_pp - 1.0);
-        assert!(
-            (f_grid / f_pp - 1.0).abs() < 1e-3,
-            "{model:?}: slice peak {f_grid} Hz vs f_pp {f_pp} Hz"
-        );
-        assert!(
-            (f_peak / f_pp - 1.0).abs() < 5e-4,
-            "{model:?}: peak {f_peak} Hz vs f_pp {f_pp} Hz"
-        );
+        assert!((f_grid / f_pp - 1.0).abs() < 1e-3, "{model:?}: slice peak {f_grid} Hz vs f_pp {f_pp} Hz");
+        assert!((f_peak / f_pp - 1.0).abs() < 5e-4, "{model:?}: peak {f_peak} Hz vs f_pp {f_pp} Hz");
     }
 }
 
@@ -534,8 +476,7 @@ fn far_field_bay_ratio_and_decay_slope_match_least_attenuated_wave() {
                     }
                     let bound = (-(n as f64) * gap).exp();
                     if bound < 1e-3 {
-                        let ratio =
-                            table.green((n + 1) as f64 * L + s, x0) / table.green(n as f64 * L + s, x0);
+                        let ratio = table.green((n + 1) as f64 * L + s, x0) / table.green(n as f64 * L + s, x0);
                         let want = (-g[0]).exp();
                         let e = (ratio - want).norm() / want.norm();
                         worst_ratio = worst_ratio.max(e);
@@ -596,22 +537,14 @@ fn propagation_constants_match_bay_transfer_matrix_eigenvalues() {
             let track = Track::new(&p);
             for &f in &log_frequencies(20.0, 5000.0, 60) {
                 let g = track.at(f).propagation_constants();
-                assert!(
-                    g[0].re >= 0.0 && g[1].re >= g[0].re,
-                    "{model:?} {f} Hz: {g:?} not ordered / not decaying"
-                );
+                assert!(g[0].re >= 0.0 && g[1].re >= g[0].re, "{model:?} {f} Hz: {g:?} not ordered / not decaying");
                 let got = [g[0].cosh(), g[1].cosh()];
                 let want = Reference::new(&p, f).cosh_gammas();
-                let e_direct =
-                    (got[0] - want[0]).norm() / want[0].norm() + (got[1] - want[1]).norm() / want[1].norm();
-                let e_swap =
-                    (got[0] - want[1]).norm() / want[1].norm() + (got[1] - want[0]).norm() / want[0].norm();
+                let e_direct = (got[0] - want[0]).norm() / want[0].norm() + (got[1] - want[1]).norm() / want[1].norm();
+                let e_swap = (got[0] - want[1]).norm() / want[1].norm() + (got[1] - want[0]).norm() / want[0].norm();
                 let e = e_direct.min(e_swap);
                 worst = worst.max(e);
-                assert!(
-                    e < 1e-9,
-                    "{model:?} K_p {kp:e} {f:.1} Hz: cosh γ = {got:?}, transfer matrix {want:?}"
-                );
+                assert!(e < 1e-9, "{model:?} K_p {kp:e} {f:.1} Hz: cosh γ = {got:?}, transfer matrix {want:?}");
                 // And Re γ ordering against the reference's own γ.
                 let mut gr = [acosh_decaying(want[0]), acosh_decaying(want[1])];
                 if gr[1].re < gr[0].re {

@@ -26,8 +26,10 @@ fn default_contact() -> HertzContact {
 
 /// 8-point Gauss–Legendre on [a, b].
 fn gl8(f: &dyn Fn(f64) -> f64, a: f64, b: f64) -> f64 {
-    const X: [f64; 4] = [0.183_434_642_495_649_8, 0.525_532_409_916_329, 0.796_666_477_413_626_7, 0.960_289_856_497_536_3];
-    const W: [f64; 4] = [0.362_683_783_378_362, 0.313_706_645_877_887_3, 0.222_381_034_453_374_5, 0.101_228_536_290_376_3];
+    const X: [f64; 4] =
+        [0.183_434_642_495_649_8, 0.525_532_409_916_329, 0.796_666_477_413_626_7, 0.960_289_856_497_536_3];
+    const W: [f64; 4] =
+        [0.362_683_783_378_362, 0.313_706_645_877_887_3, 0.222_381_034_453_374_5, 0.101_228_536_290_376_3];
     let (c, h) = (0.5 * (a + b), 0.5 * (b - a));
     h * X.iter().zip(&W).map(|(x, w)| w * (f(c - h * x) + f(c + h * x))).sum::<f64>()
 }
@@ -173,7 +175,11 @@ fn contact_step_converges_for_any_compliance_and_matches_bisection() {
                 let s = c.solve_step(d_free, alpha, guess, tol, 30).unwrap();
                 let reference = bisect_step(&c, d_free, alpha);
                 assert!(s.in_contact);
-                assert!((s.force_n - reference).abs() <= 2.0 * tol, "α {alpha} δ {d_free}: {} vs {reference}", s.force_n);
+                assert!(
+                    (s.force_n - reference).abs() <= 2.0 * tol,
+                    "α {alpha} δ {d_free}: {} vs {reference}",
+                    s.force_n
+                );
                 assert!((s.compression_m - (d_free - alpha * s.force_n)).abs() <= alpha * 2.0 * tol + 1e-9 * d_free);
                 max_it = max_it.max(s.iterations);
             }
@@ -385,7 +391,9 @@ fn fft_of_rotating_irf_matches_rotating_receptance() {
         let err = (buf[k] + correction(2.0 * PI * f) - h).norm() / h.norm();
         worst = worst.max(err);
     }
-    println!("FFT of rotating IRF vs receptance: worst relative error {worst:e} ({worst_raw:e} before the endpoint terms)");
+    println!(
+        "FFT of rotating IRF vs receptance: worst relative error {worst:e} ({worst_raw:e} before the endpoint terms)"
+    );
     assert!(worst < 1e-7);
 }
 
@@ -456,8 +464,16 @@ fn iso3095_spectrum_is_the_model_table_with_offset() {
     let l = b.levels_db();
     assert_eq!(w.len(), 35);
     let want = [
-        (2000.0, 20.1), (400.0, 20.1), (315.0, 18.0), (100.0, 7.9), (31.5, -2.0), (10.0, -5.0), (3.15, -8.0),
-        (2.5, -8.6), (1.0, -11.0), (0.8, -11.0),
+        (2000.0, 20.1),
+        (400.0, 20.1),
+        (315.0, 18.0),
+        (100.0, 7.9),
+        (31.5, -2.0),
+        (10.0, -5.0),
+        (3.15, -8.0),
+        (2.5, -8.6),
+        (1.0, -11.0),
+        (0.8, -11.0),
     ];
     for (wl, lev) in want {
         let i = w.iter().position(|x| *x == wl).unwrap();
@@ -550,7 +566,9 @@ fn band_mean_square_is_spread_evenly_over_the_band() {
 fn frequency_psd_is_wavenumber_psd_over_speed() {
     let c = default_contact();
     let a = c.ellipse(P).half_length_along_rail_m;
-    for filter in [ContactFilter::None, ContactFilter::Cnossos { wheel_load_n: P }, ContactFilter::Analytic { half_length_m: a }] {
+    for filter in
+        [ContactFilter::None, ContactFilter::Cnossos { wheel_load_n: P }, ContactFilter::Analytic { half_length_m: a }]
+    {
         let psd = RoughnessPsd::new(&RoughnessBands::iso3095(3.0), filter);
         for mm in [1000.0, 63.0, 20.0] {
             let b = wavenumber_band(wavenumber_band_index(mm).unwrap());
@@ -576,7 +594,11 @@ fn synthesised_profile_reproduces_target_band_levels_within_half_db() {
     let c = default_contact();
     let a = c.ellipse(P).half_length_along_rail_m;
     for samples in [1usize << 12, 1 << 14, 1 << 17] {
-        for filter in [ContactFilter::None, ContactFilter::Cnossos { wheel_load_n: P }, ContactFilter::Analytic { half_length_m: a }] {
+        for filter in [
+            ContactFilter::None,
+            ContactFilter::Cnossos { wheel_load_n: P },
+            ContactFilter::Analytic { half_length_m: a },
+        ] {
             let psd = RoughnessPsd::new(&RoughnessBands::iso3095(3.0), filter);
             let prof = psd.synthesize(dx(), samples, 7).unwrap();
             assert_eq!(prof.samples_m.len(), samples);

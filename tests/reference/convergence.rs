@@ -27,11 +27,13 @@ fn force_bands(p: &Params) -> Vec<(f64, f64)> {
 }
 
 fn worst(a: &[(f64, f64)], b: &[(f64, f64)], fmax: f64) -> (f64, f64) {
-    a.iter()
-        .zip(b)
-        .filter(|(x, _)| x.0 <= fmax)
-        .map(|(x, y)| (x.0, (x.1 - y.1).abs()))
-        .fold((0.0, 0.0), |acc, v| if v.1 > acc.1 { v } else { acc })
+    a.iter().zip(b).filter(|(x, _)| x.0 <= fmax).map(|(x, y)| (x.0, (x.1 - y.1).abs())).fold((0.0, 0.0), |acc, v| {
+        if v.1 > acc.1 {
+            v
+        } else {
+            acc
+        }
+    })
 }
 
 /// Halving Δt (256 instead of 128 steps per bay; the roughness is the same realisation because its

@@ -27,15 +27,13 @@
 //! stationary kernel's sampling (17.8–20.7 kHz here): it is smaller where the time grid is finer, and
 //! at 300 km/h with `steps_per_bay` = 256 (35.6 kHz) every band is within 0.003 dB.
 
-
-
 use crate::common::*;
 use rollnoise::model::Model;
 use rollnoise::params::{DampingModel, Params};
 use rollnoise::pipeline::simulate;
 use rollnoise::spectrum::{band_mean_squares, level_db, third_octave_bands, Quantity};
-use rollnoise::workspace::Workspace;
 use rollnoise::wheel::point_receptance;
+use rollnoise::workspace::Workspace;
 use std::f64::consts::PI;
 use std::time::Instant;
 
@@ -167,7 +165,10 @@ fn check_case(speed_kmh: f64, spacing_m: f64, rigid_wheel: bool) {
         .filter(|r| (r.rollnoise_db - r.fe_db).is_nan() || (r.rollnoise_db - r.fe_db).abs() > TOLERANCE_DB)
         .map(|r| format!("{} Hz: {:+.3} dB", r.nominal_hz, r.rollnoise_db - r.fe_db))
         .collect();
-    assert!(failures.is_empty(), "model (a) differs from the finite track by more than {TOLERANCE_DB} dB: {failures:?}");
+    assert!(
+        failures.is_empty(),
+        "model (a) differs from the finite track by more than {TOLERANCE_DB} dB: {failures:?}"
+    );
 }
 
 /// Table 1 at 300 km/h (elastic wheel). Measured: ≤ 0.031 dB (5 kHz; ≤ 0.001 dB below 1 kHz).
@@ -223,7 +224,9 @@ fn finite_track_reference_is_converged_at_0_8_m_spacing() {
     let p = case_params(300.0, 0.8, false);
     let fine = FiniteTrack { elements_per_bay: 32, ..FE };
     let longer = FiniteTrack { bays: 600, ..FE };
-    let level = |track: &FiniteTrack, f: f64| 10.0 * model_a_force_psd(&p, f, bay_means(&fe_point_receptances(track, &p, f)).0).log10();
+    let level = |track: &FiniteTrack, f: f64| {
+        10.0 * model_a_force_psd(&p, f, bay_means(&fe_point_receptances(track, &p, f)).0).log10()
+    };
     let mut worst = [0.0f64; 2];
     for &f in &log_frequencies(50.0, 5600.0, 24) {
         let base = level(&FE, f);

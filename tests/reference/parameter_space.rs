@@ -126,7 +126,9 @@ fn a_run_after_another_equals_a_fresh_run_bit_for_bit() {
     pairs.push((fast, slow));
     let bad: Vec<String> = parallel(&pairs, |(a, b)| {
         // The report holds no timings: equal runs serialise to the same bytes.
-        let json = |r: Result<_, rollnoise::Error>| r.map(|(r, _)| serde_json::to_string(&r).unwrap()).map_err(|e| e.to_string());
+        let json = |r: Result<_, rollnoise::Error>| {
+            r.map(|(r, _)| serde_json::to_string(&r).unwrap()).map_err(|e| e.to_string())
+        };
         let mut workspace = Workspace::new();
         let _ = simulate(a, &mut workspace, &mut |_, _| true);
         let after = json(simulate(b, &mut workspace, &mut |_, _| true));

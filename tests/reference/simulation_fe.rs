@@ -52,13 +52,12 @@
 // Native only: for wasm32 (`wasm-pack test`, scripts/test-wasm.sh) this file compiles to nothing;
 // the browser tests are tests/wasm.rs.
 #![cfg(not(target_arch = "wasm32"))]
-
 // Index loops over banded storage read better than iterator chains here.
 #![allow(clippy::needless_range_loop)]
 
 use num_complex::Complex64;
-use rollnoise::model::Model;
 use rollnoise::contact::HertzContact;
+use rollnoise::model::Model;
 use rollnoise::params::{DampingModel, Params};
 use rollnoise::simulation::run;
 use rollnoise::track::moving::{MovingIrfKey, MovingIrfTable};
@@ -76,7 +75,14 @@ type C = Complex64;
 // ---------------------------------------------------------------------------------------------------
 
 trait Scalar:
-    Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> + Div<Output = Self> + AddAssign + SubAssign + From<f64>
+    Copy
+    + Add<Output = Self>
+    + Sub<Output = Self>
+    + Mul<Output = Self>
+    + Div<Output = Self>
+    + AddAssign
+    + SubAssign
+    + From<f64>
 {
 }
 impl Scalar for f64 {}
@@ -349,8 +355,13 @@ struct FeHistory {
 }
 
 fn hertz(p: &Params) -> HertzContact {
-    HertzContact::new(p.contact.youngs_modulus_pa, p.contact.poisson_ratio, p.wheel.radius_m, p.contact.rail_head_radius_m)
-        .unwrap()
+    HertzContact::new(
+        p.contact.youngs_modulus_pa,
+        p.contact.poisson_ratio,
+        p.wheel.radius_m,
+        p.contact.rail_head_radius_m,
+    )
+    .unwrap()
 }
 
 fn fe_run(p: &Params, cfg: &FeRun) -> FeHistory {
@@ -520,7 +531,14 @@ const RECORDED_BAYS: usize = 20;
 /// 37.5 mm; the element-passing frequency v/l_e is then harmonic 16, outside the compared range), the
 /// wheel starting above sleeper 45 and rolling 55 bays (both rail ends ≥ 45 bays = 27 m away).
 fn cfg(steps_per_bay: usize) -> FeRun {
-    FeRun { bays: 150, elements_per_bay: 16, steps_per_bay, start_bay: 45, run_in_bays: RUN_IN_BAYS, recorded_bays: RECORDED_BAYS }
+    FeRun {
+        bays: 150,
+        elements_per_bay: 16,
+        steps_per_bay,
+        start_bay: 45,
+        run_in_bays: RUN_IN_BAYS,
+        recorded_bays: RECORDED_BAYS,
+    }
 }
 
 /// The two reference FE runs, shared between tests (computed once).
@@ -618,12 +636,18 @@ fn rollnoise_run(p: &Params, table: &MovingIrfTable) -> rollnoise::simulation::H
 }
 
 /// rollnoise's loop on a smooth rail with `run_in_bays` discarded and `recorded_bays` recorded.
-fn rollnoise_run_bays(p: &Params, table: &MovingIrfTable, run_in_bays: usize, recorded_bays: usize) -> rollnoise::simulation::History {
+fn rollnoise_run_bays(
+    p: &Params,
+    table: &MovingIrfTable,
+    run_in_bays: usize,
+    recorded_bays: usize,
+) -> rollnoise::simulation::History {
     let s = table.key.steps_per_bay;
     assert_eq!(p.grid().steps_per_bay, s);
     assert!((table.key.time_step_s / (p.support.spacing_m / (p.speed_m_s * s as f64)) - 1.0).abs() < 1e-12);
     let rough = vec![0.0; (run_in_bays + recorded_bays) * s];
-    run(&Model::new(p).unwrap().with_rigid_wheel(), table, &rough, run_in_bays * s, recorded_bays * s, &mut |_| true).unwrap()
+    run(&Model::new(p).unwrap().with_rigid_wheel(), table, &rough, run_in_bays * s, recorded_bays * s, &mut |_| true)
+        .unwrap()
 }
 
 /// Print the per-harmonic table; return (harmonic, level difference dB, phase difference °).
@@ -640,7 +664,15 @@ fn compare_table_at(label: &str, f1: f64, rn: &[C], fe: &[C]) -> Vec<(usize, f64
         .map(|i| {
             let d = db(rn[i]) - db(fe[i]);
             let ph = (rn[i] / fe[i]).arg().to_degrees();
-            eprintln!("  {:1} {:8.1} {:16.3} {:17.3} {:+12.3} {:+12.2}", i + 1, (i + 1) as f64 * f1, db(rn[i]), db(fe[i]), d, ph);
+            eprintln!(
+                "  {:1} {:8.1} {:16.3} {:17.3} {:+12.3} {:+12.2}",
+                i + 1,
+                (i + 1) as f64 * f1,
+                db(rn[i]),
+                db(fe[i]),
+                d,
+                ph
+            );
             (i + 1, d, ph)
         })
         .collect()
@@ -694,7 +726,11 @@ fn fe_point_receptance_matches_exact_periodic_track() {
             let got = fe.point_receptance(f, (c.bays / 2) as f64 * l + xl);
             let d = db(got) - db(exact);
             let dphi = (got / exact).arg().to_degrees();
-            eprintln!("  {f:7.1} Hz  x/L = {frac:.4}: exact {:8.3} dB, FE {:8.3} dB, diff {d:+.4} dB, {dphi:+.3}°", db(exact), db(got));
+            eprintln!(
+                "  {f:7.1} Hz  x/L = {frac:.4}: exact {:8.3} dB, FE {:8.3} dB, diff {d:+.4} dB, {dphi:+.3}°",
+                db(exact),
+                db(got)
+            );
             assert!(d.abs() < 0.01 && dphi.abs() < 0.05, "{f} Hz, x/L = {frac}: {d} dB, {dphi}°");
             worst = worst.max(d.abs());
         }
@@ -716,7 +752,10 @@ fn fe_point_receptance_matches_exact_periodic_track() {
 fn fe_reference_is_converged_in_time_step_mesh_and_length() {
     let p = viscous_params();
     let (fe256, fe512) = (fe_harmonics(256), fe_harmonics(512));
-    eprintln!("FE Δt halving, 256 → 512 steps/bay (max Newton iterations per step {}):", fe_reference(512).max_newton_iterations);
+    eprintln!(
+        "FE Δt halving, 256 → 512 steps/bay (max Newton iterations per step {}):",
+        fe_reference(512).max_newton_iterations
+    );
     for n in 0..N_HARM {
         let d = db(fe512[n]) - db(fe256[n]);
         eprintln!("  n = {}: {:.3} → {:.3} dB ({d:+.4} dB)", n + 1, db(fe256[n]), db(fe512[n]));
@@ -770,7 +809,11 @@ fn loop_with_exact_lag0_weight_matches_fe_time_integration() {
     }
     let h = rollnoise_run(&p, &table);
     let rn = harmonics(&h.force_n, s, N_HARM);
-    let rows = compare_table("rollnoise (128 positions/bay, exact lag-0 weight) vs FE (512 steps/bay)", &rn, &fe_harmonics(512));
+    let rows = compare_table(
+        "rollnoise (128 positions/bay, exact lag-0 weight) vs FE (512 steps/bay)",
+        &rn,
+        &fe_harmonics(512),
+    );
     let dm = compare_mean_deflection(&h);
     assert!(dm.abs() < 1e-3, "mean rail deflection differs by {dm}");
     for (n, d, ph) in rows {
@@ -800,7 +843,8 @@ fn loop_with_kernel_as_built_matches_fe_time_integration() {
     );
     let h = rollnoise_run(&p, table);
     let rn = harmonics(&h.force_n, p.grid().steps_per_bay, N_HARM);
-    let rows = compare_table("rollnoise (128 positions/bay, kernel as built) vs FE (512 steps/bay)", &rn, &fe_harmonics(512));
+    let rows =
+        compare_table("rollnoise (128 positions/bay, kernel as built) vs FE (512 steps/bay)", &rn, &fe_harmonics(512));
     let dm = compare_mean_deflection(&h);
     assert!(dm.abs() < 1e-3, "mean rail deflection differs by {dm}");
     let failures: Vec<String> = rows
@@ -828,7 +872,11 @@ fn default_loop_matches_fe_time_integration() {
     let t = Instant::now();
     let table = MovingIrfTable::build(&MovingIrfKey::for_params(&p), &mut |_| true).unwrap();
     let h = rollnoise_run(&p, &table);
-    eprintln!("rollnoise, default {} positions/bay: table + loop {:.1} s", p.grid().irf_positions_per_bay, t.elapsed().as_secs_f64());
+    eprintln!(
+        "rollnoise, default {} positions/bay: table + loop {:.1} s",
+        p.grid().irf_positions_per_bay,
+        t.elapsed().as_secs_f64()
+    );
     let rn = harmonics(&h.force_n, p.grid().steps_per_bay, N_HARM);
     let fe = fe_harmonics(512);
     let rows = compare_table("rollnoise (default grid) vs FE (512 steps/bay)", &rn, &fe);
@@ -836,11 +884,8 @@ fn default_loop_matches_fe_time_integration() {
     let dm = compare_mean_deflection(&h);
     assert!(dm.abs() < 1e-2, "mean rail deflection differs by {dm}");
     assert!(top.is_finite());
-    let failures: Vec<String> = rows
-        .iter()
-        .filter(|(_, d, _)| d.abs() > 0.2)
-        .map(|(n, d, _)| format!("harmonic {n}: {d:+.3} dB"))
-        .collect();
+    let failures: Vec<String> =
+        rows.iter().filter(|(_, d, _)| d.abs() > 0.2).map(|(n, d, _)| format!("harmonic {n}: {d:+.3} dB")).collect();
     assert!(failures.is_empty(), "harmonics disagree: {failures:?}");
 }
 
@@ -1010,20 +1055,33 @@ fn fe_reference_is_converged_at_other_speeds_and_spacings() {
         let coarse = harmonics(&fe_run(&p, &case_cfg(&p, 256)).force_n, 256, N_HARM);
         let el = t.elapsed().as_secs_f64();
         let fine = harmonics(&case_fe_reference(i).force_n, CASE_FE_STEPS_PER_BAY, N_HARM);
-        check(format!("{}: FE 256 vs {CASE_FE_STEPS_PER_BAY} steps/bay ({el:.1} s)", case_label(i)), &coarse, &fine, 0.02);
+        check(
+            format!("{}: FE 256 vs {CASE_FE_STEPS_PER_BAY} steps/bay ({el:.1} s)", case_label(i)),
+            &coarse,
+            &fine,
+            0.02,
+        );
         let mut variants = Vec::new();
         if CASES[i].0 > 300.0 || CASES[i].1 > 0.7 {
             variants.push(("32 elements/bay", FeRun { elements_per_bay: 32, ..case_cfg(&p, 256) }));
         }
         if CASES[i].0 < 100.0 {
             let c = case_cfg(&p, 256);
-            variants.push(("90 bays of margin", FeRun { bays: c.bays + 2 * CASE_MARGIN_BAYS, start_bay: 2 * CASE_MARGIN_BAYS, ..c }));
+            variants.push((
+                "90 bays of margin",
+                FeRun { bays: c.bays + 2 * CASE_MARGIN_BAYS, start_bay: 2 * CASE_MARGIN_BAYS, ..c },
+            ));
         }
         for (what, c) in variants {
             let t = Instant::now();
             let a = harmonics(&fe_run(&p, &c).force_n, 256, N_HARM);
             let el = t.elapsed().as_secs_f64();
-            check(format!("{}: FE {what} vs 16 elements/bay, 45 bays (256 steps/bay; {el:.1} s)", case_label(i)), &a, &coarse, 0.01);
+            check(
+                format!("{}: FE {what} vs 16 elements/bay, 45 bays (256 steps/bay; {el:.1} s)", case_label(i)),
+                &a,
+                &coarse,
+                0.01,
+            );
         }
     }
     assert!(failures.is_empty(), "FE reference not converged: {failures:?}");

@@ -20,19 +20,12 @@
 // the browser tests are tests/wasm.rs.
 #![cfg(not(target_arch = "wasm32"))]
 
-
-
 use crate::common::*;
 use rollnoise::params::{DampingModel, Params};
 use rollnoise::track::Track;
 
 /// The finite track used as the reference.
-const FE: FiniteTrack = FiniteTrack {
-    bays: 400,
-    elements_per_bay: 16,
-    absorb_bays: 40,
-    absorb_loss: 1.0,
-};
+const FE: FiniteTrack = FiniteTrack { bays: 400, elements_per_bay: 16, absorb_bays: 40, absorb_loss: 1.0 };
 
 /// Sleeper spacing of Table 1 (m); all cases keep it.
 const L: f64 = 0.6;
@@ -124,10 +117,7 @@ fn point_and_transfer_receptances_match_finite_track_within_five_hundredths_db()
                     worst.0, worst.1, worst_complex.0, worst_complex.1
                 );
                 if worst.0.abs() > LEVEL_TOLERANCE_DB {
-                    failures.push(format!(
-                        "{case}, {sname}, {off:+} bays: {:+.4} dB at {:.0} Hz",
-                        worst.0, worst.1
-                    ));
+                    failures.push(format!("{case}, {sname}, {off:+} bays: {:+.4} dB at {:.0} Hz", worst.0, worst.1));
                 }
                 if worst_complex.0 > COMPLEX_TOLERANCE {
                     failures.push(format!(
@@ -164,20 +154,18 @@ fn receptance_peak_frequencies_match_finite_track_within_half_percent() {
     for (case, p) in cases() {
         let track = Track::new(&p);
         for (sname, x0) in SOURCES {
-            let coarse: Vec<f64> = freqs
-                .iter()
-                .map(|&f| db(track.at(f).floquet(0).green(x0, x0)))
-                .collect();
+            let coarse: Vec<f64> = freqs.iter().map(|&f| db(track.at(f).floquet(0).green(x0, x0))).collect();
             for i in local_maxima(&coarse) {
                 let f_floquet = refine_peak(&freqs, i, |f| db(track.at(f).floquet(0).green(x0, x0)));
                 let f_fe = refine_peak(&freqs, i, |f| db(FE.receptances(&p, f, &[x0], &[x0])[0][0]));
                 let rel = f_fe / f_floquet - 1.0;
-                println!("{case}, {sname} point receptance peak: Floquet {f_floquet:.2} Hz, FE {f_fe:.2} Hz ({:+.2e})", rel);
+                println!(
+                    "{case}, {sname} point receptance peak: Floquet {f_floquet:.2} Hz, FE {f_fe:.2} Hz ({:+.2e})",
+                    rel
+                );
                 checked += 1;
                 if rel.abs() > PEAK_TOLERANCE {
-                    failures.push(format!(
-                        "{case}, {sname}: Floquet {f_floquet:.2} Hz vs FE {f_fe:.2} Hz"
-                    ));
+                    failures.push(format!("{case}, {sname}: Floquet {f_floquet:.2} Hz vs FE {f_fe:.2} Hz"));
                 }
             }
         }
@@ -185,11 +173,7 @@ fn receptance_peak_frequencies_match_finite_track_within_half_percent() {
     // Every case has at least the pad resonance in both receptances and the pinned–pinned peak at
     // mid-span, so fewer than 3 peaks per case would mean the curves lost their structure.
     assert!(checked >= 12, "only {checked} peaks found");
-    assert!(
-        failures.is_empty(),
-        "peak frequencies differ by more than 0.5 %:\n{}",
-        failures.join("\n")
-    );
+    assert!(failures.is_empty(), "peak frequencies differ by more than 0.5 %:\n{}", failures.join("\n"));
 }
 
 /// The pinned–pinned peak (docs/theory.md §1, §12.4): located on the crate's own receptance slice within
@@ -204,21 +188,18 @@ fn pinned_pinned_peak_near_1110_hz_matches_finite_track_and_stands_above_the_sle
         // 1 Hz steps from 900 to 1400 Hz: grid resolution < 0.1 %.
         let freqs: Vec<f64> = (0..=500).map(|i| 900.0 + i as f64).collect();
         let slice = track.receptance_slice(&freqs);
-        let (imax, _) = slice
-            .receptance_midspan_m_per_n
-            .iter()
-            .enumerate()
-            .fold((0, 0.0), |acc, (i, &v)| if v > acc.1 { (i, v) } else { acc });
-        assert!(
-            imax > 0 && imax < freqs.len() - 1,
-            "{case}: mid-span maximum at the edge of 900–1400 Hz"
-        );
+        let (imax, _) =
+            slice
+                .receptance_midspan_m_per_n
+                .iter()
+                .enumerate()
+                .fold((0, 0.0), |acc, (i, &v)| if v > acc.1 { (i, v) } else { acc });
+        assert!(imax > 0 && imax < freqs.len() - 1, "{case}: mid-span maximum at the edge of 900–1400 Hz");
         let f_pp = freqs[imax];
         let f_fe = golden_max(freqs[imax] - 2.0, freqs[imax] + 2.0, 25, |f| {
             db(FE.receptances(&p, f, &[0.5 * L], &[0.5 * L])[0][0])
         });
-        let gap_db =
-            20.0 * (slice.receptance_midspan_m_per_n[imax] / slice.receptance_sleeper_m_per_n[imax]).log10();
+        let gap_db = 20.0 * (slice.receptance_midspan_m_per_n[imax] / slice.receptance_sleeper_m_per_n[imax]).log10();
         println!("{case}: f_pp (slice, 1 Hz grid) = {f_pp:.0} Hz, FE peak {f_fe:.2} Hz ({:+.2e}); mid-span − sleeper = {gap_db:.1} dB", f_fe / f_pp - 1.0);
         if (f_pp / 1110.0 - 1.0).abs() > 0.05 {
             failures.push(format!("{case}: f_pp = {f_pp} Hz not within 5 % of 1110 Hz"));
@@ -228,9 +209,7 @@ fn pinned_pinned_peak_near_1110_hz_matches_finite_track_and_stands_above_the_sle
             failures.push(format!("{case}: f_pp = {f_pp} Hz vs FE {f_fe:.2} Hz"));
         }
         if gap_db <= 10.0 {
-            failures.push(format!(
-                "{case}: mid-span only {gap_db:.1} dB above the sleeper receptance at f_pp"
-            ));
+            failures.push(format!("{case}: mid-span only {gap_db:.1} dB above the sleeper receptance at f_pp"));
         }
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
@@ -243,14 +222,8 @@ fn pinned_pinned_peak_near_1110_hz_matches_finite_track_and_stands_above_the_sle
 /// bays changes nothing (< 0.002 dB: reflections from the ends are negligible).
 #[test]
 fn finite_track_is_long_enough_and_fine_enough() {
-    let coarse = FiniteTrack {
-        elements_per_bay: 8,
-        ..FE
-    };
-    let fine = FiniteTrack {
-        elements_per_bay: 32,
-        ..FE
-    };
+    let coarse = FiniteTrack { elements_per_bay: 8, ..FE };
+    let fine = FiniteTrack { elements_per_bay: 32, ..FE };
     let longer = FiniteTrack { bays: 600, ..FE };
     let mut worst = [0.0f64; 3]; // |8−16|, |16−32|, |400−600 bays|
     for (case, p) in cases() {
@@ -279,22 +252,9 @@ fn finite_track_is_long_enough_and_fine_enough() {
             worst[k] = worst[k].max(case_worst[k]);
         }
     }
-    assert!(
-        worst[1] < 0.02,
-        "16 → 32 elements per bay changes the receptance by {:.3} dB",
-        worst[1]
-    );
-    assert!(
-        worst[0] > 8.0 * worst[1],
-        "element convergence is not h⁴-like: {:.2e} vs {:.2e} dB",
-        worst[0],
-        worst[1]
-    );
-    assert!(
-        worst[2] < 0.002,
-        "400 → 600 bays changes the receptance by {:.4} dB",
-        worst[2]
-    );
+    assert!(worst[1] < 0.02, "16 → 32 elements per bay changes the receptance by {:.3} dB", worst[1]);
+    assert!(worst[0] > 8.0 * worst[1], "element convergence is not h⁴-like: {:.2e} vs {:.2e} dB", worst[0], worst[1]);
+    assert!(worst[2] < 0.002, "400 → 600 bays changes the receptance by {:.4} dB", worst[2]);
 }
 
 /// The finite track's own bay-to-bay ratio of the transfer receptance far from the source tends to
@@ -319,10 +279,7 @@ fn least_attenuated_propagation_constant_matches_finite_track_bay_ratio() {
             let want = (-g[0]).exp();
             let rel = (ratio - want).norm() / want.norm();
             println!("{case}, {f} Hz: γ1 = {:.5}, FE ratio rel. error {rel:.1e}", g[0]);
-            assert!(
-                rel < 1e-4,
-                "{case}, {f} Hz: FE bay ratio {ratio} vs e^(−γ1) = {want}"
-            );
+            assert!(rel < 1e-4, "{case}, {f} Hz: FE bay ratio {ratio} vs e^(−γ1) = {want}");
             checked += 1;
         }
     }
