@@ -13,6 +13,10 @@ export CHROMEDRIVER="${CHROMEDRIVER:-/usr/bin/chromedriver}"
 # wasm-bindgen-test-runner starts Chrome with --headless --no-sandbox --disable-dev-shm-usage itself
 # (so it runs as root); a webdriver.json in the repository root could add more arguments.
 export CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUNNER=wasm-bindgen-test-runner
+# The runner gives up when the page does not answer within this many seconds (default 20). A test is
+# synchronous wasm on the page's main thread; on a loaded 2-core machine loading the test module and
+# one test's computation took longer than 20 s once. This bounds a hang, it does not time the tests.
+export WASM_BINDGEN_TEST_TIMEOUT="${WASM_BINDGEN_TEST_TIMEOUT:-300}"
 
 echo "test-wasm: cargo test --release --no-run (every test target for wasm32, $WASM_PATH path)"
 if ! wasm_cargo test --release --no-run; then

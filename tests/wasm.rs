@@ -123,10 +123,6 @@ fn error_message(e: JsError) -> String {
     js_sys::Error::from(v).message().into()
 }
 
-fn db(r: f64) -> f64 {
-    20.0 * r.log10()
-}
-
 /// Table 1 with a short rolling run (the page's defaults otherwise).
 fn short_params() -> JsValue {
     let p = defaults().unwrap();
