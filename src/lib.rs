@@ -7,6 +7,30 @@
 //! The numerical core (`params`, `damping`, `track`, …) is plain Rust with no web dependency. The
 //! wasm boundary (`wasm`) is compiled for `wasm32` only; charts (`charts`) are generic over plotters'
 //! `DrawingBackend`, so the page draws them to canvas and the command line to SVG.
+//!
+//! The layers: [`params`] (validated inputs) → [`model`] (the components of one run: track, wheel,
+//! contact, roughness, grid) → [`simulation`] (the time-domain loop) and [`frequency_domain`] (the
+//! linear reference), side by side → [`pipeline`] (spectra, sound power, the report). The expensive
+//! rail kernels and ESD1 live in a [`workspace::Workspace`] that the caller owns and passes along.
+//!
+//! ```
+//! use rollnoise::model::Model;
+//! use rollnoise::workspace::{parts_to_recompute, Workspace};
+//! use rollnoise::Params;
+//!
+//! let p = Params::default(); // Table 1 of the paper, 300 km/h
+//! let model = Model::new(&p)?;
+//! assert_eq!(model.grid.steps_per_bay, 128); // 0.6 m bays, sampled at 17.8 kHz
+//! // A roughness change keeps the rail kernels; a pad change does not.
+//! let mut q = p.clone();
+//! q.roughness.offset_db = -10.0;
+//! assert!(!parts_to_recompute(&p, &q).track);
+//! q.support.pad_stiffness_n_m = 5e8;
+//! assert!(parts_to_recompute(&p, &q).track);
+//! // A new workspace holds nothing: the first run builds every table.
+//! assert!(Workspace::new().stale(&p).kernel_tables);
+//! # Ok::<(), rollnoise::Error>(())
+//! ```
 
 pub mod charts;
 pub mod contact;

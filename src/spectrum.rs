@@ -223,6 +223,13 @@ pub fn third_octave_index(frequency_hz: f64) -> Result<i32, SpectrumError> {
 /// The bands whose nominal centres run from `lowest_nominal_hz` to `highest_nominal_hz` inclusive
 /// (e.g. 50 Hz … 5 kHz for L_WA, docs/theory.md §7).
 ///
+/// ```
+/// let bands = rollnoise::spectrum::third_octave_bands(50.0, 5000.0).unwrap();
+/// assert_eq!(bands.len(), 21);
+/// assert_eq!((bands[0].nominal_hz, bands[20].nominal_hz), (50.0, 5000.0));
+/// assert!((bands[10].centre_hz - 501.19).abs() < 0.01); // exact base-10 centre of "500 Hz"
+/// ```
+///
 /// # Errors
 /// As [`third_octave_index`] for either end; the lower end above the upper.
 pub fn third_octave_bands(
@@ -370,6 +377,13 @@ pub fn band_mean_squares(
 ///
 /// f1 = 20.598997, f2 = 107.65265, f3 = 737.86223, f4 = 12194.217 Hz, A1000 = −2.000 dB
 /// (docs/theory.md §0.1). `A(1000) = 0.000`; at f = 0 the result is −∞. Negative f is treated as |f|.
+///
+/// ```
+/// use rollnoise::spectrum::a_weighting_db;
+/// assert!(a_weighting_db(1000.0).abs() < 1e-3);
+/// assert!((a_weighting_db(100.0) + 19.1).abs() < 0.05); // IEC 61672-1 table: −19.1 dB
+/// assert!((a_weighting_db(4000.0) - 1.0).abs() < 0.05); // +1.0 dB
+/// ```
 pub fn a_weighting_db(frequency_hz: f64) -> f64 {
     const F1: f64 = 20.598997;
     const F2: f64 = 107.65265;
