@@ -14,7 +14,7 @@
 //!
 //! Calibration (this machine, one core): the default run counts 1.5·10⁹ flops and takes 0.6 s, i.e.
 //! 2.5 Gflop/s; the estimate divides by 1 Gflop/s natively and 0.5 Gflop/s in the browser, so it
-//! over-estimates time by about 2.5× (a refusal is never a surprise). `tests/cost.rs` drives the
+//! over-estimates time by about 2.5× (a refusal is never a surprise). `tests/fast/cost.rs` drives the
 //! model to the ends of every grid setting's range and checks that the memory estimate covers the
 //! tables a run holds; `rollnoise bench` prints the measured times.
 

@@ -1,5 +1,5 @@
 //! Random parameter sets over the validated ranges, and the checks every run of one must pass: the
-//! property test in `tests/parameter_space.rs` draws a few hundred, `rollnoise fuzz --sets N` as many
+//! property test in `tests/reference/parameter_space.rs` draws a few hundred, `rollnoise fuzz --sets N` as many
 //! as asked (docs/theory.md §10.3).
 //!
 //! A set is drawn field by field: stiffnesses and other scale quantities log-uniformly between

@@ -9,7 +9,7 @@
 //!   load position then repeats every bay) and a multiple of the Q load positions (so that every
 //!   tabulated position is a step position): `S = Q ⌈SAMPLING_FACTOR · f_edge · (L/v) / Q⌉`,
 //!   `Δt = L/(vS)`. The time step therefore follows the frequency range, not the speed: at 300 km/h
-//!   and L = 0.6 m, S = 128 (Δt = 56 µs, 17.8 kHz); at 40 km/h, S = 928 (16.9 kHz).
+//!   and L = 0.6 m, S = 128 (Δt = 56 µs, 17.8 kHz); at 40 km/h, S = 928 (17.2 kHz).
 //! - **Load positions.** The kernel is tabulated at Q positions per bay and interpolated
 //!   trigonometrically in between: Q = 32 resolves the kernel's spatial harmonics (it varies over a
 //!   bay like the rail's standing-wave pattern, whose harmonics fall as n⁻⁴ beyond a few), at any
@@ -24,8 +24,9 @@ use crate::params::{ParamError, Params};
 
 /// Nominal centre of the highest analysed third-octave band (Hz).
 pub const TOP_BAND_NOMINAL_HZ: f64 = 5000.0;
-/// Sampling rate over the top band's upper edge: 3 gives ≈ 16.9 kHz; the step-halving tests
-/// (`tests/convergence.rs`) show third-octave force levels within 0.1 dB of a twice finer grid.
+/// Sampling rate over the top band's upper edge: 3 gives ≥ 16.9 kHz; the step-halving test
+/// (`tests/reference/convergence.rs`) holds third-octave force levels within 0.5 dB of a twice finer
+/// grid below 3 kHz.
 pub const SAMPLING_FACTOR: f64 = 3.0;
 /// Smallest sampling rate an explicit `simulation.steps_per_bay` may give, as a multiple of the top
 /// band edge: 2 (Nyquist at the band edge), below which the top bands could not be computed at all.

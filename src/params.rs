@@ -107,17 +107,18 @@ pub struct SimulationParams {
     pub steps_per_bay: Option<usize>,
     /// Load positions per bay at which the moving IRF is tabulated; the loop interpolates between
     /// them trigonometrically. `null`: 32 (the force harmonics up to f_pp ≈ 8 v/L then agree with a
-    /// direct finite-element time integration within 0.05 dB, `tests/simulation_fe.rs`).
+    /// direct finite-element time integration within 0.05 dB, `tests/reference/simulation_fe.rs`).
     pub irf_positions_per_bay: Option<usize>,
     /// Length of the moving impulse response (s). `null`: 0.05 s, doubled while the built kernel's
     /// tail has not decayed ([`crate::track::moving::MovingIrfTable::tail_fraction`]).
     pub irf_length_s: Option<f64>,
     /// Simulated rolling after the run-in (s); rounded up to whole bays. Default 1.0.
     pub duration_s: f64,
-    /// Bays discarded at the start (35 by default; `tests/simulation.rs` shows the result does not
+    /// Bays discarded at the start (35 by default; `tests/fast/simulation.rs` shows the result does not
     /// depend on it to 1e-4 P).
     pub run_in_bays: usize,
-    /// Welch segment length (samples): 4096 (4.1–4.3 Hz resolution at the automatic sampling rates).
+    /// Welch segment length (samples): 4096 (about 4.1–4.6 Hz resolution at the automatic sampling rates on 0.6 m bays, up to about 6 Hz for
+    /// short bays at high speed).
     pub welch_segment: usize,
     /// Frequency step of the inverse transform that builds the IRFs (Hz): its period 1/Δf must be at
     /// least twice the IRF length (≤ 1/(2·irf_length_s)). `null`: exactly 1/(2·irf_length_s).

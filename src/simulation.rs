@@ -83,7 +83,7 @@ impl RailKernel {
         // w(m; position p) by trigonometric interpolation between the tabulated load positions: the
         // kernel is periodic in ξ with period L, so the Q samples determine its harmonics up to
         // Q/2 exactly (linear interpolation would attenuate harmonic n by ≈ sinc²(n/Q): −1.8 dB at
-        // n = 4 for Q = 16; `tests/simulation_fe.rs`).
+        // n = 4 for Q = 16; `tests/reference/simulation_fe.rs`).
         let basis = trigonometric_interpolation(q_count, stride);
         let w = |p: usize, m: usize| -> f64 { basis[p].iter().zip(&table.weights).map(|(b, row)| b * row[m]).sum() };
         let rows = (0..steps)

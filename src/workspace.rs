@@ -5,7 +5,7 @@
 //! [`crate::pipeline::simulate`] and [`crate::track::report::track_report`]; a run that changes only
 //! roughness or wheel parameters finds both tables here. Every table is returned exactly when a
 //! fresh build would give it (each is stored with the key it was requested with), so a cached result
-//! is bit-identical to a fresh one (`tests/parameter_space.rs`). [`Workspace::stale`] and
+//! is bit-identical to a fresh one (`tests/reference/parameter_space.rs`). [`Workspace::stale`] and
 //! [`parts_to_recompute`] say, without computing, what a parameter change makes stale: the page asks
 //! them instead of re-implementing the keys.
 
@@ -19,7 +19,7 @@ use serde::{Deserialize, Serialize};
 /// Largest [`MovingIrfTable::tail_fraction`] accepted by the automatic grid: dropping the IRF's last
 /// quarter may change the band-RMS series compliance by at most 5 % (docs/theory.md §8.3). Table 1
 /// at 0.05 s: 2.6 % (and doubling the length changes its band force levels by ≤ 0.01 dB,
-/// `tests/convergence.rs`); 10 MN/m pads: 6.8 % at 0.05 s, 0.4 % at 0.1 s.
+/// `tests/reference/convergence.rs`); 10 MN/m pads: 6.8 % at 0.05 s, 0.4 % at 0.1 s.
 pub const MAX_TAIL_FRACTION: f64 = 5e-2;
 
 /// The Hertz compliance used in the decay check (m/N): that of the stiffest contact the accepted

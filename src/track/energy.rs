@@ -77,7 +77,7 @@ impl Track {
 /// Bay-averaged ESD1 (8 load positions) on a log grid of 480 points from 10 Hz to `fmax_hz` (1.6 %
 /// steps) refined around the pinned–pinned peaks n² f_pp, and its values at any frequency by linear
 /// interpolation of log ESD1 in log f (constant below 10 Hz, log–log extrapolation above the grid);
-/// `tests/pipeline.rs` checks the interpolation against direct evaluation (≤ 0.1 dB).
+/// `tests/fast/pipeline.rs` checks the interpolation against direct evaluation (≤ 0.1 dB).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Esd1Table {
     pub track: Track,

@@ -44,7 +44,8 @@ pub struct MovingIrfKey {
     pub track: Track,
     /// Speed v (m/s); 0 gives the stationary kernel at each load position.
     pub speed_m_s: f64,
-    /// Time steps per bay (`Δt = L/(v·steps)`; at v = 0 the Δt of `reference_speed_m_s`).
+    /// Time steps per bay (`Δt = L/(v·steps)`; for the stationary kernel, v = 0, the Δt of the moving kernel it
+    /// belongs to, divided by its oversampling).
     pub steps_per_bay: usize,
     /// Load positions per bay at which the kernel is tabulated (divides `steps_per_bay`).
     pub positions_per_bay: usize,
@@ -467,7 +468,7 @@ impl MovingIrfTable {
 /// The part of the causal lag-0 weights `2 Re ∫ G(ξ_q|ξ_q; f) K₊(f) df` above `1/Δt`, per tabulated
 /// position. Unlike the other lags (whose `sinc²` weight vanishes at 1/Δt) the one-sided hold kernel
 /// decays only like `i/(2πf)`, so stopping at 1/Δt leaves the instantaneous compliance ~2.5 % low
-/// (`tests/simulation_fe.rs`). Here: the trapezoidal rule on [1/Δt, 8/Δt] with steps ≤ 40 Hz (the
+/// (`tests/reference/simulation_fe.rs`). Here: the trapezoidal rule on [1/Δt, 8/Δt] with steps ≤ 40 Hz (the
 /// point at 1/Δt also carries the main grid's half step `df_main`), plus the remainder beyond
 /// `F = 8/Δt` from the free beam's asymptote `K₊ ≈ i/(2πf)`, `G ≈ G∞(0) ∝ f^{−3/2}`:
 /// `2 Re[i G∞(0; F)]/(3π)`.

@@ -6,7 +6,7 @@
 //!
 //! # Reference
 //! - α_r: the complex point receptance of the finite-element track of `tests/common` (400 bays, 16
-//!   Hermite elements per bay, absorbing end zones; the same model `tests/track_brute_force.rs` checks
+//!   Hermite elements per bay, absorbing end zones; the same model `tests/reference/track_brute_force.rs` checks
 //!   against the Floquet receptance to ≤ 0.005 dB), with the viscous laws `K(1 + iη f/f_ref)`,
 //!   averaged over the 16 element nodes of the centre bay (trapezoidal rule on the periodic
 //!   position dependence; the 8-node average is printed alongside to show that the quadrature is
@@ -37,7 +37,7 @@ use rollnoise::workspace::Workspace;
 use std::f64::consts::PI;
 use std::time::Instant;
 
-/// The finite track used as the reference (as in `tests/track_brute_force.rs`).
+/// The finite track used as the reference (as in `tests/reference/track_brute_force.rs`).
 const FE: FiniteTrack = FiniteTrack { bays: 400, elements_per_bay: 16, absorb_bays: 40, absorb_loss: 1.0 };
 
 /// Band-level tolerance (dB).
@@ -218,7 +218,7 @@ fn model_a_matches_finite_track_at_0_8_m_spacing() {
 /// The reference is converged at the largest spacing (0.8 m: the longest elements, 50 mm, and the
 /// longest track): on 24 frequencies 50 Hz–5.6 kHz, 32 instead of 16 elements per bay and 600
 /// instead of 400 bays change model (a)'s force level by < 0.005 dB (measured: see the printout).
-/// (`tests/track_brute_force.rs` checks the same track at 0.6 m against the Floquet receptance.)
+/// (`tests/reference/track_brute_force.rs` checks the same track at 0.6 m against the Floquet receptance.)
 #[test]
 fn finite_track_reference_is_converged_at_0_8_m_spacing() {
     let p = case_params(300.0, 0.8, false);
