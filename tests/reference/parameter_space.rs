@@ -7,14 +7,24 @@ use rollnoise::params::{DampingModel, Params};
 use rollnoise::pipeline::simulate;
 use rollnoise::workspace::Workspace;
 
-/// Run `f` on every item across the machine's cores (results in input order).
+/// Run `f` on every item across the machine's cores (results in input order). Items are handed out
+/// one at a time, so that a few slow sets do not leave one core with a long tail while the other idles.
 fn parallel<T: Sync, R: Send>(items: &[T], f: impl Fn(&T) -> R + Sync) -> Vec<R> {
+    use std::sync::atomic::{AtomicUsize, Ordering};
     let threads = std::thread::available_parallelism().map_or(1, |n| n.get()).min(items.len().max(1));
-    let chunk = items.len().div_ceil(threads.max(1)).max(1);
+    let next = AtomicUsize::new(0);
+    let results: std::sync::Mutex<Vec<Option<R>>> = std::sync::Mutex::new((0..items.len()).map(|_| None).collect());
     std::thread::scope(|s| {
-        let handles: Vec<_> = items.chunks(chunk).map(|c| s.spawn(|| c.iter().map(&f).collect::<Vec<R>>())).collect();
-        handles.into_iter().flat_map(|h| h.join().unwrap()).collect()
-    })
+        for _ in 0..threads {
+            s.spawn(|| loop {
+                let i = next.fetch_add(1, Ordering::Relaxed);
+                let Some(item) = items.get(i) else { break };
+                let r = f(item);
+                results.lock().unwrap()[i] = Some(r);
+            });
+        }
+    });
+    results.into_inner().unwrap().into_iter().map(|r| r.expect("every item ran")).collect()
 }
 
 /// The sweep: every speed from 40 to 400 km/h at every spacing from 0.5 to 0.8 m, both wheels
