@@ -1,7 +1,7 @@
 //! The one parameter set of the calculator, SI units throughout.
 //!
 //! Defaults are Table 1 of Nordborg (2020) and, where the paper is silent, the documented choices of
-//! `shared/docs/theory.md §0.3 (each field's doc says where its default comes from). Parameters are validated
+//! docs/theory.md §0.3 (each field's doc says where its default comes from). Parameters are validated
 //! once, at the boundary ([`Params::validate`]); everything downstream takes validated parameters.
 //!
 //! Field names are part of the command-line and JSON contract (`rail.youngs_modulus_pa`, …): add, never
