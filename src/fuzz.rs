@@ -28,11 +28,27 @@ pub enum Outcome {
     Failed(String),
 }
 
-fn log_uniform(rng: &mut SplitMix64, lo: f64, hi: f64) -> f64 {
+/// The allowed range of parameter `key` ([`crate::schema::FIELDS`]).
+fn bounds(key: &str) -> (f64, f64) {
+    match crate::schema::field(key).map(|f| f.allowed) {
+        Some(crate::schema::Allowed::Range { min, max }) => (min, max),
+        _ => panic!("{key} has no range in the schema"),
+    }
+}
+
+/// Log-uniform over the allowed range of `key`.
+fn log_uniform(rng: &mut SplitMix64, key: &str) -> f64 {
+    let (lo, hi) = bounds(key);
     (lo.ln() + rng.next_f64() * (hi.ln() - lo.ln())).exp()
 }
 
-fn uniform(rng: &mut SplitMix64, lo: f64, hi: f64) -> f64 {
+/// Uniform over the allowed range of `key`.
+fn uniform(rng: &mut SplitMix64, key: &str) -> f64 {
+    let (lo, hi) = bounds(key);
+    uniform_in(rng, lo, hi)
+}
+
+fn uniform_in(rng: &mut SplitMix64, lo: f64, hi: f64) -> f64 {
     lo + rng.next_f64() * (hi - lo)
 }
 
@@ -41,43 +57,45 @@ fn uniform(rng: &mut SplitMix64, lo: f64, hi: f64) -> f64 {
 pub fn random_params(seed: u64, duration_s: f64) -> Params {
     let mut r = SplitMix64::new(seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ 0x5EED);
     let mut p = Params::default();
-    p.rail.youngs_modulus_pa = log_uniform(&mut r, 1e11, 3e11);
-    p.rail.loss_factor = log_uniform(&mut r, 5e-3, 0.5);
-    p.rail.moment_of_inertia_m4 = log_uniform(&mut r, 5e-6, 1e-4);
-    p.rail.mass_per_length_kg_m = log_uniform(&mut r, 30.0, 100.0);
-    p.rail.foot_width_m = uniform(&mut r, 0.05, 0.3);
-    p.support.spacing_m = uniform(&mut r, 0.3, 1.0);
-    p.support.pad_stiffness_n_m = log_uniform(&mut r, 1e7, 1e10);
-    p.support.pad_loss_factor = log_uniform(&mut r, 0.05, 2.0);
-    p.support.sleeper_mass_kg = log_uniform(&mut r, 10.0, 1000.0);
-    p.support.ballast_stiffness_n_m = log_uniform(&mut r, 5e6, 5e9);
-    p.support.ballast_loss_factor = log_uniform(&mut r, 0.2, 4.0);
-    p.wheel.mass_kg = log_uniform(&mut r, 50.0, 5000.0);
-    p.wheel.preload_n = log_uniform(&mut r, 1e3, 3e5);
-    p.wheel.radius_m = uniform(&mut r, 0.2, 0.7);
+    p.rail.youngs_modulus_pa = log_uniform(&mut r, "rail.youngs_modulus_pa");
+    p.rail.loss_factor = log_uniform(&mut r, "rail.loss_factor");
+    p.rail.moment_of_inertia_m4 = log_uniform(&mut r, "rail.moment_of_inertia_m4");
+    p.rail.mass_per_length_kg_m = log_uniform(&mut r, "rail.mass_per_length_kg_m");
+    p.rail.foot_width_m = uniform(&mut r, "rail.foot_width_m");
+    p.support.spacing_m = uniform(&mut r, "support.spacing_m");
+    p.support.pad_stiffness_n_m = log_uniform(&mut r, "support.pad_stiffness_n_m");
+    p.support.pad_loss_factor = log_uniform(&mut r, "support.pad_loss_factor");
+    p.support.sleeper_mass_kg = log_uniform(&mut r, "support.sleeper_mass_kg");
+    p.support.ballast_stiffness_n_m = log_uniform(&mut r, "support.ballast_stiffness_n_m");
+    p.support.ballast_loss_factor = log_uniform(&mut r, "support.ballast_loss_factor");
+    p.wheel.mass_kg = log_uniform(&mut r, "wheel.mass_kg");
+    p.wheel.preload_n = log_uniform(&mut r, "wheel.preload_n");
+    p.wheel.radius_m = uniform(&mut r, "wheel.radius_m");
     p.wheel.rigid = r.next_f64() < 0.5;
     p.damping.model = if r.next_f64() < 0.5 { DampingModel::Hysteretic } else { DampingModel::Viscous };
-    p.damping.rail_reference_hz = log_uniform(&mut r, 20.0, 5000.0);
-    p.damping.pad_reference_hz = log_uniform(&mut r, 20.0, 5000.0);
-    p.damping.ballast_reference_hz = log_uniform(&mut r, 20.0, 5000.0);
-    p.contact.youngs_modulus_pa = log_uniform(&mut r, 1e11, 3e11);
-    p.contact.poisson_ratio = uniform(&mut r, 0.0, 0.499);
-    p.contact.rail_head_radius_m = log_uniform(&mut r, 0.05, 5.0);
-    p.speed_m_s = uniform(&mut r, crate::params::MIN_SPEED_M_S, crate::params::MAX_SPEED_M_S);
+    p.damping.rail_reference_hz = log_uniform(&mut r, "damping.rail_reference_hz");
+    p.damping.pad_reference_hz = log_uniform(&mut r, "damping.pad_reference_hz");
+    p.damping.ballast_reference_hz = log_uniform(&mut r, "damping.ballast_reference_hz");
+    p.contact.youngs_modulus_pa = log_uniform(&mut r, "contact.youngs_modulus_pa");
+    p.contact.poisson_ratio = uniform(&mut r, "contact.poisson_ratio");
+    p.contact.rail_head_radius_m = log_uniform(&mut r, "contact.rail_head_radius_m");
+    p.speed_m_s = uniform(&mut r, "speed_m_s");
     p.roughness.spectrum = match (r.next_f64() * 3.0) as u32 {
         0 => RoughnessSpectrumKind::Smooth,
         _ => RoughnessSpectrumKind::Iso3095,
     };
-    p.roughness.offset_db = uniform(&mut r, -30.0, 20.0);
+    // Narrower than the allowed ±60 dB: 30 dB below the limit is already nearly smooth, and more than
+    // 20 dB above it loses contact for most of the run (both ends are covered by their own tests).
+    p.roughness.offset_db = uniform_in(&mut r, -30.0, 20.0);
     p.roughness.contact_filter = match (r.next_f64() * 3.0) as u32 {
         0 => ContactFilterKind::None,
         1 => ContactFilterKind::Analytic,
         _ => ContactFilterKind::Cnossos,
     };
     p.roughness.seed = r.next_u64() % 1000;
-    p.radiation.air_density_kg_m3 = uniform(&mut r, 0.5, 2.0);
-    p.radiation.sound_speed_m_s = uniform(&mut r, 300.0, 400.0);
-    p.radiation.train_length_m = log_uniform(&mut r, 1.0, 2000.0);
+    p.radiation.air_density_kg_m3 = uniform(&mut r, "radiation.air_density_kg_m3");
+    p.radiation.sound_speed_m_s = uniform(&mut r, "radiation.sound_speed_m_s");
+    p.radiation.train_length_m = log_uniform(&mut r, "radiation.train_length_m");
     p.simulation.duration_s = duration_s;
     p.simulation.run_in_bays = 10;
     p

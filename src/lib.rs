@@ -48,6 +48,7 @@ pub mod params;
 pub mod pipeline;
 pub mod radiation;
 pub mod roughness;
+pub mod schema;
 pub mod simulation;
 pub mod spectrum;
 pub mod sweep;

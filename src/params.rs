@@ -288,7 +288,7 @@ impl fmt::Display for ParamError {
             ParamError::UnknownField { field } => write!(f, "{}: no such parameter", cut(field)),
             ParamError::Invalid { field, message } => {
                 let message = cut_quoted(message);
-                // One prefix only: a message that already names its field ("roughness spectrum: …",
+                // One prefix only: a message that already names its field ("roughness.custom_levels_db: …",
                 // "roughness.offset_db = …") is not prefixed again.
                 let named = message
                     .strip_prefix(field.as_str())
@@ -319,27 +319,6 @@ pub fn sig(v: f64) -> String {
     crate::input::display_number(v)
 }
 
-/// A range bound as a person writes it: 0, 0.05, 4096, 1e12, 1e-6.
-fn bound(v: f64) -> String {
-    let r: f64 = crate::input::display_number(v).parse().unwrap_or(v);
-    if r == 0.0 || (1e-3..1e4).contains(&r.abs()) {
-        format!("{r}")
-    } else {
-        format!("{r:e}")
-    }
-}
-
-/// Check `lo < value ≤ hi` (open lower bound) or `lo ≤ value ≤ hi`, rejecting NaN.
-fn check(field: &str, unit: &'static str, value: f64, lo: f64, lo_open: bool, hi: f64) -> Result<(), ParamError> {
-    let ok = value.is_finite() && (if lo_open { value > lo } else { value >= lo }) && value <= hi;
-    if ok {
-        Ok(())
-    } else {
-        let allowed = format!("{}{} … {}", if lo_open { "> " } else { "" }, bound(lo), bound(hi));
-        Err(ParamError::OutOfRange { field: field.to_string(), unit, allowed, value })
-    }
-}
-
 impl Params {
     /// Validate every field against its physical and numerical range.
     ///
@@ -352,65 +331,31 @@ impl Params {
         Ok(())
     }
 
-    /// Each field against its own range. The bounds are physical (docs/theory.md §9): what rails,
-    /// pads, sleepers, ballast, wheels and trains can be, with a margin; a steel rail with E = 1.5 Pa
-    /// or a 1e-300 m⁴ section is not a track this model describes.
+    /// Each field against its own range ([`crate::schema::FIELDS`]), then the custom roughness spectrum.
     fn validate_fields(&self) -> Result<(), ParamError> {
-        let r = &self.rail;
-        check("rail.youngs_modulus_pa", "Pa", r.youngs_modulus_pa, 1e11, false, 3e11)?;
-        check("rail.loss_factor", "", r.loss_factor, 5e-3, false, 0.5)?;
-        check("rail.moment_of_inertia_m4", "m^4", r.moment_of_inertia_m4, 5e-6, false, 1e-4)?;
-        check("rail.mass_per_length_kg_m", "kg/m", r.mass_per_length_kg_m, 30.0, false, 100.0)?;
-        check("rail.foot_width_m", "m", r.foot_width_m, 0.05, false, 0.3)?;
-        let s = &self.support;
-        check("support.spacing_m", "m", s.spacing_m, 0.3, false, 1.0)?;
-        check("support.pad_stiffness_n_m", "N/m", s.pad_stiffness_n_m, 1e7, false, 1e10)?;
-        check("support.pad_loss_factor", "", s.pad_loss_factor, 0.05, false, 2.0)?;
-        check("support.sleeper_mass_kg", "kg", s.sleeper_mass_kg, 10.0, false, 1000.0)?;
-        check("support.ballast_stiffness_n_m", "N/m", s.ballast_stiffness_n_m, 5e6, false, 5e9)?;
-        check("support.ballast_loss_factor", "", s.ballast_loss_factor, 0.2, false, 4.0)?;
-        let w = &self.wheel;
-        check("wheel.mass_kg", "kg", w.mass_kg, 50.0, false, 5000.0)?;
-        check("wheel.preload_n", "N", w.preload_n, 1e3, false, 3e5)?;
-        check("wheel.radius_m", "m", w.radius_m, 0.2, false, 0.7)?;
-        let d = &self.damping;
-        check("damping.rail_reference_hz", "Hz", d.rail_reference_hz, 20.0, false, 5000.0)?;
-        check("damping.pad_reference_hz", "Hz", d.pad_reference_hz, 20.0, false, 5000.0)?;
-        check("damping.ballast_reference_hz", "Hz", d.ballast_reference_hz, 20.0, false, 5000.0)?;
-        let c = &self.contact;
-        check("contact.youngs_modulus_pa", "Pa", c.youngs_modulus_pa, 1e11, false, 3e11)?;
-        check("contact.poisson_ratio", "", c.poisson_ratio, 0.0, false, 0.499)?;
-        check("contact.rail_head_radius_m", "m", c.rail_head_radius_m, 0.05, false, 5.0)?;
-        let m = &self.simulation;
-        if let Some(s) = m.steps_per_bay {
-            check("simulation.steps_per_bay", "", s as f64, 8.0, false, 65536.0)?;
-        }
-        if let Some(q) = m.irf_positions_per_bay {
-            check("simulation.irf_positions_per_bay", "", q as f64, 4.0, false, 256.0)?;
-        }
-        if let Some(t) = m.irf_length_s {
-            check("simulation.irf_length_s", "s", t, 0.01, false, 0.5)?;
-        }
-        if let Some(df) = m.irf_frequency_step_hz {
-            check("simulation.irf_frequency_step_hz", "Hz", df, 0.5, false, 50.0)?;
-        }
-        check("simulation.duration_s", "s", m.duration_s, 0.01, false, 20.0)?;
-        check("simulation.run_in_bays", "", m.run_in_bays as f64, 0.0, false, 1000.0)?;
-        if !(m.welch_segment.is_power_of_two() && (64..=1 << 20).contains(&m.welch_segment)) {
-            return Err(ParamError::Invalid {
-                field: "simulation.welch_segment".into(),
-                message: format!("must be a power of two from 64 to 1048576 (got {})", m.welch_segment),
+        use crate::schema::{Allowed, FIELDS};
+        for f in FIELDS {
+            let Some(value) = f.value.and_then(|get| get(self)) else { continue };
+            let ok = match f.allowed {
+                Allowed::Any => true,
+                Allowed::Range { min, max } => value.is_finite() && (min..=max).contains(&value),
+                Allowed::PowerOfTwo { min, max } => {
+                    (min..=max).contains(&value) && (value as u64).is_power_of_two() && value.fract() == 0.0
+                }
+            };
+            if ok {
+                continue;
+            }
+            let allowed = f.allowed_text().unwrap_or_default();
+            return Err(match f.allowed {
+                Allowed::PowerOfTwo { .. } => ParamError::Invalid {
+                    field: f.key.into(),
+                    message: format!("must be {allowed} (got {})", sig(value)),
+                },
+                _ => ParamError::OutOfRange { field: f.key.into(), unit: f.unit, allowed, value },
             });
         }
-        check("speed_m_s", "m/s", self.speed_m_s, MIN_SPEED_M_S, false, MAX_SPEED_M_S)?;
-        let a = &self.radiation;
-        check("radiation.air_density_kg_m3", "kg/m^3", a.air_density_kg_m3, 0.5, false, 2.0)?;
-        check("radiation.sound_speed_m_s", "m/s", a.sound_speed_m_s, 300.0, false, 400.0)?;
-        check("radiation.train_length_m", "m", a.train_length_m, 1.0, false, 2000.0)?;
-        self.roughness
-            .validate()
-            .map_err(|e| ParamError::Invalid { field: "roughness".into(), message: e.to_string() })?;
-        Ok(())
+        self.roughness.validate().map_err(|e| ParamError::Invalid { field: e.field().into(), message: e.to_string() })
     }
 
     /// Checks that involve several fields: the speed against the track's critical speed.
@@ -596,15 +541,10 @@ fn read_params(text: &str, saved_run: bool) -> Result<Params, ParamError> {
         at(ParamError::Invalid { field: path_string(&path), message: err.inner().to_string() }, &path, Target::Value)
     })?;
     p.validate().map_err(|e| {
-        // A message that names a deeper key than its field ("roughness.offset_db = …") points there.
-        let mut key = e.field().to_string();
-        if let ParamError::Invalid { field, message } = &e {
-            if let Some(k) = message.split([' ', ':']).next().filter(|k| k.starts_with(&format!("{field}."))) {
-                key = k.to_string();
-            }
-        }
-        at(e, &parse_path(&key), Target::Value)
+        let path = parse_path(e.field());
+        at(e, &path, Target::Value)
     })?;
+
     Ok(p)
 }
 
@@ -782,9 +722,9 @@ mod tests {
             "roughness.custom_levels_db=[1]".into(),
         ];
         let e = Params::default().with_overrides(&custom).unwrap_err().to_string();
-        assert_eq!(e, "roughness spectrum: 7 mm is not a third-octave wavelength band centre");
+        assert_eq!(e, "roughness.custom_wavelengths_mm: 7 mm is not a third-octave wavelength band centre");
         let e = Params::default().with_overrides(&["roughness.offset_db=1e300".into()]).unwrap_err().to_string();
-        assert_eq!(e, "roughness.offset_db = 1e300 dB is out of range: allowed −60 … 60");
+        assert_eq!(e, "roughness.offset_db = 1e300 dB is out of range: allowed -60 … 60 dB");
     }
 
     #[test]

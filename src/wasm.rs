@@ -230,12 +230,23 @@ fn json_of(func: &str, name: &str, v: &JsValue) -> Result<serde_json::Value, JsE
         .map_err(|why| JsError::new(&format!("{func}: {name} cannot be read as JSON: {why}")))
 }
 
-fn params_from_js(func: &str, params: &JsValue) -> Result<Params, JsError> {
+/// Validated parameters from a JS object. An invalid parameter throws an Error whose `message` is
+/// the command line's (dotted key, SI units) and whose `detail` is the structured description
+/// `{field, label, unit, allowed, message, si_message}` in the form's units
+/// ([`crate::schema::ErrorDetail`]).
+fn params_from_js(func: &str, params: &JsValue) -> Result<Params, JsValue> {
     arg_object(func, "params", params, "a parameter object (as returned by defaults())")?;
     // Through JSON text, so that unknown keys are rejected exactly as on the command line
     // (serde-wasm-bindgen would ignore them). Positions in that text mean nothing to the page's user.
     let text = json_of(func, "params", params)?.to_string();
-    Params::from_json(&text).map_err(|e| JsError::new(&e.without_position().to_string()))
+    Params::from_json(&text).map_err(|e| {
+        let e = e.without_position();
+        let error = js_sys::Error::new(&e.to_string());
+        if let Ok(detail) = to_js(&crate::schema::ErrorDetail::of(&e)) {
+            let _ = js_sys::Reflect::set(&error, &JsValue::from_str("detail"), &detail);
+        }
+        error.into()
+    })
 }
 
 /// A report object as JSON (NaN and ±Infinity become null, as in an exported file).
@@ -281,7 +292,7 @@ pub mod js {
 
     /// Validate a parameter object; throws an Error naming the field, unit and allowed range.
     #[wasm_bindgen]
-    pub fn validate(params: JsValue) -> Result<(), JsError> {
+    pub fn validate(params: JsValue) -> Result<(), JsValue> {
         params_from_js("validate", &params).map(|_| ())
     }
 
@@ -326,6 +337,13 @@ pub mod js {
         }
     }
 
+    impl Workspace {
+        /// The cache, for a run (runs are sequential: only a cache that a trap left borrowed is busy).
+        fn cache(&self) -> Result<std::cell::RefMut<'_, crate::workspace::Workspace>, JsError> {
+            self.inner.try_borrow_mut().map_err(|_| JsError::new(BUSY))
+        }
+    }
+
     #[wasm_bindgen]
     impl Workspace {
         #[wasm_bindgen(constructor)]
@@ -343,12 +361,12 @@ pub mod js {
             fmax_hz: JsValue,
             points: JsValue,
             progress: JsValue,
-        ) -> Result<JsValue, JsError> {
+        ) -> Result<JsValue, JsValue> {
             let f = "trackReport";
             let p = params_from_js(f, &params)?;
             let grid = grid_from_js(f, &fmin_hz, &fmax_hz, &points)?;
             let progress = arg_progress(f, &progress)?;
-            let mut ws = self.inner.try_borrow_mut().map_err(|_| JsError::new(BUSY))?;
+            let mut ws = self.cache()?;
             let (report, timings) = track_report(&p, &grid, &mut ws, &mut progress_fn(progress.as_ref()))
                 .map_err(|e| JsError::new(&e.to_string()))?;
             to_js(&WithTimings { report: &report, timings_s: &timings })
@@ -356,26 +374,26 @@ pub mod js {
 
         /// Run the rolling simulation (see `pipeline::SimulationReport`, with `timings_s`);
         /// `progress(stage, fraction)` (a function, or null).
-        pub fn simulate(&self, params: JsValue, progress: JsValue) -> Result<JsValue, JsError> {
+        pub fn simulate(&self, params: JsValue, progress: JsValue) -> Result<JsValue, JsValue> {
             let f = "simulate";
             let p = params_from_js(f, &params)?;
             let progress = arg_progress(f, &progress)?;
-            let mut ws = self.inner.try_borrow_mut().map_err(|_| JsError::new(BUSY))?;
+            let mut ws = self.cache()?;
             let (report, timings) =
                 simulate(&p, &mut ws, &mut progress_fn(progress.as_ref())).map_err(|e| JsError::new(&e.to_string()))?;
             to_js(&WithTimings { report: &report, timings_s: &timings })
         }
 
         /// What a run of `params` would rebuild here: `{kernel_tables, esd1}` (true/false).
-        pub fn stale(&self, params: JsValue) -> Result<JsValue, JsError> {
+        pub fn stale(&self, params: JsValue) -> Result<JsValue, JsValue> {
             let p = params_from_js("stale", &params)?;
-            let ws = self.inner.try_borrow().map_err(|_| JsError::new(BUSY))?;
+            let ws = self.cache()?;
             to_js(&ws.stale(&p))
         }
 
         /// How many tables this workspace has built: `{kernel_tables, esd1_tables}`.
         pub fn builds(&self) -> Result<JsValue, JsError> {
-            let ws = self.inner.try_borrow().map_err(|_| JsError::new(BUSY))?;
+            let ws = self.cache()?;
             to_js(&ws.builds())
         }
     }
@@ -384,7 +402,7 @@ pub mod js {
     /// simulation}` (true/false), from the keys of the caches themselves
     /// ([`crate::workspace::parts_to_recompute`]).
     #[wasm_bindgen(js_name = partsToRecompute)]
-    pub fn parts_to_recompute(old: JsValue, new: JsValue) -> Result<JsValue, JsError> {
+    pub fn parts_to_recompute(old: JsValue, new: JsValue) -> Result<JsValue, JsValue> {
         let f = "partsToRecompute";
         let (a, b) = (params_from_js(f, &old)?, params_from_js(f, &new)?);
         to_js(&crate::workspace::parts_to_recompute(&a, &b))
@@ -395,14 +413,14 @@ pub mod js {
     /// budget}`. `message` is empty when `ok`, else it says what is over and which settings to
     /// lower; `simulate` refuses such a run with the same message. Throws for invalid parameters.
     #[wasm_bindgen(js_name = costEstimate)]
-    pub fn cost_estimate(params: JsValue) -> Result<JsValue, JsError> {
+    pub fn cost_estimate(params: JsValue) -> Result<JsValue, JsValue> {
         let p = params_from_js("costEstimate", &params)?;
         to_js(&crate::cost::estimate_run(&p, crate::cost::Budget::this_platform()))
     }
 
     /// The wheel curves (stationary and rotating receptance, impulse responses) of a parameter set.
     #[wasm_bindgen(js_name = wheelReport)]
-    pub fn wheel_report_js(params: JsValue) -> Result<JsValue, JsError> {
+    pub fn wheel_report_js(params: JsValue) -> Result<JsValue, JsValue> {
         let p = params_from_js("wheelReport", &params)?;
         to_js(&crate::wheel::Wheel::new(&p).report())
     }

@@ -117,13 +117,16 @@ export function showAutoValues(grid) {
   }
 }
 
-/** The field that a wasm message is about: the earliest dotted key named in it. */
-export function fieldOfMessage(message, params) {
-  const hits = P.FIELDS.map((f) => [f, message.indexOf(f.key)]).filter(([, i]) => i >= 0);
-  hits.sort((a, b) => a[1] - b[1] || b[0].key.length - a[0].key.length);
-  if (hits.length) return hits[0][0];
-  if (message.startsWith("roughness") && params?.roughness.spectrum === "custom") return P.fieldByKey("roughness.custom");
-  return null;
+/**
+ * The form error of a thrown wasm error: {key, message} with the key of the field it is about (null
+ * for none) and, for an invalid parameter, the message in the form's units. wasm puts the structured
+ * description {field, label, unit, allowed, message, si_message} (src/schema.rs ErrorDetail) on the
+ * Error as `detail`; a worker passes it on as `detail` of its error message.
+ */
+export function formError(e) {
+  const detail = e?.detail ?? null;
+  const key = detail?.field ? (P.fieldByKey(detail.field)?.key ?? null) : null;
+  return { key, message: detail?.message ?? messageOf(e) };
 }
 
 /** Read and validate (wasm) the form: {params} or {errors}. Marks every invalid field in place if `mark`. */
@@ -133,9 +136,7 @@ export function checkForm(defaults, { mark = true } = {}) {
     try {
       validate(params);
     } catch (e) {
-      const message = messageOf(e);
-      const f = fieldOfMessage(message, params);
-      errors.push({ key: f?.key ?? null, message });
+      errors.push(formError(e));
     }
   }
   if (mark) markFields(errors);

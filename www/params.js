@@ -4,123 +4,19 @@
 // SI value = display value × scale. Every key of the parameter object has one field here, so the
 // form holds the full state. No wasm here: `validate` is passed in where needed.
 
-// Field kinds: number | integer | select | checkbox | spectrum (the custom roughness table).
-// A numeric field whose default is null is optional ("auto": chosen from the physics by the core):
-// an empty box is null in the parameter object, a number is an explicit override. `auto: true` marks
-// the fields meant to be such (their box shows the placeholder "auto"); whether a field is optional
-// is read from the defaults (isAuto), so the form works with cores that still default them to numbers.
-const num = (key, label, symbol, unit, scale, step, extra = {}) => ({ kind: "number", key, label, symbol, unit, scale, step, ...extra });
-const int = (key, label, symbol, unit = "–", extra = {}) => ({ kind: "integer", key, label, symbol, unit, scale: 1, step: 1, ...extra });
-const AUTO = { auto: true };
-const select = (key, label, options) => ({ kind: "select", key, label, unit: "", options });
+// The fields come from the core's parameter schema (src/schema.rs, generated into www/schema.js):
+// key, label, symbol, display unit and scale, range, and what a change makes stale. Field kinds:
+// number | integer | select | checkbox | spectrum (the custom roughness table, standing for the two
+// lists of `leaves`). A field with `auto: true` is optional (its default is null: chosen from the
+// physics by the core): an empty box is null in the parameter object, a number is an override.
+import { SCHEMA } from "./schema.js";
 
-export const GROUPS = [
-  {
-    id: "rail",
-    legend: "Rail",
-    fields: [
-      num("rail.youngs_modulus_pa", "Young's modulus", "E", "GPa", 1e9, 1),
-      num("rail.loss_factor", "Loss factor", "η_r", "–", 1, 0.005),
-      num("rail.moment_of_inertia_m4", "Bending inertia", "I", "10⁻⁶ m⁴", 1e-6, 0.5),
-      num("rail.mass_per_length_kg_m", "Mass per length", "m_r", "kg/m", 1, 1),
-      num("rail.foot_width_m", "Radiating width", "w", "mm", 1e-3, 5),
-    ],
-  },
-  {
-    id: "support",
-    legend: "Supports",
-    fields: [
-      num("support.spacing_m", "Sleeper spacing", "L", "m", 1, 0.01),
-      num("support.pad_stiffness_n_m", "Pad stiffness", "K_p", "MN/m", 1e6, 50),
-      num("support.pad_loss_factor", "Pad loss factor", "η_p", "–", 1, 0.05),
-      num("support.sleeper_mass_kg", "Half-sleeper mass", "M_s", "kg", 1, 1),
-      num("support.ballast_stiffness_n_m", "Ballast stiffness", "K_b", "MN/m", 1e6, 10),
-      num("support.ballast_loss_factor", "Ballast loss factor", "η_b", "–", 1, 0.1),
-    ],
-  },
-  {
-    id: "wheel",
-    legend: "Wheel",
-    fields: [
-      num("wheel.mass_kg", "Wheel mass", "M_w", "kg", 1, 10),
-      num("wheel.preload_n", "Static load", "P", "kN", 1e3, 5),
-      num("wheel.radius_m", "Rolling radius", "R_w", "mm", 1e-3, 10),
-      { kind: "checkbox", key: "wheel.rigid", label: "Rigid wheel (mass only, no modes)", unit: "" },
-    ],
-  },
-  {
-    id: "contact",
-    legend: "Contact and roughness",
-    fields: [
-      select("roughness.spectrum", "Roughness spectrum", [
-        ["iso3095", "ISO 3095 / TSI limit + offset"],
-        ["smooth", "smooth rail"],
-        ["custom", "custom table"],
-      ]),
-      num("roughness.offset_db", "Offset to the TSI limit", "", "dB", 1, 1),
-      { kind: "spectrum", key: "roughness.custom", label: "Custom spectrum", unit: "λ mm, dB re 1 µm" },
-      select("roughness.contact_filter", "Contact filter", [
-        ["cnossos", "CNOSSOS-EU"],
-        ["analytic", "analytic 3J₁(x)/x"],
-        ["none", "none"],
-      ]),
-      int("roughness.seed", "Random seed", ""),
-      num("contact.youngs_modulus_pa", "Steel Young's modulus", "E_c", "GPa", 1e9, 1),
-      num("contact.poisson_ratio", "Poisson's ratio", "ν", "–", 1, 0.01),
-      num("contact.rail_head_radius_m", "Rail head radius", "R_r", "mm", 1e-3, 10),
-    ],
-  },
-  {
-    id: "speed",
-    legend: "Speed",
-    fields: [num("speed_m_s", "Train speed", "v", "km/h", 1 / 3.6, 10, { divisor: 3.6 })],
-  },
-  {
-    id: "damping",
-    legend: "Damping",
-    advanced: true,
-    fields: [
-      select("damping.model", "Damping model", [
-        ["hysteretic", "hysteretic K(1 + iη)"],
-        ["viscous", "viscous (causal)"],
-      ]),
-      num("damping.rail_reference_hz", "Rail reference", "f_r", "Hz", 1, 100),
-      num("damping.pad_reference_hz", "Pad reference", "f_p", "Hz", 1, 100),
-      num("damping.ballast_reference_hz", "Ballast reference", "f_b", "Hz", 1, 10),
-    ],
-  },
-  {
-    id: "simulation",
-    legend: "Simulation",
-    advanced: true,
-    fields: [
-      num("simulation.duration_s", "Duration", "T", "s", 1, 0.1),
-      int("simulation.steps_per_bay", "Steps per bay", "", "–", AUTO),
-      int("simulation.irf_positions_per_bay", "IRF positions per bay", "", "–", AUTO),
-      num("simulation.irf_length_s", "IRF length", "", "ms", 1e-3, 10, AUTO),
-      num("simulation.irf_frequency_step_hz", "IRF frequency step", "Δf", "Hz", 1, 0.5, AUTO),
-      int("simulation.run_in_bays", "Run-in bays", ""),
-      int("simulation.welch_segment", "Welch segment", "", "samples"),
-    ],
-  },
-  {
-    id: "radiation",
-    legend: "Radiation",
-    advanced: true,
-    fields: [
-      select("radiation.efficiency", "Radiation efficiency", [
-        ["cylinder", "cylinder of width w"],
-        ["unity", "unity"],
-      ]),
-      num("radiation.air_density_kg_m3", "Air density", "ρ₀", "kg/m³", 1, 0.01),
-      num("radiation.sound_speed_m_s", "Sound speed", "c₀", "m/s", 1, 1),
-      num("radiation.train_length_m", "Train length", "", "m", 1, 10),
-    ],
-  },
-];
+/** The form's groups, each with its fields, in order. */
+export const GROUPS = SCHEMA.groups.map((g) => ({ ...g, fields: SCHEMA.fields.filter((f) => f.group === g.id) }));
 
-export const FIELDS = GROUPS.flatMap((g) => g.fields.map((f) => ({ ...f, group: g.id })));
-export const fieldByKey = (key) => FIELDS.find((f) => f.key === key);
+export const FIELDS = GROUPS.flatMap((g) => g.fields);
+/** The field of dotted key `key`: its own key, or one of the lists the spectrum table stands for. */
+export const fieldByKey = (key) => FIELDS.find((f) => f.key === key || f.leaves.includes(key));
 
 /** Whether field `f` may be left empty (null: chosen automatically): its default is null. */
 export const isAuto = (f, defaults) => (f.kind === "number" || f.kind === "integer") && getPath(defaults, f.key) === null;

@@ -29,7 +29,7 @@
 //   {type: "done", id, timings}
 //       timings: {wasm_load_ms, track_ms, wheel_ms, simulation_ms, compute_ms}
 //                (wasm_load_ms is 0 once the worker's wasm is loaded; *_ms of skipped parts absent).
-//   {type: "error", id, part, message, fatal}
+//   {type: "error", id, part, message, fatal, detail}
 //       part: the part that failed (or null before any part, e.g. invalid parameters);
 //       fatal: true if the wasm instance trapped (a Rust panic or out of memory: a
 //              WebAssembly.RuntimeError such as "unreachable"), or refused the run as "busy: …"
@@ -39,6 +39,10 @@
 //                unit and the allowed range ("support.pad_stiffness_n_m = -1 N/m is out of range:
 //                allowed 1e7 … 1e10 N/m"); for a failed simulation it says what failed
 //                (non-convergence, loss of contact for the whole run, bad roughness).
+//       detail:  for invalid parameters, the structured description of src/schema.rs ErrorDetail
+//                {field, label, unit, allowed, message, si_message} (message and allowed in the
+//                form's units: "Pad stiffness K_p = -1 MN/m is out of range: allowed 10 … 10000
+//                MN/m"); null otherwise.
 //
 // A worker handles runs one after another. To stop a run at once the page terminates the Worker
 // (wasm cannot be interrupted) and starts a fresh one; the fresh one's cache is empty.
@@ -59,7 +63,7 @@ export const run = (id, params, parts, grid = TRACK_GRID) => ({ type: "run", id,
 export const progress = (id, part, stage, fraction) => ({ type: "progress", id, part, stage, fraction });
 export const part = (id, name, report, ms) => ({ type: "part", id, part: name, report, ms });
 export const done = (id, timings) => ({ type: "done", id, timings });
-export const error = (id, part, message, fatal = false) => ({ type: "error", id, part, message: String(message), fatal });
+export const error = (id, part, message, fatal = false, detail = null) => ({ type: "error", id, part, message: String(message), fatal, detail });
 
 /** The message of a thrown value (wasm throws JS Errors; be lenient about anything else). */
 export const messageOf = (e) => (e instanceof Error ? e.message : String(e));

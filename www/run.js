@@ -114,8 +114,8 @@ function failRun(e) {
     const advice = crashed ? "lower simulation.duration_s or the grid settings (or change the parameters) and run again" : "change the parameters and run again";
     setError(`${what}: ${e.message}.${fresh} The previous results are kept; ${advice}.`);
     setStatus("failed", "Failed (see the message above the charts).", 0);
-    const f = F.fieldOfMessage(e.message, readForm().params);
-    if (f) F.markFields([{ key: f.key, message: e.message }]);
+    const f = F.formError(e);
+    if (f.key) F.markFields([f]);
   }
   updateStale(readForm().errors.length ? null : readForm().params);
 }

@@ -14,12 +14,14 @@ const WORKER_URL = new URL("./worker.js", import.meta.url);
 
 /** Why a run ended without a result: kind is "failed" | "crashed" | "cancelled". */
 export class RunError extends Error {
-  constructor(kind, message, { part = null, fatal = false } = {}) {
+  constructor(kind, message, { part = null, fatal = false, detail = null } = {}) {
     super(message);
     this.name = "RunError";
     this.kind = kind;
     this.part = part;
     this.fatal = fatal;
+    /** For invalid parameters: the wasm's structured description (protocol.js `error`). */
+    this.detail = detail;
   }
 }
 
@@ -89,7 +91,7 @@ export class ComputeWorker {
     else if (m.type === "done") this.#finish((j) => j.resolve({ timings: m.timings }));
     else if (m.type === "error") {
       if (m.fatal) this.#crash(trapMessage(m.message));
-      else this.#finish((j) => j.reject(new RunError("failed", m.message, { part: m.part })));
+      else this.#finish((j) => j.reject(new RunError("failed", m.message, { part: m.part, detail: m.detail ?? null })));
     }
   }
 }

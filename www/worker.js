@@ -56,7 +56,7 @@ async function handleRun({ id, params, parts, grid }) {
     try {
       result = COMPUTE[part](params, grid, report);
     } catch (e) {
-      throw Object.assign(new Error(msg.messageOf(e)), { part, fatal: fatal(e) });
+      throw Object.assign(new Error(msg.messageOf(e)), { part, fatal: fatal(e), detail: e?.detail ?? null });
     }
     const ms = performance.now() - t;
     timings[`${part}_ms`] = ms;
@@ -83,7 +83,7 @@ self.onmessage = (event) => {
     try {
       await handleRun(m);
     } catch (e) {
-      postMessage(msg.error(m.id, e?.part ?? null, msg.messageOf(e), e?.fatal ?? fatal(e)));
+      postMessage(msg.error(m.id, e?.part ?? null, msg.messageOf(e), e?.fatal ?? fatal(e), e?.detail ?? null));
     }
   });
 };

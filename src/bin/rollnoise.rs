@@ -113,6 +113,13 @@ impl SimArgs {
 enum Command {
     /// Print the default parameters (Table 1 of the paper) as JSON.
     Defaults,
+    /// Print the parameter schema as JSON: every parameter's key, label, units, display scale,
+    /// allowed range and the cached work a change of it makes stale.
+    Schema {
+        /// Print it as the page's ES module (www/schema.js) instead.
+        #[arg(long)]
+        js: bool,
+    },
     /// Track receptances, moving impulse response, decay rates and ESD1 as JSON.
     Track {
         #[command(flatten)]
@@ -408,6 +415,8 @@ fn sweep(
 fn run(cli: Cli) -> Result<String, String> {
     match cli.command {
         Command::Defaults => Ok(serde_json::to_string_pretty(&Params::default()).unwrap()),
+        Command::Schema { js: true } => Ok(rollnoise::schema::to_js_module().trim_end().to_string()),
+        Command::Schema { js: false } => Ok(serde_json::to_string_pretty(&rollnoise::schema::to_json()).unwrap()),
         Command::Track { params, grid: g, csv } => {
             let v = track_json(&params, &g)?;
             if let Some(dir) = csv {

@@ -35,17 +35,16 @@ pub fn wavenumber_band(index: i32) -> WavenumberBand {
 /// A wavelength that is not finite and positive, or more than 0.1 band (≈ 2.3 %) from a band centre.
 pub fn wavenumber_band_index(wavelength_mm: f64) -> Result<i32, RoughnessError> {
     if !(wavelength_mm.is_finite() && wavelength_mm > 0.0) {
-        return Err(RoughnessError::InvalidArgument {
-            name: "wavelength",
-            unit: "mm",
-            value: wavelength_mm,
-            allowed: "> 0",
+        return Err(RoughnessError::InvalidSpectrum {
+            field: WAVELENGTHS_KEY,
+            message: format!("{} mm is not a positive wavelength", crate::input::display_number(wavelength_mm)),
         });
     }
     let x = 10.0 * (1000.0 / wavelength_mm).log10();
     let n = x.round();
     if (x - n).abs() > 0.1 {
         return Err(RoughnessError::InvalidSpectrum {
+            field: WAVELENGTHS_KEY,
             message: format!(
                 "{} mm is not a third-octave wavelength band centre",
                 crate::input::display_number(wavelength_mm)
@@ -97,6 +96,7 @@ impl RoughnessBands {
     pub fn from_wavelengths_mm(wavelengths_mm: &[f64], levels_db: &[f64]) -> Result<Self, RoughnessError> {
         if wavelengths_mm.len() != levels_db.len() {
             return Err(RoughnessError::InvalidSpectrum {
+                field: LEVELS_KEY,
                 message: format!("{} wavelengths but {} levels", wavelengths_mm.len(), levels_db.len()),
             });
         }
@@ -105,17 +105,22 @@ impl RoughnessBands {
             let n = wavenumber_band_index(w)?;
             if !(FIRST_BAND..=LAST_BAND).contains(&n) {
                 return Err(RoughnessError::InvalidSpectrum {
+                    field: WAVELENGTHS_KEY,
                     message: format!("band {} mm is outside 2000 mm … 0.8 mm", crate::input::display_number(w)),
                 });
             }
             if !l.is_finite() {
-                return Err(RoughnessError::InvalidSpectrum { message: format!("level at {w} mm is not finite") });
+                return Err(RoughnessError::InvalidSpectrum {
+                    field: LEVELS_KEY,
+                    message: format!("level at {w} mm is not finite"),
+                });
             }
             bands.push((n, l));
         }
         bands.sort_by_key(|b| b.0);
         if let Some(w) = bands.windows(2).find(|w| w[0].0 == w[1].0) {
             return Err(RoughnessError::InvalidSpectrum {
+                field: WAVELENGTHS_KEY,
                 message: format!("band {} mm given twice", wavenumber_band(w[0].0).nominal_wavelength_mm),
             });
         }

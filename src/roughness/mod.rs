@@ -53,8 +53,28 @@ pub const LAST_BAND: i32 = 31;
 pub enum RoughnessError {
     /// A scalar argument out of range.
     InvalidArgument { name: &'static str, unit: &'static str, value: f64, allowed: &'static str },
-    /// A user band spectrum that cannot be used.
-    InvalidSpectrum { message: String },
+    /// A user band spectrum that cannot be used; `field` is the list at fault
+    /// ([`WAVELENGTHS_KEY`] or [`LEVELS_KEY`]).
+    InvalidSpectrum { field: &'static str, message: String },
+}
+
+/// The parameter keys of the custom spectrum's two lists.
+pub const WAVELENGTHS_KEY: &str = "roughness.custom_wavelengths_mm";
+/// See [`WAVELENGTHS_KEY`].
+pub const LEVELS_KEY: &str = "roughness.custom_levels_db";
+
+/// Largest offset to the ISO 3095 limit accepted, either way (dB).
+pub const OFFSET_DB_MAX: f64 = 60.0;
+
+impl RoughnessError {
+    /// The dotted parameter key the error is about (`roughness` when it is no single parameter).
+    pub fn field(&self) -> &'static str {
+        match self {
+            RoughnessError::InvalidArgument { name, .. } if name.starts_with("roughness.") => name,
+            RoughnessError::InvalidArgument { .. } => "roughness",
+            RoughnessError::InvalidSpectrum { field, .. } => field,
+        }
+    }
 }
 
 impl fmt::Display for RoughnessError {
@@ -64,7 +84,7 @@ impl fmt::Display for RoughnessError {
                 let value = crate::input::display_number(*value);
                 write!(f, "{name} = {value} {unit} is out of range: allowed {allowed}")
             }
-            RoughnessError::InvalidSpectrum { message } => write!(f, "roughness spectrum: {message}"),
+            RoughnessError::InvalidSpectrum { field, message } => write!(f, "{field}: {message}"),
         }
     }
 }
@@ -121,12 +141,12 @@ impl RoughnessParams {
     /// # Errors
     /// A non-finite offset (`roughness.offset_db`, outside ±60 dB); an invalid custom spectrum.
     pub fn bands(&self) -> Result<RoughnessBands, RoughnessError> {
-        if !(self.offset_db.is_finite() && self.offset_db.abs() <= 60.0) {
+        if !(self.offset_db.is_finite() && self.offset_db.abs() <= OFFSET_DB_MAX) {
             return Err(RoughnessError::InvalidArgument {
                 name: "roughness.offset_db",
                 unit: "dB",
                 value: self.offset_db,
-                allowed: "−60 … 60",
+                allowed: "-60 … 60",
             });
         }
         Ok(match self.spectrum {

@@ -90,7 +90,8 @@ test("an invalid value is marked in place; the previous results stay", async () 
   await page.fill(PAD, "-1");
   await page.waitForFunction((sel) => document.querySelector(sel).getAttribute("aria-invalid") === "true", PAD);
   const msg = await page.textContent("#f-support-pad_stiffness_n_m-msg");
-  assert.match(msg, /support\.pad_stiffness_n_m = -1000000 N\/m is out of range: allowed 1e7 … 1e10 N\/m/, msg);
+  // In the form's units (the structured error of src/schema.rs), not the command line's SI.
+  assert.equal(msg, "Pad stiffness K_p = -1 MN/m is out of range: allowed 10 … 10000 MN/m");
   assert.equal(await page.getAttribute(PAD, "aria-describedby"), "f-support-pad_stiffness_n_m-msg");
   await page.press(PAD, "Enter");
   await page.waitForFunction(() => window.rollnoise.state.status === "invalid");

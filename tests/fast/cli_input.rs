@@ -146,7 +146,10 @@ fn roughness_spectrum_errors_have_one_prefix() {
         "--set",
         "roughness.custom_levels_db=[1]",
     ]);
-    assert!(err.contains("error: roughness spectrum: 7 mm is not a third-octave wavelength band centre"), "{err}");
+    assert!(
+        err.contains("error: roughness.custom_wavelengths_mm: 7 mm is not a third-octave wavelength band centre"),
+        "{err}"
+    );
     assert!(!err.contains("roughness: roughness"), "{err}");
 }
 

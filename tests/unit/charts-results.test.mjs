@@ -1,7 +1,7 @@
 // Unit tests of the page's pure chart and result helpers: the Fig. 7 chart of three runs
 // (www/fig7.js), the JS chart's ranges and CSV (www/jschart.js), number formatting (www/charts.js
 // fmt), the warnings of a run (www/results.js), which field a wasm message is about (www/form.js
-// fieldOfMessage) and the message after a trapped Worker (www/runner.js). Run: node --test tests/unit/
+// formError) and the message after a trapped Worker (www/runner.js). Run: node --test tests/unit/
 
 import { test } from "node:test";
 import assert from "node:assert/strict";
@@ -9,7 +9,7 @@ import { FIG7_RUNS, fig7Chart } from "../../www/fig7.js";
 import { ranges, toCsv, PALETTE } from "../../www/jschart.js";
 import { fmt } from "../../www/charts.js";
 import { warningProblem, warningsOf } from "../../www/results.js";
-import { fieldOfMessage } from "../../www/form.js";
+import { formError } from "../../www/form.js";
 import { trapMessage } from "../../www/runner.js";
 
 test("the Fig. 7 chart: time domain for each run, frequency domain for the rough ones", () => {
@@ -90,13 +90,17 @@ test("warnings: the form a report's warnings must have; a run's warnings without
   assert.deepEqual(warningsOf({ simulation: { warnings: "none" } }), []);
 });
 
-test("the field a wasm message is about: the earliest key named, the longer on a tie", () => {
-  assert.equal(fieldOfMessage("support.pad_stiffness_n_m = -1 N/m is out of range")?.key, "support.pad_stiffness_n_m");
-  assert.equal(fieldOfMessage("wheel.mass_kg is too small for support.sleeper_mass_kg")?.key, "wheel.mass_kg");
-  assert.equal(fieldOfMessage("contact.youngs_modulus_pa = 1 Pa is out of range")?.key, "contact.youngs_modulus_pa");
-  assert.equal(fieldOfMessage("roughness: the custom spectrum needs 2 points", { roughness: { spectrum: "custom" } })?.key, "roughness.custom");
-  assert.equal(fieldOfMessage("roughness: the custom spectrum needs 2 points", { roughness: { spectrum: "iso3095" } }), null);
-  assert.equal(fieldOfMessage("the simulation did not converge"), null);
+test("a wasm error's field comes from its structured detail, not from its text", () => {
+  const detail = { field: "support.pad_stiffness_n_m", label: "Pad stiffness K_p", unit: "MN/m", allowed: "10 … 10000", message: "Pad stiffness K_p = -1 MN/m is out of range: allowed 10 … 10000 MN/m", si_message: "x" };
+  const thrown = Object.assign(new Error("support.pad_stiffness_n_m = -1000000 N/m is out of range"), { detail });
+  assert.deepEqual(formError(thrown), { key: "support.pad_stiffness_n_m", message: detail.message });
+  // A list of the custom spectrum marks the table that stands for it.
+  const spectrum = Object.assign(new Error("m"), { detail: { ...detail, field: "roughness.custom_levels_db", message: "levels" } });
+  assert.deepEqual(formError(spectrum), { key: "roughness.custom", message: "levels" });
+  // A key in the text alone marks nothing: only the structure counts.
+  assert.deepEqual(formError(new Error("wheel.mass_kg is too small")), { key: null, message: "wheel.mass_kg is too small" });
+  assert.deepEqual(formError({ detail: { field: "", message: "the parameters must be a JSON object" } }), { key: null, message: "the parameters must be a JSON object" });
+  assert.deepEqual(formError("plain"), { key: null, message: "plain" });
 });
 
 test("what a person is told after a Worker's wasm trapped", () => {

@@ -30,8 +30,10 @@ test("worker → main messages", () => {
   const report = { lwa_time_db: 101.5 };
   assert.deepEqual(msg.part(3, "simulation", report, 12.5), { type: "part", id: 3, part: "simulation", report, ms: 12.5 });
   assert.deepEqual(msg.done(3, { compute_ms: 40 }), { type: "done", id: 3, timings: { compute_ms: 40 } });
-  assert.deepEqual(msg.error(3, null, "bad"), { type: "error", id: 3, part: null, message: "bad", fatal: false });
-  assert.deepEqual(msg.error(4, "simulation", new Error("unreachable"), true), { type: "error", id: 4, part: "simulation", message: "Error: unreachable", fatal: true });
+  assert.deepEqual(msg.error(3, null, "bad"), { type: "error", id: 3, part: null, message: "bad", fatal: false, detail: null });
+  assert.deepEqual(msg.error(4, "simulation", new Error("unreachable"), true), { type: "error", id: 4, part: "simulation", message: "Error: unreachable", fatal: true, detail: null });
+  const detail = { field: "speed_m_s", label: "Train speed v", unit: "km/h", allowed: "10 … 400", message: "Train speed v = -4 km/h is out of range: allowed 10 … 400 km/h", si_message: "speed_m_s = …" };
+  assert.deepEqual(msg.error(6, null, "speed_m_s = …", false, detail).detail, detail, "an invalid parameter's structure crosses as it is");
   assert.equal(typeof msg.error(5, null, 42).message, "string", "the message is always text (it crosses postMessage)");
 });
 
