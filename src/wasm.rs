@@ -369,7 +369,7 @@ pub mod js {
             let mut ws = self.cache()?;
             let (report, timings) = track_report(&p, &grid, &mut ws, &mut progress_fn(progress.as_ref()))
                 .map_err(|e| JsError::new(&e.to_string()))?;
-            to_js(&WithTimings { report: &report, timings_s: &timings })
+            Ok(to_js(&WithTimings { report: &report, timings_s: &timings })?)
         }
 
         /// Run the rolling simulation (see `pipeline::SimulationReport`, with `timings_s`);
@@ -381,14 +381,14 @@ pub mod js {
             let mut ws = self.cache()?;
             let (report, timings) =
                 simulate(&p, &mut ws, &mut progress_fn(progress.as_ref())).map_err(|e| JsError::new(&e.to_string()))?;
-            to_js(&WithTimings { report: &report, timings_s: &timings })
+            Ok(to_js(&WithTimings { report: &report, timings_s: &timings })?)
         }
 
         /// What a run of `params` would rebuild here: `{kernel_tables, esd1}` (true/false).
         pub fn stale(&self, params: JsValue) -> Result<JsValue, JsValue> {
             let p = params_from_js("stale", &params)?;
             let ws = self.cache()?;
-            to_js(&ws.stale(&p))
+            Ok(to_js(&ws.stale(&p))?)
         }
 
         /// How many tables this workspace has built: `{kernel_tables, esd1_tables}`.
@@ -405,7 +405,7 @@ pub mod js {
     pub fn parts_to_recompute(old: JsValue, new: JsValue) -> Result<JsValue, JsValue> {
         let f = "partsToRecompute";
         let (a, b) = (params_from_js(f, &old)?, params_from_js(f, &new)?);
-        to_js(&crate::workspace::parts_to_recompute(&a, &b))
+        Ok(to_js(&crate::workspace::parts_to_recompute(&a, &b))?)
     }
 
     /// The estimated cost of a simulation run of `params` against this platform's budget (in the
@@ -415,14 +415,14 @@ pub mod js {
     #[wasm_bindgen(js_name = costEstimate)]
     pub fn cost_estimate(params: JsValue) -> Result<JsValue, JsValue> {
         let p = params_from_js("costEstimate", &params)?;
-        to_js(&crate::cost::estimate_run(&p, crate::cost::Budget::this_platform()))
+        Ok(to_js(&crate::cost::estimate_run(&p, crate::cost::Budget::this_platform()))?)
     }
 
     /// The wheel curves (stationary and rotating receptance, impulse responses) of a parameter set.
     #[wasm_bindgen(js_name = wheelReport)]
     pub fn wheel_report_js(params: JsValue) -> Result<JsValue, JsValue> {
         let p = params_from_js("wheelReport", &params)?;
-        to_js(&crate::wheel::Wheel::new(&p).report())
+        Ok(to_js(&crate::wheel::Wheel::new(&p).report())?)
     }
 
     /// Names of the charts of a kind (`track`, `simulation`, `wheel`), in page order.

@@ -67,12 +67,12 @@ fn ws_track(
     fmax_hz: JsValue,
     points: JsValue,
     progress: JsValue,
-) -> Result<JsValue, JsError> {
+) -> Result<JsValue, JsValue> {
     WORKSPACE.with(|w| w.track_report(params, fmin_hz, fmax_hz, points, progress))
 }
 
 /// `workspace.simulate(params, progress)` on the shared workspace.
-fn ws_simulate(params: JsValue, progress: JsValue) -> Result<JsValue, JsError> {
+fn ws_simulate(params: JsValue, progress: JsValue) -> Result<JsValue, JsValue> {
     WORKSPACE.with(|w| w.simulate(params, progress))
 }
 
@@ -83,12 +83,12 @@ fn track_report_js(
     fmax_hz: f64,
     points: usize,
     progress: js_sys::Function,
-) -> Result<JsValue, JsError> {
+) -> Result<JsValue, JsValue> {
     ws_track(params, fmin_hz.into(), fmax_hz.into(), (points as f64).into(), progress.into())
 }
 
 /// [`ws_simulate`] with a typed callback.
-fn simulate_js(params: JsValue, progress: js_sys::Function) -> Result<JsValue, JsError> {
+fn simulate_js(params: JsValue, progress: js_sys::Function) -> Result<JsValue, JsValue> {
     ws_simulate(params, progress.into())
 }
 
@@ -118,7 +118,7 @@ fn levels(obj: &JsValue, key: &str) -> Vec<f64> {
     v
 }
 
-fn error_message(e: JsError) -> String {
+fn error_message(e: impl Into<JsValue>) -> String {
     let v: JsValue = e.into();
     js_sys::Error::from(v).message().into()
 }
@@ -229,7 +229,18 @@ fn bad_params_are_rejected_by_every_export_with_the_field_name() {
     let p = short_params();
     set(&get(&p, "support"), "pad_stiffness_n_m", JsValue::from_f64(-1.0));
     let field = "support.pad_stiffness_n_m";
-    let check = |what: &str, e: JsError| {
+    let check = |what: &str, e: JsValue| {
+        // The structured description beside the message (src/schema.rs ErrorDetail), in the form's units.
+        let detail = get(&e, "detail");
+        assert_eq!(get(&detail, "field").as_string().as_deref(), Some(field), "{what}");
+        assert_eq!(get(&detail, "unit").as_string().as_deref(), Some("MN/m"), "{what}");
+        assert_eq!(get(&detail, "allowed").as_string().as_deref(), Some("10 … 10000"), "{what}");
+        let shown = get(&detail, "message").as_string().unwrap();
+        assert!(
+            shown.starts_with("Pad stiffness K_p = ")
+                && shown.ends_with(" MN/m is out of range: allowed 10 … 10000 MN/m"),
+            "{what}: {shown}"
+        );
         let message = error_message(e);
         assert!(message.contains(field), "{what}: {message}");
     };
@@ -479,7 +490,7 @@ mod garbage {
     use wasm_bindgen::JsCast;
     use wasm_bindgen_test::*;
 
-    fn message(e: JsError) -> String {
+    fn message(e: impl Into<JsValue>) -> String {
         let v: JsValue = e.into();
         js_sys::Error::from(v).message().into()
     }
@@ -524,7 +535,12 @@ mod garbage {
     }
 
     /// `call(arg)` fails for every value, with a message that starts with `prefix`.
-    fn refuses(what: &str, prefix: &str, values: Vec<JsValue>, call: impl Fn(JsValue) -> Result<JsValue, JsError>) {
+    fn refuses<E: Into<JsValue>>(
+        what: &str,
+        prefix: &str,
+        values: Vec<JsValue>,
+        call: impl Fn(JsValue) -> Result<JsValue, E>,
+    ) {
         for v in values {
             // Not `{v:?}` for objects: wasm-bindgen's Debug calls JSON.stringify, which Chromium
             // takes seconds and gigabytes over before it notices a cycle.
