@@ -31,7 +31,7 @@ fn main() {
         }
         t
     };
-    println!("band Hz: {:?}", bands.iter().map(|b| b.nominal_hz).collect::<Vec<_>>());
+    println!("band Hz: {:?}", bands.iter().map(|b| b.nominal).collect::<Vec<_>>());
     println!("mean:      {:?}", levels(&table).iter().map(|l| (l * 10.0).round() / 10.0).collect::<Vec<_>>());
     println!(
         "mid-span:  {:?}",

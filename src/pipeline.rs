@@ -167,7 +167,7 @@ fn band_levels(freqs: &[f64], psd: &[f64], bands: &[ThirdOctaveBand], q: Quantit
 /// L_WA over the bands from 50 Hz up (dB(A)).
 fn lwa(levels: &[f64], bands: &[ThirdOctaveBand]) -> f64 {
     let (l, b): (Vec<f64>, Vec<ThirdOctaveBand>) =
-        levels.iter().zip(bands).filter(|(_, b)| b.nominal_hz >= 50.0).map(|(l, b)| (*l, *b)).unzip();
+        levels.iter().zip(bands).filter(|(_, b)| b.nominal >= 50.0).map(|(l, b)| (*l, *b)).unzip();
     a_weighted_total_db(&l, &b).unwrap_or(f64::NEG_INFINITY)
 }
 
@@ -527,8 +527,8 @@ fn assemble(
         lw_third_octave_freq_db: lw_freq,
         lw_third_octave_local_db: lw_local,
         lw_third_octave_smooth_db: lw_smooth,
-        third_octave_hz: bands.iter().map(|b| b.centre_hz).collect(),
-        third_octave_nominal_hz: bands.iter().map(|b| b.nominal_hz).collect(),
+        third_octave_hz: bands.iter().map(|b| b.centre).collect(),
+        third_octave_nominal_hz: bands.iter().map(|b| b.nominal).collect(),
         frequency_hz: freqs.clone(),
         force_psd_n2_per_hz: pf.psd.clone(),
         rail_velocity_psd_m2_s2_per_hz: rail_v,

@@ -165,34 +165,48 @@ pub fn periodogram_psd(signal: &[f64], sample_rate_hz: f64) -> Result<Psd, Spect
     Ok(Psd { frequencies_hz: (0..=last).map(|k| k as f64 * df).collect(), psd, resolution_hz: df, segments: 1 })
 }
 
-/// One third-octave band, base 10 (docs/theory.md §0.1): centre `1000·10^(n/10)`, edges `f_c·10^(±1/20)`.
-///
-/// The axis unit is whatever the caller uses (Hz for frequency bands; for wavenumber bands the
-/// `roughness` module uses cycles/m with centre `10^(n/10)`).
+/// One third-octave band, base 10 (docs/theory.md §0.1): band number n, centre `r·10^(n/10)` for the
+/// axis' reference r, edges `centre·10^(±1/20)`. The one band type of the crate: frequency bands
+/// ([`third_octave_band`], Hz, r = 1 kHz) and the roughness' wavenumber bands
+/// ([`crate::roughness::wavenumber_band`], cycles/m, r = 1 m⁻¹).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ThirdOctaveBand {
-    /// Band number n: `f_c = 1000·10^(n/10)` Hz (n = 0 is 1 kHz, n = −13 is 50 Hz).
+    /// Band number n (frequency: n = 0 is 1 kHz, n = −13 is 50 Hz; wavenumber: n = −3 is 2000 mm).
     pub index: i32,
-    /// Exact centre (Hz).
-    pub centre_hz: f64,
-    /// Lower edge `f_c·10^(−1/20)` (Hz).
-    pub lower_hz: f64,
-    /// Upper edge `f_c·10^(1/20)` (Hz).
-    pub upper_hz: f64,
-    /// Nominal centre of IEC 61260-1 (50, 63, 80, 100, …, 1000, 1250, …) (Hz).
-    pub nominal_hz: f64,
+    /// Exact centre, in the axis' unit (Hz or cycles/m).
+    pub centre: f64,
+    /// Lower edge `centre·10^(−1/20)`.
+    pub lower: f64,
+    /// Upper edge `centre·10^(1/20)`.
+    pub upper: f64,
+    /// Nominal centre: the preferred number of IEC 61260-1 nearest the exact centre (50, 63, 80,
+    /// 100, …, 1000, 1250, … Hz for frequency bands).
+    pub nominal: f64,
 }
 
-/// The third-octave band number n (`f_c = 1000·10^(n/10)` Hz).
-pub fn third_octave_band(index: i32) -> ThirdOctaveBand {
-    let centre = third_octave_centre_hz(index);
-    ThirdOctaveBand {
-        index,
-        centre_hz: centre,
-        lower_hz: centre * 10f64.powf(-0.05),
-        upper_hz: centre * 10f64.powf(0.05),
-        nominal_hz: preferred_nominal(centre),
+impl ThirdOctaveBand {
+    /// Band n of an axis whose band 0 is centred on `reference` (1000 Hz, or 1 cycle/m).
+    pub fn new(index: i32, reference: f64) -> ThirdOctaveBand {
+        let centre = reference * 10f64.powf(index as f64 / 10.0);
+        ThirdOctaveBand {
+            index,
+            centre,
+            lower: centre * 10f64.powf(-0.05),
+            upper: centre * 10f64.powf(0.05),
+            nominal: preferred_nominal(centre),
+        }
     }
+
+    /// For a wavenumber band (cycles/m): its nominal wavelength in mm, the preferred number nearest
+    /// `1000/centre` (2000, 1600, …, 3.15, …, 0.8), as roughness spectra are tabulated.
+    pub fn nominal_wavelength_mm(&self) -> f64 {
+        preferred_nominal(1000.0 / self.centre)
+    }
+}
+
+/// The frequency band number n (`f_c = 1000·10^(n/10)` Hz).
+pub fn third_octave_band(index: i32) -> ThirdOctaveBand {
+    ThirdOctaveBand::new(index, 1000.0)
 }
 
 /// Exact band centre `1000·10^(n/10)` Hz (docs/theory.md §0.1).
@@ -226,8 +240,8 @@ pub fn third_octave_index(frequency_hz: f64) -> Result<i32, SpectrumError> {
 /// ```
 /// let bands = rollnoise::spectrum::third_octave_bands(50.0, 5000.0).unwrap();
 /// assert_eq!(bands.len(), 21);
-/// assert_eq!((bands[0].nominal_hz, bands[20].nominal_hz), (50.0, 5000.0));
-/// assert!((bands[10].centre_hz - 501.19).abs() < 0.01); // exact base-10 centre of "500 Hz"
+/// assert_eq!((bands[0].nominal, bands[20].nominal), (50.0, 5000.0));
+/// assert!((bands[10].centre - 501.19).abs() < 0.01); // exact base-10 centre of "500 Hz"
 /// ```
 ///
 /// # Errors
@@ -357,7 +371,7 @@ fn integrate_cells(edges: &[f64], psd: &[f64], lo: f64, hi: f64) -> f64 {
 }
 
 /// Band mean squares (u²) of a narrow-band PSD (u²/Hz) in each band: [`integrate_psd`] over the
-/// band edges `[lower_hz, upper_hz]`. Convert to levels with [`level_db`].
+/// band edges `[lower, upper]` (Hz). Convert to levels with [`level_db`].
 ///
 /// # Errors
 /// As [`integrate_psd`].
@@ -368,7 +382,7 @@ pub fn band_mean_squares(
 ) -> Result<Vec<f64>, SpectrumError> {
     check_axis(frequencies_hz, psd)?;
     let edges = cell_edges(frequencies_hz);
-    Ok(bands.iter().map(|b| integrate_cells(&edges, psd, b.lower_hz, b.upper_hz)).collect())
+    Ok(bands.iter().map(|b| integrate_cells(&edges, psd, b.lower, b.upper)).collect())
 }
 
 /// IEC 61672-1 A-weighting (Annex E) in dB at frequency `f` (Hz):
@@ -412,7 +426,7 @@ pub fn a_weighted_total_db(levels_db: &[f64], bands: &[ThirdOctaveBand]) -> Resu
             message: format!("lengths {} and {} differ", levels_db.len(), bands.len()),
         });
     }
-    let weighted: Vec<f64> = levels_db.iter().zip(bands).map(|(l, b)| l + a_weighting_db(b.centre_hz)).collect();
+    let weighted: Vec<f64> = levels_db.iter().zip(bands).map(|(l, b)| l + a_weighting_db(b.centre)).collect();
     Ok(energetic_sum_db(&weighted))
 }
 
@@ -485,7 +499,7 @@ mod tests {
 
     #[test]
     fn nominal_centres_follow_the_preferred_series() {
-        let got: Vec<f64> = (-13..=7).map(|n| third_octave_band(n).nominal_hz).collect();
+        let got: Vec<f64> = (-13..=7).map(|n| third_octave_band(n).nominal).collect();
         let want = [
             50.0, 63.0, 80.0, 100.0, 125.0, 160.0, 200.0, 250.0, 315.0, 400.0, 500.0, 630.0, 800.0, 1000.0, 1250.0,
             1600.0, 2000.0, 2500.0, 3150.0, 4000.0, 5000.0,

@@ -2,31 +2,10 @@
 
 use super::*;
 
-/// One third-octave wavenumber band (cycles/m).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct WavenumberBand {
-    /// Band number n: `κ_c = 10^(n/10)` m⁻¹.
-    pub index: i32,
-    /// Centre wavenumber κ_c (cycles/m).
-    pub centre: f64,
-    /// Lower edge `κ_c 10^(−1/20)` (cycles/m).
-    pub lower: f64,
-    /// Upper edge `κ_c 10^(1/20)` (cycles/m).
-    pub upper: f64,
-    /// Nominal wavelength (mm): 2000, 1600, …, 3.15, …, 0.8.
-    pub nominal_wavelength_mm: f64,
-}
-
-/// Wavenumber band number n (`κ_c = 10^(n/10)` cycles/m).
-pub fn wavenumber_band(index: i32) -> WavenumberBand {
-    let centre = 10f64.powf(index as f64 / 10.0);
-    WavenumberBand {
-        index,
-        centre,
-        lower: centre * 10f64.powf(-0.05),
-        upper: centre * 10f64.powf(0.05),
-        nominal_wavelength_mm: spectrum::preferred_nominal(1000.0 / centre),
-    }
+/// Wavenumber band number n: centre `κ_c = 10^(n/10)` cycles/m, edges `κ_c·10^(±1/20)`
+/// ([`ThirdOctaveBand`], the crate's one band type).
+pub fn wavenumber_band(index: i32) -> ThirdOctaveBand {
+    ThirdOctaveBand::new(index, 1.0)
 }
 
 /// The band number of a (nominal or exact) wavelength in mm: `round(10 lg(1000/λ_mm))`.
@@ -121,7 +100,7 @@ impl RoughnessBands {
         if let Some(w) = bands.windows(2).find(|w| w[0].0 == w[1].0) {
             return Err(RoughnessError::InvalidSpectrum {
                 field: WAVELENGTHS_KEY,
-                message: format!("band {} mm given twice", wavenumber_band(w[0].0).nominal_wavelength_mm),
+                message: format!("band {} mm given twice", wavenumber_band(w[0].0).nominal_wavelength_mm()),
             });
         }
         Ok(Self { bands })
@@ -134,7 +113,7 @@ impl RoughnessBands {
 
     /// Nominal wavelengths (mm) of the bands, descending.
     pub fn wavelengths_mm(&self) -> Vec<f64> {
-        self.bands.iter().map(|b| wavenumber_band(b.0).nominal_wavelength_mm).collect()
+        self.bands.iter().map(|b| wavenumber_band(b.0).nominal_wavelength_mm()).collect()
     }
 
     /// Levels (dB re 1 µm), in the order of [`RoughnessBands::wavelengths_mm`].

@@ -28,7 +28,7 @@
 //! The module is split by job: `bands.rs` (wavenumber bands, the standard spectra), `filter.rs` (contact
 //! filters), `psd.rs` (the PSD and the synthesis); here are the errors and the parameters.
 
-use crate::spectrum::{self, Quantity};
+use crate::spectrum::{self, Quantity, ThirdOctaveBand};
 use num_complex::Complex64;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
@@ -190,7 +190,7 @@ mod tests {
 
     #[test]
     fn nominal_wavelengths_run_from_2000_to_0_8_mm() {
-        let got: Vec<f64> = (FIRST_BAND..=LAST_BAND).map(|n| wavenumber_band(n).nominal_wavelength_mm).collect();
+        let got: Vec<f64> = (FIRST_BAND..=LAST_BAND).map(|n| wavenumber_band(n).nominal_wavelength_mm()).collect();
         assert_eq!(got[0], 2000.0);
         assert_eq!(got[8], 315.0);
         assert_eq!(got[28], 3.15);

@@ -6,7 +6,7 @@ use super::*;
 #[derive(Clone, Debug, PartialEq)]
 pub struct RoughnessPsd {
     /// (band, unfiltered density m³ = m²/(cycle/m)), wavelength descending.
-    bands: Vec<(WavenumberBand, f64)>,
+    bands: Vec<(ThirdOctaveBand, f64)>,
     filter: ContactFilter,
 }
 

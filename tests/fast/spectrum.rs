@@ -62,7 +62,7 @@ fn a_weighting_matches_iec_61672_table_within_rounding() {
     for (n, want) in table {
         let got = a_weighting_db(third_octave_centre_hz(n));
         worst = worst.max((got - want).abs());
-        assert!((got - want).abs() <= 0.051, "A({} Hz) = {got:.3}, IEC {want}", third_octave_band(n).nominal_hz);
+        assert!((got - want).abs() <= 0.051, "A({} Hz) = {got:.3}, IEC {want}", third_octave_band(n).nominal);
     }
     // The brief's spot values, explicitly.
     for (f, want) in [(50.0, -30.2), (100.0, -19.1), (1000.0, 0.0), (4000.0, 1.0), (10000.0, -2.5)] {
@@ -80,14 +80,14 @@ fn third_octave_bands_are_base_ten_and_contiguous() {
     for n in -20..=13 {
         let b = third_octave_band(n);
         let next = third_octave_band(n + 1);
-        assert!((b.upper_hz / next.lower_hz - 1.0).abs() < 1e-14);
-        assert!((b.upper_hz / b.lower_hz - 10f64.powf(0.1)).abs() < 1e-14);
-        assert!((b.centre_hz - 1000.0 * 10f64.powf(n as f64 / 10.0)).abs() < 1e-12 * b.centre_hz);
+        assert!((b.upper / next.lower - 1.0).abs() < 1e-14);
+        assert!((b.upper / b.lower - 10f64.powf(0.1)).abs() < 1e-14);
+        assert!((b.centre - 1000.0 * 10f64.powf(n as f64 / 10.0)).abs() < 1e-12 * b.centre);
     }
     let lwa = third_octave_bands(50.0, 5000.0).unwrap();
     assert_eq!(lwa.len(), 21);
-    assert_eq!(lwa[0].nominal_hz, 50.0);
-    assert_eq!(lwa[20].nominal_hz, 5000.0);
+    assert_eq!(lwa[0].nominal, 50.0);
+    assert_eq!(lwa[20].nominal, 5000.0);
 }
 
 /// Parseval for the estimator: `Σ PSD_k Δf` equals the mean over segments of `Σ (x w)² / Σ w²`
@@ -161,9 +161,9 @@ fn third_octave_bands_conserve_narrow_band_energy() {
     let x = noise(200_000, 11);
     let p = welch_psd(&x, fs, 4096).unwrap();
     let bands: Vec<ThirdOctaveBand> = (-30..=11).map(third_octave_band).collect();
-    assert!(bands.last().unwrap().upper_hz > fs / 2.0 + p.resolution_hz / 2.0);
+    assert!(bands.last().unwrap().upper > fs / 2.0 + p.resolution_hz / 2.0);
     let ms = band_mean_squares(&p.frequencies_hz, &p.psd, &bands).unwrap();
-    let below = integrate_psd(&p.frequencies_hz, &p.psd, -1e9, bands[0].lower_hz).unwrap();
+    let below = integrate_psd(&p.frequencies_hz, &p.psd, -1e9, bands[0].lower).unwrap();
     let total: f64 = ms.iter().sum::<f64>() + below;
     let rel = (total / p.total_power() - 1.0).abs();
     let levels: Vec<f64> = ms.iter().map(|m| level_db(Quantity::Force, *m)).collect();
@@ -173,10 +173,10 @@ fn third_octave_bands_conserve_narrow_band_energy() {
     assert!(db.abs() < 0.1);
     // Partial bins: a band whose edge cuts bin k takes exactly the overlapped fraction of it.
     let b = third_octave_band(0);
-    let k = (b.lower_hz / p.resolution_hz).round() as usize;
+    let k = (b.lower / p.resolution_hz).round() as usize;
     let cell_hi = (k as f64 + 0.5) * p.resolution_hz;
-    let part = integrate_psd(&p.frequencies_hz, &p.psd, b.lower_hz, cell_hi).unwrap();
-    assert!((part - p.psd[k] * (cell_hi - b.lower_hz)).abs() < 1e-15 * p.psd[k] * p.resolution_hz + 1e-300);
+    let part = integrate_psd(&p.frequencies_hz, &p.psd, b.lower, cell_hi).unwrap();
+    assert!((part - p.psd[k] * (cell_hi - b.lower)).abs() < 1e-15 * p.psd[k] * p.resolution_hz + 1e-300);
 }
 
 /// The periodogram of a record that is exactly periodic has no leakage: two harmonics land in
@@ -202,7 +202,7 @@ fn periodogram_of_a_periodic_record_puts_each_harmonic_in_its_bin() {
 fn a_weighted_total_adds_weights_at_exact_centres() {
     let b = third_octave_bands(50.0, 5000.0).unwrap();
     let levels = vec![80.0; b.len()];
-    let want = 10.0 * b.iter().map(|x| 10f64.powf((80.0 + a_weighting_db(x.centre_hz)) / 10.0)).sum::<f64>().log10();
+    let want = 10.0 * b.iter().map(|x| 10f64.powf((80.0 + a_weighting_db(x.centre)) / 10.0)).sum::<f64>().log10();
     assert!((a_weighted_total_db(&levels, &b).unwrap() - want).abs() < 1e-12);
     assert!((a_weighted_total_db(&[94.0], &[third_octave_band(0)]).unwrap() - 94.0).abs() < 1e-3);
     assert!(a_weighted_total_db(&[94.0], &b).is_err());

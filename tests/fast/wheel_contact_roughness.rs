@@ -622,8 +622,8 @@ fn synthesised_profile_reproduces_target_band_levels_within_half_db() {
             println!(
                 "profile N = {samples} ({length:.1} m), {filter:?}: {} bands {:.0}…{:.1} mm, worst band error {worst:.3} dB",
                 idx.len(),
-                wavenumber_band(idx[0]).nominal_wavelength_mm,
-                wavenumber_band(*idx.last().unwrap()).nominal_wavelength_mm
+                wavenumber_band(idx[0]).nominal_wavelength_mm(),
+                wavenumber_band(*idx.last().unwrap()).nominal_wavelength_mm()
             );
             // Parseval / energy: variance = ∫ S over [Δκ/2, (N/2 − ½)Δκ].
             let dk = 1.0 / length;

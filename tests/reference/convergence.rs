@@ -23,7 +23,7 @@ fn force_bands(p: &Params) -> Vec<(f64, f64)> {
     let psd = welch_psd(&h.force_n, 1.0 / h.time_step_s, seg).unwrap();
     let bands = third_octave_bands(100.0, 5000.0).unwrap();
     let ms = band_mean_squares(&psd.frequencies_hz, &psd.psd, &bands).unwrap();
-    bands.iter().zip(ms).map(|(b, m)| (b.nominal_hz, level_db(Quantity::Force, m))).collect()
+    bands.iter().zip(ms).map(|(b, m)| (b.nominal, level_db(Quantity::Force, m))).collect()
 }
 
 fn worst(a: &[(f64, f64)], b: &[(f64, f64)], fmax: f64) -> (f64, f64) {

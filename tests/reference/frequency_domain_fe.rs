@@ -107,7 +107,7 @@ fn compare_model_a(label: &str, p: &Params) -> Vec<BandRow> {
     let freqs = &report.frequency_hz;
     let df = freqs[1] - freqs[0];
     // Bins whose cells can reach a compared band; the rest contribute to no compared band.
-    let lo = bands.iter().find(|b| b.nominal_hz >= LOWEST_BAND_HZ).unwrap().lower_hz - df;
+    let lo = bands.iter().find(|b| b.nominal >= LOWEST_BAND_HZ).unwrap().lower - df;
     let hi = bands.last().unwrap().upper_hz + df;
     let t = Instant::now();
     let (mut psd16, mut psd8) = (vec![0.0; freqs.len()], vec![0.0; freqs.len()]);
@@ -131,9 +131,9 @@ fn compare_model_a(label: &str, p: &Params) -> Vec<BandRow> {
     let rows: Vec<BandRow> = bands
         .iter()
         .enumerate()
-        .filter(|(_, b)| b.nominal_hz >= LOWEST_BAND_HZ && b.nominal_hz <= HIGHEST_BAND_HZ)
+        .filter(|(_, b)| b.nominal >= LOWEST_BAND_HZ && b.nominal <= HIGHEST_BAND_HZ)
         .map(|(k, b)| BandRow {
-            nominal_hz: b.nominal_hz,
+            nominal_hz: b.nominal,
             rollnoise_db: report.force_level_third_octave_freq_db[k],
             fe_db: fe16[k],
             fe8_db: fe8[k],
