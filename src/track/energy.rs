@@ -74,8 +74,8 @@ impl Track {
     }
 }
 
-/// Bay-averaged ESD1 (8 load positions) on a log grid of 480 points from 10 Hz to `fmax_hz` (1.6 %
-/// steps) refined around the pinned–pinned peaks n² f_pp, and its values at any frequency by linear
+/// Bay-averaged ESD1 (8 load positions) on a log grid of 480 points from 10 Hz to `fmax_hz` (steps of
+/// (fmax/10 Hz)^(1/479): 1.34 % for the workspace's 6 kHz) refined around the pinned–pinned peaks n² f_pp, and its values at any frequency by linear
 /// interpolation of log ESD1 in log f (constant below 10 Hz, log–log extrapolation above the grid);
 /// `tests/fast/pipeline.rs` checks the interpolation against direct evaluation (≤ 0.1 dB).
 #[derive(Clone, Debug, PartialEq)]
