@@ -25,12 +25,42 @@ function fieldNode(f) {
       input.dataset.auto = "true";
     }
   }
+  const slider = P.isLive(f) ? sliderNode(f, id, input) : null;
   input.title = `${f.key}${f.scale && f.scale !== 1 ? " (converted to SI)" : ""}${f.auto ? "; leave empty for automatic (chosen from the physics), or enter a value to override" : ""}`;
   input.setAttribute("aria-describedby", msg.id);
   const cls = `field ${f.kind}`;
   return f.kind === "checkbox"
     ? el("div", { className: cls, id: `field-${id}` }, input, label, msg)
-    : el("div", { className: cls, id: `field-${id}` }, label, input, msg);
+    : el("div", { className: cls, id: `field-${id}` }, label, input, ...(slider ?? []), msg);
+}
+
+/**
+ * The live slider of field `f` beside its number box `input` (params.js LIVE): moving it writes a
+ * round display value into the box (the form's `input` event then reruns: main.js); typing in the
+ * box moves it.
+ */
+function sliderNode(f, id, input) {
+  const slider = el("input", { type: "range", id: `${id}-slider`, className: "live", min: 0, max: P.SLIDER_STEPS, step: 1 });
+  slider.dataset.live = f.key;
+  const unit = f.unit && f.unit !== "–" ? ` ${f.unit}` : "";
+  slider.title = `Drag to rerun as you go (${f.label} keeps the track, so only the rolling run is redone)`;
+  slider.addEventListener("input", () => {
+    const v = P.sliderValue(f, slider.valueAsNumber);
+    input.value = String(v);
+    slider.setAttribute("aria-valuetext", `${v}${unit}`);
+  });
+  input.addEventListener("input", () => syncSlider(f));
+  const label = el("label", { htmlFor: slider.id, className: "sr-only" }, `${f.label}${unit ? ` (${f.unit})` : ""}, live: reruns as it moves`);
+  return [label, slider];
+}
+
+/** Put the slider of live field `f` where its number box says (unchanged if the box holds no number). */
+function syncSlider(f) {
+  const slider = $(`${P.inputId(f.key)}-slider`);
+  const x = $(P.inputId(f.key)).valueAsNumber;
+  if (!slider || !Number.isFinite(x)) return;
+  slider.value = String(P.sliderPosition(f, P.toSI(f, x)));
+  slider.setAttribute("aria-valuetext", `${x}${f.unit && f.unit !== "–" ? ` ${f.unit}` : ""}`);
 }
 
 /** Build the fieldsets of GROUPS and the preset buttons; `onPreset(preset)`, `onReset()` on clicks. */
@@ -72,6 +102,7 @@ export function fillForm(params) {
       input.dataset.shown = input.value;
       input.dataset.si = String(P.getPath(params, f.key));
     }
+    if (P.isLive(f)) syncSlider(f);
   }
   syncSpectrumVisibility();
 }

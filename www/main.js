@@ -20,7 +20,7 @@ import { messageOf } from "./protocol.js";
 import { state, page, watchLongTasks } from "./state.js";
 import { setStatus, setError } from "./status.js";
 import { overBudget, clearBudget } from "./budget.js";
-import { readForm, checkForm, markChanged, updateStale, run, cancel } from "./run.js";
+import { readForm, checkForm, markChanged, updateStale, run, runLive, cancel } from "./run.js";
 import { buildTabs, selectTab } from "./tabs.js";
 import { writeUrl, readUrl } from "./url.js";
 import { exportRun, importRun } from "./io.js";
@@ -134,6 +134,10 @@ async function main() {
     run();
   });
   $("params").addEventListener("input", onEdit);
+  // A live slider (a field that keeps the track) reruns as it moves (run.js runLive).
+  $("params").addEventListener("input", (e) => {
+    if (e.target.dataset.live) runLive();
+  });
   $("params").addEventListener("change", onEdit);
   $("cancel").addEventListener("click", cancel);
   $("show-reference").addEventListener("change", (e) => {

@@ -194,3 +194,41 @@ export function fromQuery(search, defaults) {
   }
   return { params };
 }
+
+// ---- Live sliders: the fields whose change keeps the track ---------------------------------------
+// A numeric field whose change invalidates neither the rail kernels nor ESD1 (the schema's
+// `invalidates`) reruns in a fraction of the track's time, so it gets a slider that reruns as it is
+// dragged. The slider has SLIDER_STEPS positions over the field's range: logarithmic when the range
+// spans a factor of 20 or more (wheel mass 50 … 5000 kg), else linear; a position gives a round
+// display value (the schema's step on a linear slider, 3 significant digits on a log one).
+
+export const SLIDER_STEPS = 1000;
+
+/** Whether field `f` gets a live slider. */
+export const isLive = (f) =>
+  f.kind === "number" && Number.isFinite(f.min) && Number.isFinite(f.max) && !f.invalidates.kernel_tables && !f.invalidates.esd1;
+
+/** The live fields, in form order. */
+export const LIVE = FIELDS.filter(isLive);
+
+/** The display value of SI value `si` of field `f` (km/h by its divisor). */
+export const toDisplay = (f, si) => (f.divisor ? si * f.divisor : si / f.scale);
+
+const sliderIsLog = (f) => f.min > 0 && f.max / f.min >= 20;
+
+/** The slider position (0 … SLIDER_STEPS) of SI value `si` of field `f`, clamped to the range. */
+export function sliderPosition(f, si) {
+  const t = sliderIsLog(f) ? Math.log(si / f.min) / Math.log(f.max / f.min) : (si - f.min) / (f.max - f.min);
+  return Math.round(Math.min(1, Math.max(0, Number.isFinite(t) ? t : 0)) * SLIDER_STEPS);
+}
+
+/** The display value at slider position `pos` of field `f`: round, and inside the range. */
+export function sliderValue(f, pos) {
+  const t = Math.min(1, Math.max(0, pos / SLIDER_STEPS));
+  const [lo, hi] = [toDisplay(f, f.min), toDisplay(f, f.max)];
+  let v;
+  if (sliderIsLog(f)) v = clean(lo * (hi / lo) ** t, 3);
+  else v = clean(Math.round((lo + t * (hi - lo)) / f.step) * f.step, 12);
+  // Rounding may step just outside the range: the nearest bound (itself round) instead.
+  return Math.min(clean(hi, 12), Math.max(clean(lo, 12), v));
+}

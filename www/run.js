@@ -91,7 +91,33 @@ export async function run() {
     failRun(e);
   } finally {
     stopElapsed();
+    afterRun();
   }
+}
+
+// ---- Live runs: a slider reruns as it moves ------------------------------------------------------
+// Slider moves are coalesced to animation frames, and while a run is going only the wish to run
+// again is kept: when it ends, one run of the form as it is then. So a drag never queues stale runs,
+// and the last run is of the value where the slider stopped.
+let liveWanted = false;
+let liveFrame = 0;
+
+/** Rerun for a moved slider (see above). */
+export function runLive() {
+  liveWanted = true;
+  if (liveFrame || state.job) return;
+  liveFrame = requestAnimationFrame(() => {
+    liveFrame = 0;
+    if (state.job) return; // the running job's end calls again
+    liveWanted = false;
+    state.liveRuns = (state.liveRuns ?? 0) + 1;
+    run();
+  });
+}
+
+/** After any run: the live run the slider asked for meanwhile. */
+function afterRun() {
+  if (liveWanted) runLive();
 }
 
 function finishRun(params, timings, runMs) {
@@ -182,5 +208,6 @@ export async function runFig7() {
     }
   } finally {
     stopElapsed();
+    afterRun();
   }
 }

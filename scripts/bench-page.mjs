@@ -1,0 +1,116 @@
+// The page's benchmark (part of `npm run bench`): the what-if times a user waits for, in headless
+// Chromium on this machine, each the median (and minimum) of REPEAT runs, printed as a table:
+//
+//   first run       page load → every visible chart drawn (a fresh Worker: no cached track)
+//   non-track what-if   roughness offset changed, Run → all charts updated (track reused)
+//   pad change      pad stiffness changed, Run → all charts updated (the track is rebuilt)
+//   live slider     the roughness-offset slider dragged for 3 s at one move per frame:
+//                   headline updates per second, and the longest main-thread task meanwhile
+//
+// plus the Worker's own compute times, and, for scale, the native CLI's cold default `simulate` when a
+// release build is there (target/release/rollnoise). (Not a ratio: the page's first run splits the
+// same work into a track report and a simulation that reuses its kernels.)
+// These are measurements, not checks: nothing here fails on a slow machine (tests/e2e/ checks what
+// the page does). Needs www/pkg (scripts/build-wasm.sh). Run: node scripts/bench-page.mjs [REPEAT]
+
+import { execFileSync } from "node:child_process";
+import { existsSync } from "node:fs";
+import { join } from "node:path";
+import { open, settled, ROOT } from "../tests/e2e/helpers.mjs";
+
+const REPEAT = Math.max(1, Number(process.argv[2] ?? 5));
+const median = (xs) => {
+  const s = [...xs].sort((a, b) => a - b);
+  return s.length % 2 ? s[(s.length - 1) / 2] : (s[s.length / 2 - 1] + s[s.length / 2]) / 2;
+};
+const row = (name, xs, unit = "ms") =>
+  `${name.padEnd(44)} ${median(xs).toFixed(unit === "ms" ? 0 : 1).padStart(8)} ${unit}   (min ${Math.min(...xs).toFixed(unit === "ms" ? 0 : 1)}, n = ${xs.length})`;
+
+const b = await open();
+const { page } = b;
+const state = (expr) => page.evaluate(`(() => { const s = window.rollnoise.state; return ${expr}; })()`);
+
+/** Change field `id` to `value`, press Run, and time it to every chart drawn (ms). */
+async function whatIf(id, value) {
+  await page.fill(id, String(value));
+  const t0 = await page.evaluate(() => performance.now());
+  await page.click("#run");
+  await page.waitForFunction(() => window.rollnoise.state.job !== null, null, { timeout: 5000 });
+  await settled(page);
+  return (await page.evaluate(() => performance.now())) - t0;
+}
+
+const first = [];
+const worker = { track: [], simulation: [] };
+for (let i = 0; i < REPEAT; i++) {
+  const t0 = Date.now();
+  await page.goto(`${b.server.url}?bench=${i}`);
+  await settled(page);
+  first.push(Date.now() - t0);
+  worker.track.push(await state("s.timings.track_ms"));
+  worker.simulation.push(await state("s.timings.simulation_ms"));
+}
+
+const roughness = [];
+const pad = [];
+for (let i = 0; i < REPEAT; i++) {
+  roughness.push(await whatIf("#f-roughness-offset_db", i % 2 ? 3 : -2));
+  pad.push(await whatIf("#f-support-pad_stiffness_n_m", i % 2 ? 1000 : 800));
+}
+
+// The live slider: one move per animation frame for 3 s, then released.
+const rates = [];
+const longest = [];
+for (let i = 0; i < Math.min(REPEAT, 3); i++) {
+  await settled(page);
+  const r = await page.evaluate(async () => {
+    const s = document.getElementById("f-roughness-offset_db-slider");
+    const headline = document.getElementById("h-lwa-time");
+    let updates = 0;
+    const watch = new MutationObserver(() => updates++);
+    watch.observe(headline, { childList: true, characterData: true, subtree: true });
+    const tasks = [];
+    const obs = new PerformanceObserver((l) => tasks.push(...l.getEntries().map((e) => e.duration)));
+    obs.observe({ type: "longtask" });
+    const t0 = performance.now();
+    let k = 0;
+    while (performance.now() - t0 < 3000) {
+      s.value = String(450 + (k++ % 150));
+      s.dispatchEvent(new Event("input", { bubbles: true }));
+      await new Promise((r) => requestAnimationFrame(r));
+    }
+    const seconds = (performance.now() - t0) / 1000;
+    watch.disconnect();
+    obs.disconnect();
+    return { perSecond: updates / seconds, longest: tasks.length ? Math.max(...tasks) : 0 };
+  });
+  rates.push(r.perSecond);
+  longest.push(r.longest);
+}
+await settled(page);
+
+const lines = [
+  `rollnoise page benchmark: headless Chromium, ${REPEAT} repetitions (medians)`,
+  row("first run: load → all charts", first),
+  row("  of which the Worker's track report", worker.track),
+  row("  of which the Worker's simulation", worker.simulation),
+  row("non-track what-if (roughness): Run → charts", roughness),
+  row("pad-stiffness change: Run → charts", pad),
+  row("live slider: headline updates", rates, "/s"),
+  row("live slider: longest main-thread task", longest),
+];
+
+// The native CLI on the same default run, if a release build is there.
+const cli = join(ROOT, "target/release/rollnoise");
+if (existsSync(cli)) {
+  const totals = [];
+  for (let i = 0; i < REPEAT; i++) {
+    const out = JSON.parse(execFileSync(cli, ["simulate"], { maxBuffer: 1 << 28 }).toString());
+    totals.push(out.timings_s.total * 1000);
+  }
+  lines.push(row("native CLI: default simulate, cold (kernels, ESD1, loop)", totals));
+} else {
+  lines.push("(no target/release/rollnoise: `cargo build --release` for the browser/native ratio)");
+}
+console.log(lines.join("\n"));
+await b.close();
