@@ -19,7 +19,9 @@ function fieldNode(f) {
   } else if (f.kind === "spectrum") {
     input = el("textarea", { id, name: f.key, rows: 4, spellcheck: false, placeholder: "e.g.\n100 -5\n50 -8\n25 -12" });
   } else {
-    input = el("input", { id, name: f.key, type: "number", step: f.kind === "integer" ? "1" : "any", inputMode: f.kind === "integer" ? "numeric" : "decimal", required: !f.auto });
+    // The spinner (arrow keys) moves by the schema's step in display units (0.005 for a loss factor, 50
+    // MN/m for pads); the form is `novalidate`, so a value between steps is still accepted.
+    input = el("input", { id, name: f.key, type: "number", step: f.kind === "integer" ? "1" : String(f.step), inputMode: f.kind === "integer" ? "numeric" : "decimal", required: !f.auto });
     if (f.auto) {
       input.placeholder = "auto";
       input.dataset.auto = "true";

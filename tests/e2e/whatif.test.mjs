@@ -133,6 +133,15 @@ test("keyboard only: Enter runs, arrow keys switch tabs, Tab reaches the buttons
   await page.focus("#run");
   await page.keyboard.press("Tab");
   assert.equal(await page.evaluate(() => document.activeElement.id), "preset-table1");
+  // Arrow keys in a number box step by the field's own step in its display unit (not by 1).
+  for (const [id, up] of [["#f-rail-loss_factor", "0.025"], [PAD, "1050"], ["#f-wheel-preload_n", "90"]]) {
+    const was = await page.inputValue(id);
+    await page.focus(id);
+    await page.keyboard.press("ArrowUp");
+    assert.equal(await page.inputValue(id), up, id);
+    await page.keyboard.press("ArrowDown");
+    assert.equal(await page.inputValue(id), was, id);
+  }
 });
 
 test("Cancel stops a run at once, keeps the results, and the next run works (offline too)", async () => {
