@@ -17,7 +17,7 @@ fn main() {
     let bands = third_octave_bands(630.0, 2000.0).unwrap();
     let levels = |t: &MovingIrfTable| {
         let fd = frequency_domain(&model, &local_receptances(t, &f), &f);
-        band_mean_squares(&f, &fd.force_psd_freq_n2_per_hz, &bands)
+        band_mean_squares(&f, &fd.mean_receptance.force_psd_n2_per_hz, &bands)
             .unwrap()
             .into_iter()
             .map(|m| level_db(Quantity::Force, m))

@@ -19,18 +19,34 @@ use crate::track::moving::MovingIrfTable;
 use num_complex::Complex64;
 use std::f64::consts::PI;
 
-/// Spectra of the frequency-domain model on one frequency grid (PSDs, unit²/Hz).
-#[derive(Clone, Debug, Default, serde::Serialize, serde::Deserialize)]
+/// The contact force and the vibration under the contact of one reading, on the model's frequency
+/// grid (PSDs).
+#[derive(Clone, Debug, Default)]
+pub struct ContactResponse {
+    /// Contact force PSD (N²/Hz).
+    pub force_psd_n2_per_hz: Vec<f64>,
+    /// Rail and wheel velocity PSDs (m²/s²/Hz).
+    pub rail_velocity_psd_m2_s2_per_hz: Vec<f64>,
+    pub wheel_velocity_psd_m2_s2_per_hz: Vec<f64>,
+}
+
+impl ContactResponse {
+    fn push(&mut self, force: f64, rail_velocity: f64, wheel_velocity: f64) {
+        self.force_psd_n2_per_hz.push(force);
+        self.rail_velocity_psd_m2_s2_per_hz.push(rail_velocity);
+        self.wheel_velocity_psd_m2_s2_per_hz.push(wheel_velocity);
+    }
+}
+
+/// Spectra of the frequency-domain model on one frequency grid.
+#[derive(Clone, Debug, Default)]
 pub struct FrequencyDomainSpectra {
+    /// Roughness PSD after the contact filter (m²/Hz).
     pub roughness_psd_m2_per_hz: Vec<f64>,
-    /// Reading A, mechanism (a).
-    pub force_psd_freq_n2_per_hz: Vec<f64>,
-    pub rail_velocity_psd_freq_m2_s2_per_hz: Vec<f64>,
-    pub wheel_velocity_psd_freq_m2_s2_per_hz: Vec<f64>,
-    /// Reading B, mechanism (b).
-    pub force_psd_local_n2_per_hz: Vec<f64>,
-    pub rail_velocity_psd_local_m2_s2_per_hz: Vec<f64>,
-    pub wheel_velocity_psd_local_m2_s2_per_hz: Vec<f64>,
+    /// Reading A, mechanism (a) ([`crate::mechanism::Mechanism::Freq`]).
+    pub mean_receptance: ContactResponse,
+    /// Reading B, mechanism (b) ([`crate::mechanism::Mechanism::Local`]).
+    pub local_receptance: ContactResponse,
 }
 
 /// The stationary causal receptances `out[q][i]` of every load position of `stationary` (built with
@@ -56,16 +72,8 @@ pub fn frequency_domain(model: &Model, local: &[Vec<Complex64>], frequency_hz: &
             _ => 0.0,
         };
         if f <= 0.0 {
-            for v in [
-                &mut out.force_psd_freq_n2_per_hz,
-                &mut out.rail_velocity_psd_freq_m2_s2_per_hz,
-                &mut out.wheel_velocity_psd_freq_m2_s2_per_hz,
-                &mut out.force_psd_local_n2_per_hz,
-                &mut out.rail_velocity_psd_local_m2_s2_per_hz,
-                &mut out.wheel_velocity_psd_local_m2_s2_per_hz,
-            ] {
-                v.push(0.0);
-            }
+            out.mean_receptance.push(0.0, 0.0, 0.0);
+            out.local_receptance.push(0.0, 0.0, 0.0);
             out.roughness_psd_m2_per_hz.push(s_rr);
             continue;
         }
@@ -76,9 +84,7 @@ pub fn frequency_domain(model: &Model, local: &[Vec<Complex64>], frequency_hz: &
         let at_f: Vec<Complex64> = local.iter().map(|row| row[i]).collect();
         let mean = at_f.iter().sum::<Complex64>() / q_count as f64;
         let sff = s_rr / (mean + alpha_w + alpha_c).norm_sqr();
-        out.force_psd_freq_n2_per_hz.push(sff);
-        out.rail_velocity_psd_freq_m2_s2_per_hz.push(w2 * mean.norm_sqr() * sff);
-        out.wheel_velocity_psd_freq_m2_s2_per_hz.push(w2 * alpha_w.norm_sqr() * sff);
+        out.mean_receptance.push(sff, w2 * mean.norm_sqr() * sff, w2 * alpha_w.norm_sqr() * sff);
         let (mut fl, mut rl, mut wl) = (0.0, 0.0, 0.0);
         for a in &at_f {
             let s = s_rr / (a + alpha_w + alpha_c).norm_sqr();
@@ -87,9 +93,7 @@ pub fn frequency_domain(model: &Model, local: &[Vec<Complex64>], frequency_hz: &
             wl += w2 * alpha_w.norm_sqr() * s;
         }
         let n = q_count as f64;
-        out.force_psd_local_n2_per_hz.push(fl / n);
-        out.rail_velocity_psd_local_m2_s2_per_hz.push(rl / n);
-        out.wheel_velocity_psd_local_m2_s2_per_hz.push(wl / n);
+        out.local_receptance.push(fl / n, rl / n, wl / n);
         out.roughness_psd_m2_per_hz.push(s_rr);
     }
     out

@@ -8,8 +8,10 @@
 //! wheel's momentum change M_w Δv/T; the kernels, not the loop, dominate the cost). Sets that fail a cross-field check
 //! are counted as refused, which is a valid outcome: validation names the fields.
 
+use crate::json::Levels;
+use crate::mechanism::Mechanism;
 use crate::params::{DampingModel, Params};
-use crate::pipeline::{simulate, SimulationReport};
+use crate::pipeline::{simulate, MechanismField, SimulationReport};
 use crate::roughness::{ContactFilterKind, RoughnessSpectrumKind, SplitMix64};
 
 use crate::error::Error;
@@ -93,11 +95,13 @@ pub fn check_report(p: &Params, r: &SimulationReport) -> Result<(), String> {
             None => Ok(()),
         }
     };
+    use Mechanism::{Freq, Smooth, Time};
+    use MechanismField::{ForceLevel, ForcePsd, Lwa, SoundPower, SoundPowerLevel};
     finite("frequency_hz", &r.frequency_hz)?;
-    finite("force_psd_n2_per_hz", &r.force_psd_n2_per_hz)?;
-    finite("force_psd_smooth_n2_per_hz", &r.force_psd_smooth_n2_per_hz)?;
-    finite("force_psd_freq_n2_per_hz", &r.frequency_domain.force_psd_freq_n2_per_hz)?;
-    finite("sound_power_time_w_per_hz", &r.sound_power_time_w_per_hz)?;
+    for m in [Time, Smooth, Freq] {
+        finite(&ForcePsd.key(m), &r.mechanism(m).force_psd_n2_per_hz)?;
+    }
+    finite(&SoundPower.key(Time), &r.mechanism(Time).sound_power_w_per_hz)?;
     finite("esd1_mean_m3_per_n2", &r.esd1_mean_m3_per_n2)?;
     let top = crate::grid::top_band_upper_edge_hz();
     if r.frequency_hz.last().is_none_or(|&f| f < top) {
@@ -106,8 +110,8 @@ pub fn check_report(p: &Params, r: &SimulationReport) -> Result<(), String> {
     // The linear models have nothing to pass on where the roughness spectrum does not reach (a smooth
     // rail, or wavelengths beyond its table at this speed): their levels there are −∞.
     let excited = crate::pipeline::roughness_frequency_range_hz(p);
-    let bands = |name: &str, v: &[f64], needs_roughness: bool| -> Result<(), String> {
-        for ((l, b), c) in v.iter().zip(&r.third_octave_nominal_hz).zip(&r.third_octave_hz) {
+    let bands = |name: &str, v: &Levels, needs_roughness: bool| -> Result<(), String> {
+        for ((l, b), c) in v.0.iter().zip(&r.third_octave_nominal_hz).zip(&r.third_octave_hz) {
             let (lo, hi) = (c * 10f64.powf(-0.05), c * 10f64.powf(0.05));
             let reached = excited.is_some_and(|(a, z)| a < hi && z > lo);
             let must = *b >= 50.0 && (reached || !needs_roughness);
@@ -117,14 +121,16 @@ pub fn check_report(p: &Params, r: &SimulationReport) -> Result<(), String> {
         }
         Ok(())
     };
-    bands("force_level_third_octave_db", &r.force_level_third_octave_db, false)?;
-    bands("force_level_third_octave_freq_db", &r.force_level_third_octave_freq_db, true)?;
-    bands("lw_third_octave_time_db", &r.lw_third_octave_time_db, false)?;
-    bands("lw_third_octave_freq_db", &r.lw_third_octave_freq_db, true)?;
-    bands("lw_third_octave_smooth_db", &r.lw_third_octave_smooth_db, false)?;
-    for (name, v) in [("lwa_time_db", r.lwa_time_db), ("lwa_smooth_db", r.lwa_smooth_db)] {
+    for m in [Time, Freq] {
+        bands(&ForceLevel.key(m), &r.mechanism(m).force_level_third_octave_db, m == Freq)?;
+    }
+    for m in [Time, Freq, Smooth] {
+        bands(&SoundPowerLevel.key(m), &r.mechanism(m).lw_third_octave_db, m == Freq)?;
+    }
+    for m in [Time, Smooth] {
+        let v = r.mechanism(m).lwa_db.0;
         if !v.is_finite() {
-            return Err(format!("{name} = {v}"));
+            return Err(format!("{} = {v}", Lwa.key(m)));
         }
     }
     // Mean force = P, up to the wheel's momentum change over the record (which a short record of a

@@ -42,6 +42,7 @@ pub mod fuzz;
 pub mod grid;
 pub mod input;
 pub mod json;
+pub mod mechanism;
 pub mod model;
 pub mod numerics;
 pub mod params;

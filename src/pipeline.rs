@@ -8,9 +8,15 @@
 //!   the bay (reading B, "quasi-static parametric");
 //! - (c) `time`: the full time-domain model (Hertz nonlinearity, feedback, speed, rotation);
 //! - (d) `smooth`: the time-domain model on a perfectly smooth rail (pure parametric excitation).
+//!
+//! The report holds one [`MechanismResult`] per [`Mechanism`]; `keys` gives it its flat JSON form.
+
+mod keys;
 
 use crate::error::Error;
-use crate::frequency_domain::{frequency_domain, FrequencyDomainSpectra};
+use crate::frequency_domain::{frequency_domain, ContactResponse};
+use crate::json::{Level, Levels};
+use crate::mechanism::{Mechanism, PerMechanism};
 use crate::model::Model;
 use crate::params::Params;
 use crate::radiation::sound_power_density;
@@ -48,79 +54,38 @@ pub struct TimeExcerpt {
     pub wheel_displacement_m: Vec<f64>,
 }
 
-/// What `rollnoise simulate` prints (its JSON keys are a fixed contract; the CLI adds `timings_s` beside them). PSDs are one-sided Welch
-/// estimates (Hann, 50 % overlap, mean removed) on `frequency_hz`; velocity PSDs are `(2πf)²` times
-/// the displacement PSDs; sound powers are per wheel (W/Hz, eq. 9 without the pass-by average).
-#[derive(Clone, Debug, Serialize, Deserialize)]
+/// What `rollnoise simulate` prints: the shared axes and run statistics, and one [`MechanismResult`]
+/// per mechanism (docs/theory.md §6.3). PSDs are one-sided Welch estimates (Hann, 50 % overlap, mean
+/// removed) on `frequency_hz`; levels are in the third-octave bands `third_octave_hz`.
+///
+/// Its JSON form is flat, one key per value, and a fixed contract (the CLI adds `timings_s` beside
+/// it): the shared values under their field names, a mechanism's values under
+/// [`MechanismField::key`] (`lwa_time_db`, `force_psd_smooth_n2_per_hz`, …), in the order the JSON
+/// has always had (`src/pipeline/keys.rs`). A run saved before `wheel_momentum_force_n`,
+/// `contact_loss_fraction_smooth`, `grid` or `warnings` were reported loads with 0, 0, an all-zero
+/// grid and no warnings.
+#[derive(Clone, Debug)]
 pub struct SimulationReport {
     pub frequency_hz: Vec<f64>,
-    pub force_psd_n2_per_hz: Vec<f64>,
-    pub rail_velocity_psd_m2_s2_per_hz: Vec<f64>,
-    pub wheel_velocity_psd_m2_s2_per_hz: Vec<f64>,
-    /// Smooth-rail time-domain run, mechanism (d).
-    pub force_psd_smooth_n2_per_hz: Vec<f64>,
-    /// Frequency-domain model, mechanisms (a) and (b).
-    #[serde(flatten)]
-    pub frequency_domain: FrequencyDomainSpectra,
+    /// Roughness PSD after the contact filter, `S_rr(f) = S_κ(f/v)/v` (m²/Hz): the input of the
+    /// frequency-domain models (docs/theory.md §6.1).
+    pub roughness_psd_m2_per_hz: Vec<f64>,
     /// Bay-averaged ESD1 on `frequency_hz` (m³/N²), interpolated from a log grid.
     pub esd1_mean_m3_per_n2: Vec<f64>,
-    pub sound_power_time_w_per_hz: Vec<f64>,
-    pub sound_power_freq_w_per_hz: Vec<f64>,
-    pub sound_power_local_w_per_hz: Vec<f64>,
-    pub sound_power_smooth_w_per_hz: Vec<f64>,
     /// Exact third-octave centres (Hz) and their nominal labels (Hz).
     pub third_octave_hz: Vec<f64>,
     pub third_octave_nominal_hz: Vec<f64>,
-    #[serde(deserialize_with = "crate::json::nullable_vec")]
-    pub force_level_third_octave_db: Vec<f64>,
-    #[serde(deserialize_with = "crate::json::nullable_vec")]
-    pub force_level_third_octave_freq_db: Vec<f64>,
-    #[serde(deserialize_with = "crate::json::nullable_vec")]
-    pub force_level_third_octave_local_db: Vec<f64>,
-    #[serde(deserialize_with = "crate::json::nullable_vec")]
-    pub force_level_third_octave_smooth_db: Vec<f64>,
-    #[serde(deserialize_with = "crate::json::nullable_vec")]
-    pub rail_velocity_level_third_octave_db: Vec<f64>,
-    #[serde(deserialize_with = "crate::json::nullable_vec")]
-    pub rail_velocity_level_third_octave_freq_db: Vec<f64>,
-    #[serde(deserialize_with = "crate::json::nullable_vec")]
-    pub wheel_velocity_level_third_octave_db: Vec<f64>,
-    #[serde(deserialize_with = "crate::json::nullable_vec")]
-    pub wheel_velocity_level_third_octave_freq_db: Vec<f64>,
-    #[serde(deserialize_with = "crate::json::nullable_vec")]
-    pub lw_third_octave_time_db: Vec<f64>,
-    #[serde(deserialize_with = "crate::json::nullable_vec")]
-    pub lw_third_octave_freq_db: Vec<f64>,
-    #[serde(deserialize_with = "crate::json::nullable_vec")]
-    pub lw_third_octave_local_db: Vec<f64>,
-    #[serde(deserialize_with = "crate::json::nullable_vec")]
-    pub lw_third_octave_smooth_db: Vec<f64>,
-    /// A-weighted sound power level per wheel, bands 50 Hz – 5 kHz (dB(A) re 1 pW).
-    #[serde(deserialize_with = "crate::json::nullable")]
-    pub lwa_time_db: f64,
-    #[serde(deserialize_with = "crate::json::nullable")]
-    pub lwa_freq_db: f64,
-    #[serde(deserialize_with = "crate::json::nullable")]
-    pub lwa_local_db: f64,
-    #[serde(deserialize_with = "crate::json::nullable")]
-    pub lwa_smooth_db: f64,
-    /// Eq. 9: the same per metre of track, averaged over the pass-by of `radiation.train_length_m`.
-    #[serde(deserialize_with = "crate::json::nullable")]
-    pub lwa_time_per_metre_db: f64,
-    #[serde(deserialize_with = "crate::json::nullable")]
-    pub lwa_freq_per_metre_db: f64,
+    /// What each mechanism gives ([`SimulationReport::mechanism`]).
+    pub mechanisms: PerMechanism<MechanismResult>,
+    /// Mean contact force of the time-domain run (c) (N).
     pub mean_force_n: f64,
     /// `M_w Δv / T − (f_N − f_0)/(2N)` (N): the wheel's momentum change over the record T (N steps),
     /// with the end term of the trapezoidal rule that the stepper integrates `P − f` by; the momentum
-    /// balance makes `mean_force_n = P − wheel_momentum_force_n` exactly (to round-off).
-    #[serde(default)]
+    /// balance makes `mean_force_n = P − wheel_momentum_force_n` exactly (to round-off,
+    /// docs/theory.md §4.7).
     pub wheel_momentum_force_n: f64,
     pub max_force_n: f64,
     pub min_force_n: f64,
-    pub contact_loss_fraction: f64,
-    /// Share of the smooth-rail run's steps without contact.
-    #[serde(default)]
-    pub contact_loss_fraction_smooth: f64,
     pub static_rail_deflection_m: f64,
     pub static_compression_m: f64,
     pub max_newton_iterations: usize,
@@ -128,14 +93,133 @@ pub struct SimulationReport {
     pub time_step_s: f64,
     pub recorded_steps: usize,
     pub sleeper_passing_hz: f64,
-    /// The grid the run used (automatic or overridden; the IRF length after its decay check); absent
-    /// (all zeros) in a run saved before the grid was reported.
-    #[serde(default)]
+    /// The grid the run used (automatic or overridden; the IRF length after its decay check); all
+    /// zeros in a run saved before the grid was reported.
     pub grid: GridReport,
     /// Caveats on this result (contact loss, peak force, numerical limits): `{code, message}`.
-    #[serde(default)]
     pub warnings: Vec<Warning>,
     pub excerpt: TimeExcerpt,
+}
+
+impl SimulationReport {
+    /// What mechanism `m` gives.
+    pub fn mechanism(&self, m: Mechanism) -> &MechanismResult {
+        &self.mechanisms[m]
+    }
+}
+
+/// What one mechanism gives (docs/theory.md §6.3, §7): the contact force, the vibration under the
+/// contact and the rail's sound power per wheel, narrow-band on the report's `frequency_hz` and in
+/// its third-octave bands. A value that a mechanism does not report ([`MechanismField::mechanisms`])
+/// is `None`.
+#[derive(Clone, Debug)]
+pub struct MechanismResult {
+    /// Contact force PSD (N²/Hz).
+    pub force_psd_n2_per_hz: Vec<f64>,
+    /// Rail and wheel velocity PSDs under the contact (m²/s²/Hz): for the time domain `(2πf)²` times
+    /// the displacement PSDs; not for the smooth rail (d).
+    pub rail_velocity_psd_m2_s2_per_hz: Option<Vec<f64>>,
+    pub wheel_velocity_psd_m2_s2_per_hz: Option<Vec<f64>>,
+    /// Rail sound power per wheel (W/Hz, eq. 9 without the pass-by average, docs/theory.md §7.1).
+    pub sound_power_w_per_hz: Vec<f64>,
+    /// Third-octave force level (dB re 1 N).
+    pub force_level_third_octave_db: Levels,
+    /// Third-octave rail and wheel velocity levels (dB re 10⁻⁹ m/s); for (c) and (a) only.
+    pub rail_velocity_level_third_octave_db: Option<Levels>,
+    pub wheel_velocity_level_third_octave_db: Option<Levels>,
+    /// Third-octave sound power level per wheel (dB re 1 pW).
+    pub lw_third_octave_db: Levels,
+    /// A-weighted sound power level per wheel, bands 50 Hz – 5 kHz (dB(A) re 1 pW).
+    pub lwa_db: Level,
+    /// Eq. 9: the same per metre of track, averaged over the pass-by of `radiation.train_length_m`
+    /// (dB(A) re 1 pW/m, docs/theory.md §7.1); for (c) and (a) only.
+    pub lwa_per_metre_db: Option<Level>,
+    /// Share of the steps without contact; for the time-domain runs (c) and (d) only.
+    pub contact_loss_fraction: Option<f64>,
+}
+
+/// A value of a [`MechanismResult`], by field: what the report's per-mechanism JSON keys name.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum MechanismField {
+    ForcePsd,
+    RailVelocityPsd,
+    WheelVelocityPsd,
+    SoundPower,
+    ForceLevel,
+    RailVelocityLevel,
+    WheelVelocityLevel,
+    SoundPowerLevel,
+    Lwa,
+    LwaPerMetre,
+    ContactLossFraction,
+}
+
+/// A value of a [`MechanismResult`] ([`MechanismResult::get`]).
+#[derive(Clone, Copy, Debug)]
+pub enum FieldValue<'a> {
+    /// A PSD on the report's `frequency_hz`.
+    Spectrum(&'a [f64]),
+    /// Levels in the report's third-octave bands `third_octave_hz`.
+    Bands(&'a Levels),
+    Level(Level),
+    Fraction(f64),
+}
+
+impl MechanismField {
+    /// Every field, in the order of [`MechanismResult`].
+    pub const ALL: [MechanismField; 11] = [
+        MechanismField::ForcePsd,
+        MechanismField::RailVelocityPsd,
+        MechanismField::WheelVelocityPsd,
+        MechanismField::SoundPower,
+        MechanismField::ForceLevel,
+        MechanismField::RailVelocityLevel,
+        MechanismField::WheelVelocityLevel,
+        MechanismField::SoundPowerLevel,
+        MechanismField::Lwa,
+        MechanismField::LwaPerMetre,
+        MechanismField::ContactLossFraction,
+    ];
+
+    /// The mechanisms that report this field: velocities are not kept for the smooth-rail run (d),
+    /// band velocity levels and the per-metre L_WA are given for the two models the paper compares,
+    /// (c) and (a), and contact loss only happens in the time domain.
+    pub fn mechanisms(self) -> &'static [Mechanism] {
+        use Mechanism::{Freq, Local, Smooth, Time};
+        use MechanismField::*;
+        match self {
+            ForcePsd | SoundPower | ForceLevel | SoundPowerLevel | Lwa => &Mechanism::ALL,
+            RailVelocityPsd | WheelVelocityPsd => &[Time, Freq, Local],
+            RailVelocityLevel | WheelVelocityLevel | LwaPerMetre => &[Time, Freq],
+            ContactLossFraction => &[Time, Smooth],
+        }
+    }
+
+    /// Whether mechanism `m` reports this field.
+    pub fn reported_by(self, m: Mechanism) -> bool {
+        self.mechanisms().contains(&m)
+    }
+}
+
+impl MechanismResult {
+    /// The value of `field`; `None` if this mechanism does not report it.
+    pub fn get(&self, field: MechanismField) -> Option<FieldValue<'_>> {
+        use FieldValue::{Bands, Fraction, Spectrum};
+        use MechanismField::*;
+        match field {
+            ForcePsd => Some(Spectrum(&self.force_psd_n2_per_hz)),
+            RailVelocityPsd => self.rail_velocity_psd_m2_s2_per_hz.as_deref().map(Spectrum),
+            WheelVelocityPsd => self.wheel_velocity_psd_m2_s2_per_hz.as_deref().map(Spectrum),
+            SoundPower => Some(Spectrum(&self.sound_power_w_per_hz)),
+            ForceLevel => Some(Bands(&self.force_level_third_octave_db)),
+            RailVelocityLevel => self.rail_velocity_level_third_octave_db.as_ref().map(Bands),
+            WheelVelocityLevel => self.wheel_velocity_level_third_octave_db.as_ref().map(Bands),
+            SoundPowerLevel => Some(Bands(&self.lw_third_octave_db)),
+            Lwa => Some(FieldValue::Level(self.lwa_db)),
+            LwaPerMetre => self.lwa_per_metre_db.map(FieldValue::Level),
+            ContactLossFraction => self.contact_loss_fraction.map(Fraction),
+        }
+    }
 }
 
 /// The grid of a run as reported (`grid` in the JSON): the grid the kernels were built on (after the
@@ -293,11 +377,12 @@ fn plausibility(params: &Params, r: &SimulationReport, table: &MovingIrfTable) -
             r.grid.grid.steps_per_bay
         )))
     };
+    use Mechanism::{Freq, Local, Smooth, Time};
+    let lwa = |m: Mechanism| r.mechanism(m).lwa_db.0;
     // Levels may be −∞ (no excitation at all: a smooth rail in the linear models); NaN and +∞ never.
-    let all_finite = r.force_psd_n2_per_hz.iter().chain(&r.force_psd_smooth_n2_per_hz).all(|x| x.is_finite())
-        && [r.lwa_time_db, r.lwa_freq_db, r.lwa_local_db, r.lwa_smooth_db]
-            .iter()
-            .all(|x| !x.is_nan() && *x != f64::INFINITY);
+    let all_finite =
+        [Time, Smooth].into_iter().flat_map(|m| &r.mechanism(m).force_psd_n2_per_hz).all(|x| x.is_finite())
+            && Mechanism::ALL.into_iter().map(lwa).all(|x| !x.is_nan() && x != f64::INFINITY);
     if !all_finite {
         return implausible("the spectra contain non-finite values".into());
     }
@@ -312,15 +397,15 @@ fn plausibility(params: &Params, r: &SimulationReport, table: &MovingIrfTable) -
             sig(p)
         ));
     }
-    if r.lwa_time_db > MAX_PLAUSIBLE_LWA_DB || r.lwa_smooth_db > MAX_PLAUSIBLE_LWA_DB {
+    if lwa(Time) > MAX_PLAUSIBLE_LWA_DB || lwa(Smooth) > MAX_PLAUSIBLE_LWA_DB {
         return implausible(format!(
             "L_WA = {} dB(A) per wheel (smooth rail {} dB(A)) is above {MAX_PLAUSIBLE_LWA_DB} dB(A)",
-            sig(r.lwa_time_db),
-            sig(r.lwa_smooth_db)
+            sig(lwa(Time)),
+            sig(lwa(Smooth))
         ));
     }
-    let reference = r.lwa_freq_db.max(r.lwa_local_db).max(r.lwa_smooth_db);
-    let excess = r.lwa_time_db - reference;
+    let reference = lwa(Freq).max(lwa(Local)).max(lwa(Smooth));
+    let excess = lwa(Time) - reference;
     if excess > MAX_PLAUSIBLE_EXCESS_DB {
         return implausible(format!(
             "the time-domain L_WA exceeds the frequency-domain model and the smooth rail by {} dB",
@@ -341,13 +426,13 @@ fn plausibility(params: &Params, r: &SimulationReport, table: &MovingIrfTable) -
             ),
         ));
     }
-    if r.contact_loss_fraction > CONTACT_LOSS_WARNING_FRACTION {
+    if let Some(loss) = r.mechanism(Time).contact_loss_fraction.filter(|&x| x > CONTACT_LOSS_WARNING_FRACTION) {
         w.push(Warning::new(
             warnings::CONTACT_LOSS,
             format!(
                 "the wheel lost contact in {} % of the steps: the roughness is large for this load, and the \
                  linear frequency-domain model does not apply there",
-                warnings::approx(100.0 * r.contact_loss_fraction)
+                warnings::approx(100.0 * loss)
             ),
         ));
     }
@@ -495,58 +580,66 @@ fn assemble(
     let power = |sff: &[f64]| -> Vec<f64> {
         freqs.iter().zip(sff).zip(&esd_grid).map(|((&f, &s), &e)| sound_power_density(rad, width, f, s, e)).collect()
     };
-    let w_time = power(&pf.psd);
-    let w_freq = power(&fd.force_psd_freq_n2_per_hz);
-    let w_local = power(&fd.force_psd_local_n2_per_hz);
-    let w_smooth = power(&pfs.psd);
     let bands = third_octave_bands(25.0, 5000.0).map_err(err)?;
-    let bl = |psd: &[f64], q: Quantity| band_levels(&freqs, psd, &bands, q);
-    let lw_time = bl(&w_time, Quantity::SoundPower)?;
-    let lw_freq = bl(&w_freq, Quantity::SoundPower)?;
-    let lw_local = bl(&w_local, Quantity::SoundPower)?;
-    let lw_smooth = bl(&w_smooth, Quantity::SoundPower)?;
+    let bl = |psd: &[f64], q: Quantity| band_levels(&freqs, psd, &bands, q).map(Levels);
     let per_metre = 10.0 * rad.train_length_m.log10();
     let n = h.force_n.len() as f64;
-    let excerpt_len = ((0.05 * fs) as usize).min(h.force_n.len());
-    Ok(SimulationReport {
-        force_level_third_octave_db: bl(&pf.psd, Quantity::Force)?,
-        force_level_third_octave_freq_db: bl(&fd.force_psd_freq_n2_per_hz, Quantity::Force)?,
-        force_level_third_octave_local_db: bl(&fd.force_psd_local_n2_per_hz, Quantity::Force)?,
-        force_level_third_octave_smooth_db: bl(&pfs.psd, Quantity::Force)?,
-        rail_velocity_level_third_octave_db: bl(&rail_v, Quantity::Velocity)?,
-        rail_velocity_level_third_octave_freq_db: bl(&fd.rail_velocity_psd_freq_m2_s2_per_hz, Quantity::Velocity)?,
-        wheel_velocity_level_third_octave_db: bl(&wheel_v, Quantity::Velocity)?,
-        wheel_velocity_level_third_octave_freq_db: bl(&fd.wheel_velocity_psd_freq_m2_s2_per_hz, Quantity::Velocity)?,
-        lwa_time_db: lwa(&lw_time, &bands),
-        lwa_freq_db: lwa(&lw_freq, &bands),
-        lwa_local_db: lwa(&lw_local, &bands),
-        lwa_smooth_db: lwa(&lw_smooth, &bands),
-        lwa_time_per_metre_db: lwa(&lw_time, &bands) - per_metre,
-        lwa_freq_per_metre_db: lwa(&lw_freq, &bands) - per_metre,
-        lw_third_octave_time_db: lw_time,
-        lw_third_octave_freq_db: lw_freq,
-        lw_third_octave_local_db: lw_local,
-        lw_third_octave_smooth_db: lw_smooth,
-        third_octave_hz: bands.iter().map(|b| b.centre_hz).collect(),
-        third_octave_nominal_hz: bands.iter().map(|b| b.nominal_hz).collect(),
-        frequency_hz: freqs.clone(),
-        force_psd_n2_per_hz: pf.psd.clone(),
+    // The force and the vibration under the contact of each mechanism; the smooth-rail run keeps its
+    // force only.
+    let time = ContactResponse {
+        force_psd_n2_per_hz: pf.psd,
         rail_velocity_psd_m2_s2_per_hz: rail_v,
         wheel_velocity_psd_m2_s2_per_hz: wheel_v,
-        force_psd_smooth_n2_per_hz: pfs.psd.clone(),
-        frequency_domain: fd,
+    };
+    let response = |m: Mechanism| match m {
+        Mechanism::Time => Some(&time),
+        Mechanism::Freq => Some(&fd.mean_receptance),
+        Mechanism::Local => Some(&fd.local_receptance),
+        Mechanism::Smooth => None,
+    };
+    let mechanisms = PerMechanism::try_from_fn(|m| -> Result<MechanismResult, Error> {
+        use MechanismField::*;
+        let force = response(m).map_or(&pfs.psd, |r| &r.force_psd_n2_per_hz);
+        let reported = |field: MechanismField| response(m).filter(|_| field.reported_by(m));
+        let sound_power = power(force);
+        let lw = bl(&sound_power, Quantity::SoundPower)?;
+        let lwa_db = lwa(&lw.0, &bands);
+        Ok(MechanismResult {
+            force_psd_n2_per_hz: force.clone(),
+            rail_velocity_psd_m2_s2_per_hz: reported(RailVelocityPsd).map(|r| r.rail_velocity_psd_m2_s2_per_hz.clone()),
+            wheel_velocity_psd_m2_s2_per_hz: reported(WheelVelocityPsd)
+                .map(|r| r.wheel_velocity_psd_m2_s2_per_hz.clone()),
+            sound_power_w_per_hz: sound_power,
+            force_level_third_octave_db: bl(force, Quantity::Force)?,
+            rail_velocity_level_third_octave_db: reported(RailVelocityLevel)
+                .map(|r| bl(&r.rail_velocity_psd_m2_s2_per_hz, Quantity::Velocity))
+                .transpose()?,
+            wheel_velocity_level_third_octave_db: reported(WheelVelocityLevel)
+                .map(|r| bl(&r.wheel_velocity_psd_m2_s2_per_hz, Quantity::Velocity))
+                .transpose()?,
+            lw_third_octave_db: lw,
+            lwa_db: Level(lwa_db),
+            lwa_per_metre_db: LwaPerMetre.reported_by(m).then_some(Level(lwa_db - per_metre)),
+            contact_loss_fraction: match m {
+                Mechanism::Time => Some(h.contact_loss_steps as f64 / n),
+                Mechanism::Smooth => Some(hs.contact_loss_steps as f64 / n),
+                Mechanism::Freq | Mechanism::Local => None,
+            },
+        })
+    })?;
+    let excerpt_len = ((0.05 * fs) as usize).min(h.force_n.len());
+    Ok(SimulationReport {
+        frequency_hz: freqs.clone(),
+        roughness_psd_m2_per_hz: fd.roughness_psd_m2_per_hz,
         esd1_mean_m3_per_n2: esd_grid,
-        sound_power_time_w_per_hz: w_time,
-        sound_power_freq_w_per_hz: w_freq,
-        sound_power_local_w_per_hz: w_local,
-        sound_power_smooth_w_per_hz: w_smooth,
+        third_octave_hz: bands.iter().map(|b| b.centre_hz).collect(),
+        third_octave_nominal_hz: bands.iter().map(|b| b.nominal_hz).collect(),
+        mechanisms,
         mean_force_n: h.force_n.iter().sum::<f64>() / n,
         wheel_momentum_force_n: params.wheel.mass_kg * h.wheel_velocity_change_m_s / (n * h.time_step_s)
             - (h.force_n.last().copied().unwrap_or(h.force_before_record_n) - h.force_before_record_n) / (2.0 * n),
         max_force_n: h.force_n.iter().cloned().fold(f64::NEG_INFINITY, f64::max),
         min_force_n: h.force_n.iter().cloned().fold(f64::INFINITY, f64::min),
-        contact_loss_fraction: h.contact_loss_steps as f64 / n,
-        contact_loss_fraction_smooth: hs.contact_loss_steps as f64 / n,
         static_rail_deflection_m: h.static_rail_deflection_m,
         static_compression_m: h.static_compression_m,
         max_newton_iterations: h.max_newton_iterations,

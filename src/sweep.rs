@@ -1,7 +1,9 @@
 //! Parameter sweeps: `key=lo:hi:n` (linear) or `key=lo:hi:n:log` (log steps) over any numeric
 //! parameter, and the per-value summary (A-weighted sound power of each mechanism).
 
-use crate::pipeline::SimulationReport;
+use crate::json::Level;
+use crate::mechanism::{Mechanism, PerMechanism};
+use crate::pipeline::{MechanismField, SimulationReport};
 use serde::{Deserialize, Serialize};
 
 /// A parsed `--set-range`.
@@ -12,32 +14,33 @@ pub struct SweepRange {
     pub log: bool,
 }
 
-/// One swept value and its results (dB(A) re 1 pW per wheel).
-#[derive(Clone, Debug, Serialize, Deserialize)]
+/// One swept value and its results: the A-weighted sound power level per wheel of each mechanism
+/// (dB(A) re 1 pW), serialised as `value`, `lwa_{mechanism}_db` (the report's keys,
+/// [`MechanismField::key`]) and `seconds`.
+#[derive(Clone, Debug)]
 pub struct SweepPoint {
     pub value: f64,
-    #[serde(deserialize_with = "crate::json::nullable")]
-    pub lwa_time_db: f64,
-    #[serde(deserialize_with = "crate::json::nullable")]
-    pub lwa_freq_db: f64,
-    #[serde(deserialize_with = "crate::json::nullable")]
-    pub lwa_local_db: f64,
-    #[serde(deserialize_with = "crate::json::nullable")]
-    pub lwa_smooth_db: f64,
+    pub lwa_db: PerMechanism<Level>,
     pub seconds: f64,
 }
 
 impl SweepPoint {
     /// The point of a run at `value` that took `seconds`.
     pub fn from_report(value: f64, r: &SimulationReport, seconds: f64) -> SweepPoint {
-        SweepPoint {
-            value,
-            lwa_time_db: r.lwa_time_db,
-            lwa_freq_db: r.lwa_freq_db,
-            lwa_local_db: r.lwa_local_db,
-            lwa_smooth_db: r.lwa_smooth_db,
-            seconds,
+        SweepPoint { value, lwa_db: PerMechanism::from_fn(|m| r.mechanism(m).lwa_db), seconds }
+    }
+}
+
+impl Serialize for SweepPoint {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        let mut map = s.serialize_map(Some(2 + Mechanism::ALL.len()))?;
+        map.serialize_entry("value", &self.value)?;
+        for (m, l) in self.lwa_db.iter() {
+            map.serialize_entry(&MechanismField::Lwa.key(m), l)?;
         }
+        map.serialize_entry("seconds", &self.seconds)?;
+        map.end()
     }
 }
 

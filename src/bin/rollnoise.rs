@@ -10,8 +10,9 @@ use rollnoise::charts::{
 };
 use rollnoise::input::{cut, display_number, is_json_number, JsonText};
 use rollnoise::json::WithTimings;
+use rollnoise::mechanism::Mechanism;
 use rollnoise::params::{parse_override, Params};
-use rollnoise::pipeline::simulate;
+use rollnoise::pipeline::{simulate, MechanismField};
 use rollnoise::sweep::{parse_range, SweepPoint};
 use rollnoise::track::log_grid;
 use rollnoise::track::moving::{MovingIrfKey, MovingIrfTable};
@@ -323,8 +324,14 @@ fn simulate_json(p: &Params) -> Result<Value, String> {
     Ok(v)
 }
 
-const COMPARED: [&str; 6] =
-    ["lwa_time_db", "lwa_freq_db", "lwa_local_db", "lwa_smooth_db", "mean_force_n", "max_force_n"];
+/// The keys that `--compare` compares: each mechanism's L_WA, the mean and the peak force.
+fn compared() -> Vec<String> {
+    Mechanism::ALL
+        .into_iter()
+        .map(|m| MechanismField::Lwa.key(m))
+        .chain(["mean_force_n".into(), "max_force_n".into()])
+        .collect()
+}
 
 /// A saved `simulate` output for `--compare`: an object with `params` and the compared levels
 /// (numbers, or `null` for −∞ dB).
@@ -335,9 +342,9 @@ fn read_run(path: &str) -> Result<Value, String> {
     if !v.is_object() {
         return Err(not_a_run("not a JSON object".into()));
     }
-    let lacks: Vec<&str> = std::iter::once("params")
+    let lacks: Vec<String> = std::iter::once("params".to_string())
         .filter(|k| v.get(k).is_none())
-        .chain(COMPARED.into_iter().filter(|k| !v.get(k).is_some_and(|x| x.is_number() || x.is_null())))
+        .chain(compared().into_iter().filter(|k| !v.get(k).is_some_and(|x| x.is_number() || x.is_null())))
         .collect();
     if !lacks.is_empty() {
         return Err(not_a_run(format!("no {}", lacks.join(", "))));
@@ -347,8 +354,8 @@ fn read_run(path: &str) -> Result<Value, String> {
 
 fn compare(this: &Value, other: &Value) -> Value {
     let mut out = serde_json::Map::new();
-    for k in COMPARED {
-        if let (Some(a), Some(b)) = (this[k].as_f64(), other[k].as_f64()) {
+    for k in compared() {
+        if let (Some(a), Some(b)) = (this[&k].as_f64(), other[&k].as_f64()) {
             out.insert(format!("{k}_other"), json!(b));
             out.insert(format!("delta_{k}"), json!(a - b));
         }
@@ -432,12 +439,11 @@ fn run(cli: Cli) -> Result<String, String> {
             let t = std::time::Instant::now();
             let points = sweep(&params, &sim, &set_range, log, threads)?;
             if format == "csv" {
-                let mut out = String::from("value,lwa_time_db,lwa_freq_db,lwa_local_db,lwa_smooth_db,seconds\n");
+                let lwa_keys = Mechanism::ALL.map(|m| MechanismField::Lwa.key(m));
+                let mut out = format!("value,{},seconds\n", lwa_keys.join(","));
                 for p in &points {
-                    out.push_str(&format!(
-                        "{},{},{},{},{},{}\n",
-                        p.value, p.lwa_time_db, p.lwa_freq_db, p.lwa_local_db, p.lwa_smooth_db, p.seconds
-                    ));
+                    let lwa: Vec<String> = p.lwa_db.iter().map(|(_, l)| l.0.to_string()).collect();
+                    out.push_str(&format!("{},{},{}\n", p.value, lwa.join(","), p.seconds));
                 }
                 Ok(out.trim_end().to_string())
             } else {

@@ -5,7 +5,9 @@
 //! The chart builders rely on these checks only for sensible pictures, never for memory safety:
 //! they index nothing unchecked, so an unchecked report draws wrongly at worst.
 
-use crate::pipeline::SimulationReport;
+use crate::json::Levels;
+use crate::mechanism::Mechanism;
+use crate::pipeline::{FieldValue, MechanismField, SimulationReport};
 use crate::track::report::TrackReport;
 use crate::track::ReceptanceSlice;
 use serde::de::DeserializeOwned;
@@ -80,13 +82,24 @@ impl Checker {
         }
     }
 
-    /// A curve on `axis`: as many values; all finite unless `nullable` (null, read as NaN, is a gap).
-    pub fn along(&mut self, axis_name: &str, axis: &[f64], name: &str, v: &[f64], nullable: bool) {
-        if v.len() != axis.len() {
-            self.push(format!("{name} has {} values but its axis {axis_name} has {}", v.len(), axis.len()));
-        } else if !nullable {
+    /// A curve on `axis`: as many values, all finite.
+    pub fn along(&mut self, axis_name: &str, axis: &[f64], name: &str, v: &[f64]) {
+        if self.same_length(axis_name, axis, name, v) {
             self.finite_all(name, v);
         }
+    }
+
+    /// Levels on `axis`: as many values, which may be gaps (`null` read as NaN, [`Levels`]).
+    pub fn along_levels(&mut self, axis_name: &str, axis: &[f64], name: &str, v: &Levels) {
+        self.same_length(axis_name, axis, name, &v.0);
+    }
+
+    fn same_length(&mut self, axis_name: &str, axis: &[f64], name: &str, v: &[f64]) -> bool {
+        let same = v.len() == axis.len();
+        if !same {
+            self.push(format!("{name} has {} values but its axis {axis_name} has {}", v.len(), axis.len()));
+        }
+        same
     }
 
     pub fn finite_all(&mut self, name: &str, v: &[f64]) {
@@ -142,16 +155,17 @@ pub fn track(r: &TrackReport) -> Result<(), String> {
         ("gamma2_re", &r.gamma2_re),
         ("gamma2_im", &r.gamma2_im),
     ] {
-        c.along("frequency_hz", f, name, v, false);
+        c.along("frequency_hz", f, name, v);
     }
     // Third-octave bands inside the grid: none for a narrow grid.
-    c.axis("decay_band_hz", &r.decay_band_hz, 0, Some(0.0));
-    c.along("decay_band_hz", &r.decay_band_hz, "decay_rate_en15461_db_per_m", &r.decay_rate_en15461_db_per_m, true);
-    c.along("decay_band_hz", &r.decay_band_hz, "iso3095_limit_db_per_m", &r.iso3095_limit_db_per_m, true);
+    let b = &r.decay_band_hz;
+    c.axis("decay_band_hz", b, 0, Some(0.0));
+    c.along_levels("decay_band_hz", b, "decay_rate_en15461_db_per_m", &r.decay_rate_en15461_db_per_m);
+    c.along_levels("decay_band_hz", b, "iso3095_limit_db_per_m", &r.iso3095_limit_db_per_m);
     let t = &r.moving_irf.time_s;
     c.axis("moving_irf.time_s", t, 2, None);
-    c.along("moving_irf.time_s", t, "moving_irf.midspan_m_per_n_s", &r.moving_irf.midspan_m_per_n_s, false);
-    c.along("moving_irf.time_s", t, "moving_irf.sleeper_m_per_n_s", &r.moving_irf.sleeper_m_per_n_s, false);
+    c.along("moving_irf.time_s", t, "moving_irf.midspan_m_per_n_s", &r.moving_irf.midspan_m_per_n_s);
+    c.along("moving_irf.time_s", t, "moving_irf.sleeper_m_per_n_s", &r.moving_irf.sleeper_m_per_n_s);
     c.finite("pinned_pinned_hz", r.pinned_pinned_hz);
     c.finite("pinned_pinned_estimate_hz", r.pinned_pinned_estimate_hz);
     c.finite("sleeper_passing_hz", r.sleeper_passing_hz);
@@ -166,51 +180,28 @@ pub fn simulation(r: &SimulationReport) -> Result<(), String> {
     let mut c = Checker::new("simulation");
     let f = &r.frequency_hz;
     c.axis("frequency_hz", f, 2, Some(0.0));
-    let fd = &r.frequency_domain;
-    for (name, v) in [
-        ("force_psd_n2_per_hz", &r.force_psd_n2_per_hz),
-        ("rail_velocity_psd_m2_s2_per_hz", &r.rail_velocity_psd_m2_s2_per_hz),
-        ("wheel_velocity_psd_m2_s2_per_hz", &r.wheel_velocity_psd_m2_s2_per_hz),
-        ("force_psd_smooth_n2_per_hz", &r.force_psd_smooth_n2_per_hz),
-        ("roughness_psd_m2_per_hz", &fd.roughness_psd_m2_per_hz),
-        ("force_psd_freq_n2_per_hz", &fd.force_psd_freq_n2_per_hz),
-        ("rail_velocity_psd_freq_m2_s2_per_hz", &fd.rail_velocity_psd_freq_m2_s2_per_hz),
-        ("wheel_velocity_psd_freq_m2_s2_per_hz", &fd.wheel_velocity_psd_freq_m2_s2_per_hz),
-        ("force_psd_local_n2_per_hz", &fd.force_psd_local_n2_per_hz),
-        ("rail_velocity_psd_local_m2_s2_per_hz", &fd.rail_velocity_psd_local_m2_s2_per_hz),
-        ("wheel_velocity_psd_local_m2_s2_per_hz", &fd.wheel_velocity_psd_local_m2_s2_per_hz),
-        ("esd1_mean_m3_per_n2", &r.esd1_mean_m3_per_n2),
-        ("sound_power_time_w_per_hz", &r.sound_power_time_w_per_hz),
-        ("sound_power_freq_w_per_hz", &r.sound_power_freq_w_per_hz),
-        ("sound_power_local_w_per_hz", &r.sound_power_local_w_per_hz),
-        ("sound_power_smooth_w_per_hz", &r.sound_power_smooth_w_per_hz),
-    ] {
-        c.along("frequency_hz", f, name, v, false);
+    for (name, v) in
+        [("roughness_psd_m2_per_hz", &r.roughness_psd_m2_per_hz), ("esd1_mean_m3_per_n2", &r.esd1_mean_m3_per_n2)]
+    {
+        c.along("frequency_hz", f, name, v);
     }
     let t = &r.third_octave_hz;
     c.axis("third_octave_hz", t, 1, Some(0.0));
-    c.along("third_octave_hz", t, "third_octave_nominal_hz", &r.third_octave_nominal_hz, false);
-    for (name, v) in [
-        ("force_level_third_octave_db", &r.force_level_third_octave_db),
-        ("force_level_third_octave_freq_db", &r.force_level_third_octave_freq_db),
-        ("force_level_third_octave_local_db", &r.force_level_third_octave_local_db),
-        ("force_level_third_octave_smooth_db", &r.force_level_third_octave_smooth_db),
-        ("rail_velocity_level_third_octave_db", &r.rail_velocity_level_third_octave_db),
-        ("rail_velocity_level_third_octave_freq_db", &r.rail_velocity_level_third_octave_freq_db),
-        ("wheel_velocity_level_third_octave_db", &r.wheel_velocity_level_third_octave_db),
-        ("wheel_velocity_level_third_octave_freq_db", &r.wheel_velocity_level_third_octave_freq_db),
-        ("lw_third_octave_time_db", &r.lw_third_octave_time_db),
-        ("lw_third_octave_freq_db", &r.lw_third_octave_freq_db),
-        ("lw_third_octave_local_db", &r.lw_third_octave_local_db),
-        ("lw_third_octave_smooth_db", &r.lw_third_octave_smooth_db),
-    ] {
-        c.along("third_octave_hz", t, name, v, true);
+    c.along("third_octave_hz", t, "third_octave_nominal_hz", &r.third_octave_nominal_hz);
+    for m in Mechanism::ALL {
+        for field in MechanismField::ALL {
+            match r.mechanism(m).get(field) {
+                Some(FieldValue::Spectrum(v)) => c.along("frequency_hz", f, &field.key(m), v),
+                Some(FieldValue::Bands(v)) => c.along_levels("third_octave_hz", t, &field.key(m), v),
+                Some(FieldValue::Level(_) | FieldValue::Fraction(_)) | None => {}
+            }
+        }
     }
     let e = &r.excerpt;
     c.axis("excerpt.time_s", &e.time_s, 0, None);
-    c.along("excerpt.time_s", &e.time_s, "excerpt.force_n", &e.force_n, false);
-    c.along("excerpt.time_s", &e.time_s, "excerpt.rail_displacement_m", &e.rail_displacement_m, false);
-    c.along("excerpt.time_s", &e.time_s, "excerpt.wheel_displacement_m", &e.wheel_displacement_m, false);
+    c.along("excerpt.time_s", &e.time_s, "excerpt.force_n", &e.force_n);
+    c.along("excerpt.time_s", &e.time_s, "excerpt.rail_displacement_m", &e.rail_displacement_m);
+    c.along("excerpt.time_s", &e.time_s, "excerpt.wheel_displacement_m", &e.wheel_displacement_m);
     c.finite("sleeper_passing_hz", r.sleeper_passing_hz);
     c.finite("mean_force_n", r.mean_force_n);
     c.finish()
@@ -224,13 +215,13 @@ pub fn wheel(r: &WheelReport) -> Result<(), String> {
     let mut c = Checker::new("wheel");
     let f = &r.frequency_hz;
     c.axis("frequency_hz", f, 2, Some(0.0));
-    c.along("frequency_hz", f, "receptance_stationary_m_per_n", &r.receptance_stationary_m_per_n, false);
-    c.along("frequency_hz", f, "receptance_rotating_m_per_n", &r.receptance_rotating_m_per_n, false);
-    c.along("frequency_hz", f, "receptance_rigid_m_per_n", &r.receptance_rigid_m_per_n, false);
+    c.along("frequency_hz", f, "receptance_stationary_m_per_n", &r.receptance_stationary_m_per_n);
+    c.along("frequency_hz", f, "receptance_rotating_m_per_n", &r.receptance_rotating_m_per_n);
+    c.along("frequency_hz", f, "receptance_rigid_m_per_n", &r.receptance_rigid_m_per_n);
     let t = &r.irf_time_s;
     c.axis("irf_time_s", t, 2, None);
-    c.along("irf_time_s", t, "irf_stationary_m_per_n_s", &r.irf_stationary_m_per_n_s, false);
-    c.along("irf_time_s", t, "irf_rotating_m_per_n_s", &r.irf_rotating_m_per_n_s, false);
+    c.along("irf_time_s", t, "irf_stationary_m_per_n_s", &r.irf_stationary_m_per_n_s);
+    c.along("irf_time_s", t, "irf_rotating_m_per_n_s", &r.irf_rotating_m_per_n_s);
     c.finite_all("mode_hz", &r.mode_hz);
     c.finite("rotation_hz", r.rotation_hz);
     c.finish()
@@ -244,7 +235,7 @@ pub fn receptance(r: &ReceptanceSlice) -> Result<(), String> {
     let mut c = Checker::new("receptance");
     let f = &r.frequency_hz;
     c.axis("frequency_hz", f, 2, Some(0.0));
-    c.along("frequency_hz", f, "receptance_midspan_m_per_n", &r.receptance_midspan_m_per_n, false);
-    c.along("frequency_hz", f, "receptance_sleeper_m_per_n", &r.receptance_sleeper_m_per_n, false);
+    c.along("frequency_hz", f, "receptance_midspan_m_per_n", &r.receptance_midspan_m_per_n);
+    c.along("frequency_hz", f, "receptance_sleeper_m_per_n", &r.receptance_sleeper_m_per_n);
     c.finish()
 }

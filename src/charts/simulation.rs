@@ -2,7 +2,9 @@
 //! wheel vibration, sound power, and a force time history excerpt.
 
 use super::line::{Legend, LineChart, Marker, Series};
-use crate::pipeline::SimulationReport;
+use crate::json::Levels;
+use crate::mechanism::Mechanism;
+use crate::pipeline::{MechanismResult, SimulationReport};
 use crate::spectrum::{level_db, Quantity};
 
 /// Names of the simulation charts, in page order.
@@ -26,6 +28,21 @@ fn harmonics(r: &SimulationReport) -> Vec<Marker> {
     vec![Marker { x: r.sleeper_passing_hz, label: format!("v/L {:.0} Hz", r.sleeper_passing_hz) }]
 }
 
+/// One curve per mechanism in its label and colour: `levels` of its result, in the report's
+/// third-octave bands.
+fn per_mechanism(r: &SimulationReport, levels: impl Fn(&MechanismResult) -> &Levels) -> Vec<Series> {
+    Mechanism::ALL
+        .into_iter()
+        .map(|m| Series {
+            name: m.label().into(),
+            x: r.third_octave_hz.clone(),
+            y: levels(r.mechanism(m)).0.clone(),
+            colour: m.colour(),
+            faint: false,
+        })
+        .collect()
+}
+
 /// The chart called `name` (one of [`SIMULATION_CHARTS`]) and its caption.
 ///
 /// Nothing here indexes out of bounds or panics on a malformed report; [`super::check::simulation`]
@@ -36,9 +53,13 @@ fn harmonics(r: &SimulationReport) -> Vec<Marker> {
 pub fn chart(name: &str, r: &SimulationReport) -> Result<(LineChart, &'static str), String> {
     let s =
         |name: &str, x: Vec<f64>, y: Vec<f64>, colour: usize| Series { name: name.into(), x, y, colour, faint: false };
+    let time = r.mechanism(Mechanism::Time);
+    let freq = r.mechanism(Mechanism::Freq);
+    // Band vibration levels: (c) and (a) report them (`MechanismField::mechanisms`).
+    let band = |l: &Option<Levels>| l.as_ref().map_or_else(Vec::new, |l| l.0.clone());
     Ok(match name {
         "force_spectrum" => {
-            let (x, y) = narrow(r, &r.force_psd_n2_per_hz, Quantity::Force);
+            let (x, y) = narrow(r, &time.force_psd_n2_per_hz, Quantity::Force);
             (
                 LineChart {
                     title: "Contact force".into(),
@@ -47,7 +68,7 @@ pub fn chart(name: &str, r: &SimulationReport) -> Result<(LineChart, &'static st
                     x_log: true,
                     series: vec![
                         s("narrow band (per bin)", x, y, 5),
-                        s("third octave", r.third_octave_hz.clone(), r.force_level_third_octave_db.clone(), 0),
+                        s("third octave", r.third_octave_hz.clone(), time.force_level_third_octave_db.0.clone(), 0),
                     ],
                     markers: harmonics(r),
                     y_span: Some(90.0),
@@ -58,39 +79,21 @@ pub fn chart(name: &str, r: &SimulationReport) -> Result<(LineChart, &'static st
                  roughness adds broadband force, raised where rail and wheel resonate.",
             )
         }
-        "force_models" => {
-            let t = &r.third_octave_hz;
-            (
-                LineChart {
-                    title: "Contact force: where the time-domain excess comes from".into(),
-                    x_label: "Frequency (Hz)".into(),
-                    y_label: "Force level, 1/3 octave (dB re 1 N)".into(),
-                    x_log: true,
-                    series: vec![
-                        s("(c) time domain", t.clone(), r.force_level_third_octave_db.clone(), 0),
-                        s(
-                            "(a) frequency domain, mean receptance",
-                            t.clone(),
-                            r.force_level_third_octave_freq_db.clone(),
-                            1,
-                        ),
-                        s(
-                            "(b) frequency domain, local receptance",
-                            t.clone(),
-                            r.force_level_third_octave_local_db.clone(),
-                            2,
-                        ),
-                        s("(d) smooth rail, time domain", t.clone(), r.force_level_third_octave_smooth_db.clone(), 3),
-                    ],
-                    markers: harmonics(r),
-                    y_span: Some(90.0),
-                    legend: Legend::LowerLeft,
-                    ..Default::default()
-                },
-                "Where (c) stands above (b), speed, feedback and non-linearity add force; where (b) stands above \
-                 (a), averaging the receptance along the bay hides force; (d) is parametric excitation alone.",
-            )
-        }
+        "force_models" => (
+            LineChart {
+                title: "Contact force: where the time-domain excess comes from".into(),
+                x_label: "Frequency (Hz)".into(),
+                y_label: "Force level, 1/3 octave (dB re 1 N)".into(),
+                x_log: true,
+                series: per_mechanism(r, |m| &m.force_level_third_octave_db),
+                markers: harmonics(r),
+                y_span: Some(90.0),
+                legend: Legend::LowerLeft,
+                ..Default::default()
+            },
+            "Where (c) stands above (b), speed, feedback and non-linearity add force; where (b) stands above \
+             (a), averaging the receptance along the bay hides force; (d) is parametric excitation alone.",
+        ),
         "vibration" => (
             LineChart {
                 title: "Rail and wheel vibration under the contact".into(),
@@ -98,23 +101,28 @@ pub fn chart(name: &str, r: &SimulationReport) -> Result<(LineChart, &'static st
                 y_label: "Velocity level, 1/3 octave (dB re 1e-9 m/s)".into(),
                 x_log: true,
                 series: vec![
-                    s("rail, time domain", r.third_octave_hz.clone(), r.rail_velocity_level_third_octave_db.clone(), 0),
+                    s(
+                        "rail, time domain",
+                        r.third_octave_hz.clone(),
+                        band(&time.rail_velocity_level_third_octave_db),
+                        0,
+                    ),
                     s(
                         "rail, frequency domain",
                         r.third_octave_hz.clone(),
-                        r.rail_velocity_level_third_octave_freq_db.clone(),
+                        band(&freq.rail_velocity_level_third_octave_db),
                         5,
                     ),
                     s(
                         "wheel, time domain",
                         r.third_octave_hz.clone(),
-                        r.wheel_velocity_level_third_octave_db.clone(),
+                        band(&time.wheel_velocity_level_third_octave_db),
                         1,
                     ),
                     s(
                         "wheel, frequency domain",
                         r.third_octave_hz.clone(),
-                        r.wheel_velocity_level_third_octave_freq_db.clone(),
+                        band(&freq.wheel_velocity_level_third_octave_db),
                         4,
                     ),
                 ],
@@ -126,32 +134,24 @@ pub fn chart(name: &str, r: &SimulationReport) -> Result<(LineChart, &'static st
             "The rail moves more than the wheel above a few hundred hertz; around the pinned–pinned \
              frequency the rail's response feeds back into the contact force.",
         ),
-        "sound_power" => {
-            let t = &r.third_octave_hz;
-            (
-                LineChart {
-                    title: format!(
-                        "Rail sound power per wheel: L_WA {:.1} dB(A) time, {:.1} dB(A) frequency domain",
-                        r.lwa_time_db, r.lwa_freq_db
-                    ),
-                    x_label: "Frequency (Hz)".into(),
-                    y_label: "Sound power level, 1/3 octave (dB re 1 pW)".into(),
-                    x_log: true,
-                    series: vec![
-                        s("(c) time domain", t.clone(), r.lw_third_octave_time_db.clone(), 0),
-                        s("(a) frequency domain", t.clone(), r.lw_third_octave_freq_db.clone(), 1),
-                        s("(b) local receptance", t.clone(), r.lw_third_octave_local_db.clone(), 2),
-                        s("(d) smooth rail", t.clone(), r.lw_third_octave_smooth_db.clone(), 3),
-                    ],
-                    markers: harmonics(r),
-                    y_span: Some(90.0),
-                    legend: Legend::LowerLeft,
-                    ..Default::default()
-                },
-                "The contact force times the rail's ESD1 and radiation efficiency: the pinned–pinned region \
-                 dominates the A-weighted total.",
-            )
-        }
+        "sound_power" => (
+            LineChart {
+                title: format!(
+                    "Rail sound power per wheel: L_WA {:.1} dB(A) time, {:.1} dB(A) frequency domain",
+                    time.lwa_db.0, freq.lwa_db.0
+                ),
+                x_label: "Frequency (Hz)".into(),
+                y_label: "Sound power level, 1/3 octave (dB re 1 pW)".into(),
+                x_log: true,
+                series: per_mechanism(r, |m| &m.lw_third_octave_db),
+                markers: harmonics(r),
+                y_span: Some(90.0),
+                legend: Legend::LowerLeft,
+                ..Default::default()
+            },
+            "The contact force times the rail's ESD1 and radiation efficiency: the pinned–pinned region \
+             dominates the A-weighted total.",
+        ),
         "force_time" => {
             let ms: Vec<f64> = r.excerpt.time_s.iter().map(|t| t * 1e3).collect();
             let kn: Vec<f64> = r.excerpt.force_n.iter().map(|f| f * 1e-3).collect();

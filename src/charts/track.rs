@@ -97,9 +97,9 @@ pub fn chart(name: &str, r: &TrackReport) -> Result<(LineChart, &'static str), S
         "decay_rate" => {
             let mut s = vec![
                 series("Floquet, eq. 3", f, r.decay_rate_db_per_m.clone(), 0),
-                series("EN 15461 estimate (1/3 oct.)", &r.decay_band_hz, r.decay_rate_en15461_db_per_m.clone(), 1),
+                series("EN 15461 estimate (1/3 oct.)", &r.decay_band_hz, r.decay_rate_en15461_db_per_m.0.clone(), 1),
             ];
-            s.push(series("ISO 3095 limit", &r.decay_band_hz, r.iso3095_limit_db_per_m.clone(), 6));
+            s.push(series("ISO 3095 limit", &r.decay_band_hz, r.iso3095_limit_db_per_m.0.clone(), 6));
             (
                 LineChart {
                     title: "Track decay rate".into(),

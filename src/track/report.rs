@@ -4,6 +4,7 @@
 use super::decay::BandDecay;
 use super::Track;
 use crate::error::Error;
+use crate::json::Levels;
 use crate::params::Params;
 use serde::{Deserialize, Serialize};
 
@@ -56,11 +57,10 @@ pub struct TrackReport {
     pub gamma2_re: Vec<f64>,
     pub gamma2_im: Vec<f64>,
     /// EN 15461 decay-rate estimate per third-octave band (dB/m) and its band centres (Hz).
-    #[serde(deserialize_with = "crate::json::nullable_vec")]
-    pub decay_rate_en15461_db_per_m: Vec<f64>,
+    pub decay_rate_en15461_db_per_m: Levels,
     pub decay_band_hz: Vec<f64>,
-    #[serde(deserialize_with = "crate::json::nullable_vec")]
-    pub iso3095_limit_db_per_m: Vec<f64>,
+    /// ISO 3095:2013 vertical limit per band, NaN (`null`) where none is set (dB/m).
+    pub iso3095_limit_db_per_m: Levels,
     /// Located maximum of the mid-span receptance near the closed-form estimate (Hz).
     pub pinned_pinned_hz: f64,
     /// `(π/(2L²))√(EI/m_r)` (Hz).
@@ -212,9 +212,9 @@ pub fn track_report(
         gamma1_im: g1,
         gamma2_re: g2,
         gamma2_im: g3,
-        decay_rate_en15461_db_per_m,
+        decay_rate_en15461_db_per_m: Levels(decay_rate_en15461_db_per_m),
         decay_band_hz: band_hz,
-        iso3095_limit_db_per_m,
+        iso3095_limit_db_per_m: Levels(iso3095_limit_db_per_m),
         pinned_pinned_hz,
         pinned_pinned_estimate_hz: track.pinned_pinned_estimate_hz(),
         sleeper_passing_hz: params.speed_m_s / l,

@@ -8,6 +8,7 @@
 #![cfg(not(target_arch = "wasm32"))]
 
 use rollnoise::charts::{chart_from_json, check, check_report, simulation, to_csv, to_svg, track, wheel};
+use rollnoise::mechanism::Mechanism;
 use rollnoise::params::Params;
 use rollnoise::pipeline::{simulate, SimulationReport};
 use rollnoise::track::log_grid;
@@ -76,6 +77,36 @@ fn real_reports_pass_the_checks_and_draw() {
             r.unwrap();
         }
     }
+}
+
+/// A simulation report reads back as it was written (−∞ levels written `null` come back as gaps), a
+/// run saved before `wheel_momentum_force_n`, `contact_loss_fraction_smooth`, `grid` and `warnings`
+/// were reported still loads, and a missing or repeated key is refused by name.
+#[test]
+fn simulation_reports_read_back_as_written() {
+    let v = report("simulation");
+    let r: SimulationReport = check::parse("simulation", &v).unwrap();
+    assert_eq!(serde_json::to_value(&r).unwrap(), v);
+    let freq = r.mechanism(Mechanism::Freq);
+    assert!(freq.lwa_db.0.is_nan(), "a smooth rail gives the linear model nothing: {:?}", freq.lwa_db);
+    assert!(r.mechanism(Mechanism::Smooth).rail_velocity_psd_m2_s2_per_hz.is_none());
+
+    let mut old = v.clone();
+    for k in ["wheel_momentum_force_n", "contact_loss_fraction_smooth", "grid", "warnings"] {
+        old.as_object_mut().unwrap().remove(k).unwrap_or_else(|| panic!("{k}"));
+    }
+    let o: SimulationReport = check::parse("simulation", &old).unwrap();
+    assert_eq!((o.wheel_momentum_force_n, o.grid.run_in_steps, o.warnings.len()), (0.0, 0, 0));
+    assert_eq!(o.mechanism(Mechanism::Smooth).contact_loss_fraction, Some(0.0));
+
+    let mut lacking = v.clone();
+    lacking.as_object_mut().unwrap().remove("lwa_freq_per_metre_db");
+    let e = check_report("simulation", &lacking).unwrap_err();
+    assert_eq!(e, "simulation report: missing field `lwa_freq_per_metre_db`");
+    let text = serde_json::to_string(&v).unwrap();
+    let twice = format!("{{\"lwa_local_db\": 1,{}", &text[1..]);
+    let e = serde_json::from_str::<SimulationReport>(&twice).unwrap_err().to_string();
+    assert!(e.starts_with("duplicate field `lwa_local_db`"), "{e}");
 }
 
 /// The two run files of the issue, and more of their kind: refused with the key named.

@@ -59,7 +59,10 @@ fn each_setting_at_the_end_of_its_range_is_within_budget_or_refused_before_work(
             let t = std::time::Instant::now();
             match simulate(&p, &mut Workspace::new(), &mut |_, _| true) {
                 Err(Error::TooExpensive(m)) => assert_eq!(m, e.message),
-                other => panic!("{set:?}: {:?}", other.map(|(r, _)| r.lwa_time_db)),
+                other => panic!(
+                    "{set:?}: {:?}",
+                    other.map(|(r, _)| r.mechanism(rollnoise::mechanism::Mechanism::Time).lwa_db)
+                ),
             }
             assert!(t.elapsed().as_secs_f64() < 1.0, "refusal took {:?}", t.elapsed());
         }

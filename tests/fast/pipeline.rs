@@ -5,6 +5,7 @@
 #![cfg(not(target_arch = "wasm32"))]
 
 use num_complex::Complex64;
+use rollnoise::mechanism::Mechanism;
 use rollnoise::params::{DampingModel, Params};
 use rollnoise::pipeline::simulate;
 use rollnoise::radiation::{radiation_efficiency, sound_power_density, Efficiency, RadiationParams};
@@ -125,9 +126,10 @@ fn soft_pads_time_and_frequency_domain_agree_within_half_a_dba() {
         p.support.pad_stiffness_n_m = 1e8;
         p.damping.model = model;
         let (r, _) = simulate(&p, &mut Workspace::new(), &mut |_, _| true).unwrap();
-        eprintln!("{model:?}: L_WA time {:.2}, freq {:.2}, local {:.2}", r.lwa_time_db, r.lwa_freq_db, r.lwa_local_db);
-        assert!((r.lwa_time_db - r.lwa_freq_db).abs() < 0.5, "{model:?}: {} vs {}", r.lwa_time_db, r.lwa_freq_db);
-        assert!((r.lwa_time_db - r.lwa_local_db).abs() < 0.5);
+        let [time, freq, local] = [Mechanism::Time, Mechanism::Freq, Mechanism::Local].map(|m| r.mechanism(m).lwa_db.0);
+        eprintln!("{model:?}: L_WA time {time:.2}, freq {freq:.2}, local {local:.2}");
+        assert!((time - freq).abs() < 0.5, "{model:?}: {time} vs {freq}");
+        assert!((time - local).abs() < 0.5);
     }
 }
 
@@ -145,9 +147,10 @@ fn uniform_track_and_small_roughness_make_the_models_coincide() {
     p.simulation.run_in_bays = 100;
     p.roughness.offset_db = -20.0;
     let (r, _) = simulate(&p, &mut Workspace::new(), &mut |_, _| true).unwrap();
-    eprintln!("uniform: L_WA time {:.3}, freq {:.3}, local {:.3}", r.lwa_time_db, r.lwa_freq_db, r.lwa_local_db);
-    assert!((r.lwa_freq_db - r.lwa_local_db).abs() < 0.05);
-    assert!((r.lwa_time_db - r.lwa_freq_db).abs() < 0.5);
+    let [time, freq, local] = [Mechanism::Time, Mechanism::Freq, Mechanism::Local].map(|m| r.mechanism(m).lwa_db.0);
+    eprintln!("uniform: L_WA time {time:.3}, freq {freq:.3}, local {local:.3}");
+    assert!((freq - local).abs() < 0.05);
+    assert!((time - freq).abs() < 0.5);
 }
 
 /// Changing only roughness or wheel parameters reuses the cached rail kernels and ESD1; changing

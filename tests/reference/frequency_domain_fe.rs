@@ -28,6 +28,7 @@
 //! at 300 km/h with `steps_per_bay` = 256 (35.6 kHz) every band is within 0.003 dB.
 
 use crate::common::*;
+use rollnoise::mechanism::Mechanism;
 use rollnoise::model::Model;
 use rollnoise::params::{DampingModel, Params};
 use rollnoise::pipeline::simulate;
@@ -103,7 +104,7 @@ fn compare_model_a(label: &str, p: &Params) -> Vec<BandRow> {
     let (report, _) = simulate(p, &mut Workspace::new(), &mut |_, _| true).unwrap();
     let t_sim = t.elapsed().as_secs_f64();
     let bands = third_octave_bands(25.0, 5000.0).unwrap();
-    assert_eq!(bands.len(), report.force_level_third_octave_freq_db.len());
+    assert_eq!(bands.len(), report.mechanism(Mechanism::Freq).force_level_third_octave_db.0.len());
     let freqs = &report.frequency_hz;
     let df = freqs[1] - freqs[0];
     // Bins whose cells can reach a compared band; the rest contribute to no compared band.
@@ -134,7 +135,7 @@ fn compare_model_a(label: &str, p: &Params) -> Vec<BandRow> {
         .filter(|(_, b)| b.nominal_hz >= LOWEST_BAND_HZ && b.nominal_hz <= HIGHEST_BAND_HZ)
         .map(|(k, b)| BandRow {
             nominal_hz: b.nominal_hz,
-            rollnoise_db: report.force_level_third_octave_freq_db[k],
+            rollnoise_db: report.mechanism(Mechanism::Freq).force_level_third_octave_db.0[k],
             fe_db: fe16[k],
             fe8_db: fe8[k],
         })

@@ -3,6 +3,7 @@
 #![cfg(not(target_arch = "wasm32"))]
 
 use rollnoise::fuzz::{check_report, random_params, run_one, Outcome};
+use rollnoise::mechanism::Mechanism;
 use rollnoise::params::{DampingModel, Params};
 use rollnoise::pipeline::simulate;
 use rollnoise::workspace::Workspace;
@@ -63,8 +64,9 @@ fn every_speed_spacing_wheel_and_damping_law_gives_a_sound_result() {
                         if let Err(e) = check_report(&p, &r) {
                             out.push(format!("{what}: {e}"));
                         }
-                        if rigid && r.contact_loss_fraction_smooth > 0.0 {
-                            out.push(format!("{what}: smooth rail loses contact ({})", r.contact_loss_fraction_smooth));
+                        let smooth_loss = r.mechanism(Mechanism::Smooth).contact_loss_fraction.filter(|&x| x > 0.0);
+                        if let (true, Some(loss)) = (rigid, smooth_loss) {
+                            out.push(format!("{what}: smooth rail loses contact ({loss})"));
                         }
                     }
                 }
@@ -166,9 +168,10 @@ fn elastic_wheel_at_100_kmh_is_sound() {
     let (elastic, _) = simulate(&p, &mut Workspace::new(), &mut |_, _| true).unwrap();
     p.wheel.rigid = true;
     let (rigid, _) = simulate(&p, &mut Workspace::new(), &mut |_, _| true).unwrap();
-    eprintln!("100 km/h: L_WA elastic {:.1}, rigid {:.1} dB(A)", elastic.lwa_time_db, rigid.lwa_time_db);
-    assert_eq!(elastic.contact_loss_fraction, 0.0);
-    assert!((elastic.lwa_time_db - rigid.lwa_time_db).abs() < 3.0);
+    let (e, r) = (elastic.mechanism(Mechanism::Time), rigid.mechanism(Mechanism::Time));
+    eprintln!("100 km/h: L_WA elastic {:.1}, rigid {:.1} dB(A)", e.lwa_db.0, r.lwa_db.0);
+    assert_eq!(e.contact_loss_fraction, Some(0.0));
+    assert!((e.lwa_db.0 - r.lwa_db.0).abs() < 3.0);
     assert!(elastic.max_force_n < 2.0 * p.wheel.preload_n);
 }
 
