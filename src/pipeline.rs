@@ -284,20 +284,21 @@ pub fn simulate(
 
     let t = crate::wall_clock_s();
     let h = run(&model, table, &rough, run_in, recorded, &mut |x| progress("rolling", 0.9 * x))?;
-    let smooth_rail = vec![0.0; run_in + recorded];
-    let hs =
-        run(&model, table, &smooth_rail, run_in, recorded, &mut |x| progress("rolling, smooth rail", 0.9 + 0.1 * x))?;
+    // The smooth-rail run depends on no roughness parameter: a roughness-only change reuses it.
+    workspace.smooth_run(&model, params, &mut |x| progress("rolling, smooth rail", 0.9 + 0.1 * x))?;
     timings.time_stepping = crate::wall_clock_s() - t;
 
     let t = crate::wall_clock_s();
     workspace.esd1(&model.track, progress)?;
     timings.esd1 = crate::wall_clock_s() - t;
-    let Some(Tables { moving: table, stationary, esd1: esd }) = workspace.cached(params) else {
+    let (Some(Tables { moving: table, stationary, esd1: esd }), Some(hs)) =
+        (workspace.cached(params), workspace.smooth_history(params))
+    else {
         return Err(Error::Setup("the workspace lost its tables".into()));
     };
 
     let t = crate::wall_clock_s();
-    let mut report = assemble(&model, &h, &hs, table, stationary, esd, run_in, recorded)?;
+    let mut report = assemble(&model, &h, hs, table, stationary, esd, run_in, recorded)?;
     report.warnings = plausibility(params, &report, table)?;
     timings.spectra = crate::wall_clock_s() - t;
     timings.total = crate::wall_clock_s() - t0;

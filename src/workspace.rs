@@ -1,5 +1,6 @@
 //! The one cache of the expensive tables, owned by the caller (the pattern of RustFFT's planner): the
-//! moving and stationary rail kernels of a track and time grid, and the bay-averaged ESD1 of a track.
+//! moving and stationary rail kernels of a track and time grid, the bay-averaged ESD1 of a track,
+//! and the smooth-rail run (which no roughness parameter changes).
 //!
 //! A sequence of runs (the page's Worker, a sweep, a test) keeps one [`Workspace`] and passes it to
 //! [`crate::pipeline::simulate`] and [`crate::track::report::track_report`]; a run that changes only
@@ -10,7 +11,9 @@
 //! them instead of re-implementing the keys.
 
 use crate::error::Error;
+use crate::model::Model;
 use crate::params::Params;
+use crate::simulation::History;
 use crate::track::energy::Esd1Table;
 use crate::track::moving::{MovingIrfKey, MovingIrfTable};
 use crate::track::Track;
@@ -51,6 +54,8 @@ pub struct Builds {
     /// Moving and stationary kernel tables (a lengthened IRF counts each length).
     pub kernel_tables: usize,
     pub esd1_tables: usize,
+    /// Smooth-rail runs of the loop ([`Workspace::smooth_run`]).
+    pub smooth_runs: usize,
 }
 
 /// What a run of some parameters would rebuild in a workspace.
@@ -68,7 +73,15 @@ pub struct Workspace {
     /// The key the cached kernel tables were requested with.
     requested: Option<(MovingIrfKey, bool)>,
     esd1: Option<Esd1Table>,
+    /// The smooth-rail run and the parameters it was run for, roughness left out ([`smooth_key`]).
+    smooth: Option<(Params, History)>,
     builds: Builds,
+}
+
+/// What the smooth-rail run depends on: every parameter but the roughness (its profile is zero, so
+/// the spectrum, offset, seed and contact filter do not enter it).
+fn smooth_key(params: &Params) -> Params {
+    Params { roughness: crate::roughness::RoughnessParams::default(), ..params.clone() }
 }
 
 impl Workspace {
@@ -150,6 +163,44 @@ impl Workspace {
             self.builds.esd1_tables += 1;
         }
         Ok(self.esd1.as_ref().unwrap())
+    }
+}
+
+impl Workspace {
+    /// Run `model` (of `params`) on a perfectly smooth rail, mechanism (d) of docs/theory.md §6, on
+    /// the cached moving kernel of `params` ([`Workspace::kernel_tables`] first), unless the cached
+    /// smooth run is of the same parameters but the roughness: it is the same computation on the same
+    /// inputs, so the cached history is bit-identical to a fresh one (`tests/fast/pipeline.rs`).
+    /// [`Workspace::smooth_history`] gives it.
+    ///
+    /// # Errors
+    /// [`Error::Setup`] if the kernel tables of `params` are not here; as [`crate::simulation::run`].
+    pub fn smooth_run(
+        &mut self,
+        model: &Model,
+        params: &Params,
+        progress: &mut dyn FnMut(f64) -> bool,
+    ) -> Result<(), Error> {
+        let key = smooth_key(params);
+        if self.smooth.as_ref().is_some_and(|(k, _)| *k == key) {
+            return Ok(());
+        }
+        self.smooth = None;
+        let table = match (&self.moving, &self.requested) {
+            (Some(t), Some(r)) if *r == tables_key(params) => t,
+            _ => return Err(Error::Setup("the smooth-rail run needs the kernel tables of its parameters".into())),
+        };
+        let (run_in, recorded) = model.step_counts();
+        let zero = vec![0.0; run_in + recorded];
+        let h = crate::simulation::run(model, table, &zero, run_in, recorded, progress)?;
+        self.builds.smooth_runs += 1;
+        self.smooth = Some((key, h));
+        Ok(())
+    }
+
+    /// The cached smooth-rail run of `params`, if it is here ([`Workspace::smooth_run`]).
+    pub fn smooth_history(&self, params: &Params) -> Option<&History> {
+        self.smooth.as_ref().filter(|(k, _)| *k == smooth_key(params)).map(|(_, h)| h)
     }
 }
 

@@ -164,25 +164,55 @@ fn roughness_and_wheel_changes_do_not_recompute_the_track() {
     let mut workspace = Workspace::new();
     assert_eq!(workspace.stale(&p), Stale { kernel_tables: true, esd1: true });
     simulate(&p, &mut workspace, &mut |_, _| true).unwrap();
-    assert_eq!(workspace.builds(), Builds { kernel_tables: 2, esd1_tables: 1 }, "one moving, one stationary, one ESD1");
+    assert_eq!(
+        workspace.builds(),
+        Builds { kernel_tables: 2, esd1_tables: 1, smooth_runs: 1 },
+        "one moving, one stationary, one ESD1, one smooth-rail run"
+    );
     p.roughness.offset_db = -10.0;
     p.roughness.seed = 7;
     p.wheel.mass_kg = 700.0;
     p.wheel.rigid = true;
     assert_eq!(workspace.stale(&p), Stale { kernel_tables: false, esd1: false });
     simulate(&p, &mut workspace, &mut |_, _| true).unwrap();
-    assert_eq!(workspace.builds(), Builds { kernel_tables: 2, esd1_tables: 1 }, "track tables were rebuilt");
+    assert_eq!(
+        workspace.builds(),
+        Builds { kernel_tables: 2, esd1_tables: 1, smooth_runs: 2 },
+        "track tables were rebuilt"
+    );
     p.support.pad_stiffness_n_m = 5e8;
     assert_eq!(workspace.stale(&p), Stale { kernel_tables: true, esd1: true });
     simulate(&p, &mut workspace, &mut |_, _| true).unwrap();
     assert_eq!(
         workspace.builds(),
-        Builds { kernel_tables: 4, esd1_tables: 2 },
+        Builds { kernel_tables: 4, esd1_tables: 2, smooth_runs: 3 },
         "a track change must rebuild every table"
     );
     // A speed change keeps the track (ESD1) but not the moving kernel.
     p.speed_m_s = 40.0;
     assert_eq!(workspace.stale(&p), Stale { kernel_tables: true, esd1: false });
+}
+
+/// The smooth-rail run (mechanism (d)) depends on no roughness parameter: a change of the roughness
+/// alone reuses it, and the report is the one a fresh workspace gives, to the bit.
+#[test]
+fn a_roughness_change_reuses_the_smooth_rail_run_bit_for_bit() {
+    let mut p = Params::default();
+    p.simulation.duration_s = 0.1;
+    let mut workspace = Workspace::new();
+    simulate(&p, &mut workspace, &mut |_, _| true).unwrap();
+    let mut q = p.clone();
+    q.roughness.offset_db = -7.0;
+    q.roughness.seed = 11;
+    q.roughness.contact_filter = rollnoise::roughness::ContactFilterKind::Analytic;
+    let (reused, _) = simulate(&q, &mut workspace, &mut |_, _| true).unwrap();
+    assert_eq!(workspace.builds().smooth_runs, 1, "the smooth-rail run was repeated for a roughness change");
+    let (fresh, _) = simulate(&q, &mut Workspace::new(), &mut |_, _| true).unwrap();
+    assert_eq!(serde_json::to_string(&reused).unwrap(), serde_json::to_string(&fresh).unwrap());
+    // Anything else (here the wheel load) runs it again.
+    q.wheel.preload_n = 70e3;
+    simulate(&q, &mut workspace, &mut |_, _| true).unwrap();
+    assert_eq!(workspace.builds().smooth_runs, 2);
 }
 
 /// Which page reports a change makes stale, from the cache keys: roughness and wheel changes keep the
