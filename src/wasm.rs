@@ -296,21 +296,49 @@ pub mod js {
         params_from_js("validate", &params).map(|_| ())
     }
 
-    /// Draw onto a canvas; returns the plotting area `[left, top, right, bottom]` in canvas pixels.
-    fn draw_chart(canvas: HtmlCanvasElement, chart: &line::LineChart) -> Result<[i32; 4], JsError> {
+    /// Where a drawn chart's data lie on the canvas, for hover read-outs: the plotting area in canvas
+    /// pixels and the axis ranges (x in data units; `x_log` for a log axis).
+    #[derive(serde::Serialize)]
+    struct Geometry {
+        plot_px: [i32; 4],
+        x_range: [f64; 2],
+        y_range: [f64; 2],
+        x_log: bool,
+        x_label: String,
+        y_label: String,
+    }
+
+    /// What `drawChart` returns: the caption of the chart and its [`Geometry`].
+    #[derive(serde::Serialize)]
+    struct ChartInfo {
+        caption: String,
+        #[serde(flatten)]
+        geometry: Geometry,
+    }
+
+    /// Draw `chart` onto a canvas (the one [`line::draw`]); returns where its data lie.
+    fn draw_chart(func: &str, canvas: HtmlCanvasElement, chart: &line::LineChart) -> Result<Geometry, JsError> {
         // plotters lays out axes in the canvas' pixels; a canvas too small for them has nothing to show.
         if canvas.width() < 16 || canvas.height() < 16 {
             return Err(JsError::new(&format!(
-                "drawChart: the canvas is {}×{} pixels; at least 16×16 are needed",
+                "{func}: the canvas is {}×{} pixels; at least 16×16 are needed",
                 canvas.width(),
                 canvas.height()
             )));
         }
         let backend = CanvasBackend::with_canvas_object(canvas).ok_or_else(|| JsError::new("no 2d canvas context"))?;
         let root = backend.into_drawing_area();
-        let area = line::draw(&root, chart).map_err(|e| JsError::new(&e.to_string()))?;
+        let plot_px = line::draw(&root, chart).map_err(|e| JsError::new(&e.to_string()))?;
         root.present().map_err(|e| JsError::new(&e.to_string()))?;
-        Ok(area)
+        let ((x0, x1), (y0, y1)) = chart.ranges().unwrap_or(((1.0, 10.0), (0.0, 1.0)));
+        Ok(Geometry {
+            plot_px,
+            x_range: [x0, x1],
+            y_range: [y0, y1],
+            x_log: chart.x_log,
+            x_label: chart.x_label.clone(),
+            y_label: chart.y_label.clone(),
+        })
     }
 
     fn progress_fn(callback: Option<&js_sys::Function>) -> impl FnMut(&str, f64) -> bool + '_ {
@@ -473,19 +501,6 @@ pub mod js {
         crate::charts::check_report(&k, &v).map_err(|e| JsError::new(&e))
     }
 
-    /// Where a drawn chart's data lie on the canvas, for hover read-outs: the plotting area in canvas
-    /// pixels and the axis ranges (x in data units; `x_log` for a log axis).
-    #[derive(serde::Serialize)]
-    struct ChartInfo {
-        caption: String,
-        plot_px: [i32; 4],
-        x_range: [f64; 2],
-        y_range: [f64; 2],
-        x_log: bool,
-        x_label: String,
-        y_label: String,
-    }
-
     /// Draw chart `name` of a report of `kind` onto `canvas`; with `reference` (an earlier report of the
     /// same kind, or null) its curves are added faintly; `pixel_ratio` (devicePixelRatio, default 1)
     /// scales text and lines for HiDPI canvases. Returns `{caption, plot_px, x_range, y_range,
@@ -505,7 +520,15 @@ pub mod js {
         let ratio = if pixel_ratio.is_undefined() || pixel_ratio.is_null() {
             1.0
         } else {
-            arg_f64(f, "pixel_ratio", &pixel_ratio, 0.1, 16.0, "a device pixel ratio from 0.1 to 16, or undefined")?
+            let max = line::MAX_PIXEL_RATIO;
+            arg_f64(
+                f,
+                "pixel_ratio",
+                &pixel_ratio,
+                0.1,
+                max,
+                &format!("a device pixel ratio from 0.1 to {max}, or undefined"),
+            )?
         };
         let (mut chart, caption) = chart_of(f, &kind, &name, "report", &report)?;
         chart.pixel_ratio = ratio;
@@ -513,17 +536,8 @@ pub mod js {
             let (r, _) = chart_of(f, &kind, &name, "reference", &reference)?;
             chart = crate::charts::with_reference(chart, r);
         }
-        let plot_px = draw_chart(canvas, &chart)?;
-        let ((x0, x1), (y0, y1)) = chart.ranges().unwrap_or(((1.0, 10.0), (0.0, 1.0)));
-        to_js(&ChartInfo {
-            caption: caption.to_string(),
-            plot_px,
-            x_range: [x0, x1],
-            y_range: [y0, y1],
-            x_log: chart.x_log,
-            x_label: chart.x_label.clone(),
-            y_label: chart.y_label.clone(),
-        })
+        let geometry = draw_chart(f, canvas, &chart)?;
+        to_js(&ChartInfo { caption: caption.to_string(), geometry })
     }
 
     /// The data of chart `name` of a report of `kind` as CSV (long form: series, x, y).
@@ -532,6 +546,59 @@ pub mod js {
         let f = "chartCsv";
         let (kind, name) = kind_and_name(f, &kind, &name)?;
         Ok(crate::charts::to_csv(&chart_of(f, &kind, &name, "report", &report)?.0))
+    }
+
+    /// The series of chart `name` of a report of `kind`, the data of `chartCsv` as values: `[{name, x,
+    /// y}]` with `x` and `y` as `Float64Array`s and gaps (non-finite y) as NaN, for the page's hover
+    /// read-out.
+    #[wasm_bindgen(js_name = chartSeries)]
+    pub fn chart_series(kind: JsValue, name: JsValue, report: JsValue) -> Result<js_sys::Array, JsError> {
+        let f = "chartSeries";
+        let (kind, name) = kind_and_name(f, &kind, &name)?;
+        let (chart, _) = chart_of(f, &kind, &name, "report", &report)?;
+        let out = js_sys::Array::new();
+        for s in &chart.series {
+            let y: Vec<f64> = s.y.iter().map(|&y| if y.is_finite() { y } else { f64::NAN }).collect();
+            let entry = js_sys::Object::new();
+            for (key, value) in [
+                ("name", JsValue::from_str(&s.name)),
+                ("x", js_sys::Float64Array::from(&s.x[..]).into()),
+                ("y", js_sys::Float64Array::from(&y[..]).into()),
+            ] {
+                js_sys::Reflect::set(&entry, &JsValue::from_str(key), &value)
+                    .map_err(|_| JsError::new(&format!("{f}: cannot set {key}")))?;
+            }
+            out.push(&entry);
+        }
+        Ok(out)
+    }
+
+    /// A chart given as data: a plain object in the shape of [`line::LineChart`] (`{title, x_label,
+    /// y_label, x_log, series: [{name, x, y, colour, faint?, dash?, points?}], markers?, y_span?,
+    /// legend?, pixel_ratio?}`; colours are palette indices, NaN or null y are gaps), checked by
+    /// [`line::LineChart::from_json`]. Errors name the function and the key.
+    fn line_chart_from_js(func: &str, chart: &JsValue) -> Result<line::LineChart, JsError> {
+        arg_object(func, "chart", chart, "a line chart object {title, x_label, y_label, x_log, series, …}")?;
+        let v = json_of(func, "chart", chart)?;
+        line::LineChart::from_json(&v).map_err(|e| JsError::new(&format!("{func}: {e}")))
+    }
+
+    /// Draw a chart given as data (the page's charts of several runs: the Fig. 7 comparison, the
+    /// sweep) onto `canvas` by the same code as `drawChart`; `chart.pixel_ratio` (devicePixelRatio)
+    /// scales text and lines. Returns `{plot_px, x_range, y_range, x_log, x_label, y_label}`.
+    #[wasm_bindgen(js_name = drawLineChart)]
+    pub fn draw_line_chart(canvas: JsValue, chart: JsValue) -> Result<JsValue, JsError> {
+        let f = "drawLineChart";
+        let canvas = arg_canvas(f, &canvas)?;
+        let chart = line_chart_from_js(f, &chart)?;
+        to_js(&draw_chart(f, canvas, &chart)?)
+    }
+
+    /// The data of a chart given as data (as for `drawLineChart`) as CSV, in the long form of
+    /// `chartCsv` (series, x, y; gaps empty).
+    #[wasm_bindgen(js_name = lineChartCsv)]
+    pub fn line_chart_csv(chart: JsValue) -> Result<String, JsError> {
+        Ok(crate::charts::to_csv(&line_chart_from_js("lineChartCsv", &chart)?))
     }
 
     /// The values of a sweep `key=lo:hi:n[:log]`: `{key, values, log}`; `log` (true/false, default
@@ -576,9 +643,21 @@ pub fn chart_csv(kind: &str, name: &str, report: JsValue) -> Result<String, JsEr
     js::chart_csv(kind.into(), name.into(), report)
 }
 
+/// [`js::chart_series`] with typed arguments.
+pub fn chart_series(kind: &str, name: &str, report: JsValue) -> Result<js_sys::Array, JsError> {
+    js::chart_series(kind.into(), name.into(), report)
+}
+
+/// [`js::draw_line_chart`] with a typed canvas.
+pub fn draw_line_chart(canvas: HtmlCanvasElement, chart: JsValue) -> Result<JsValue, JsError> {
+    js::draw_line_chart(canvas.into(), chart)
+}
+
 /// [`js::sweep_range`] with typed arguments.
 pub fn sweep_range(spec: &str, log: bool) -> Result<JsValue, JsError> {
     js::sweep_range(spec.into(), log.into())
 }
 
-pub use js::{check_report, cost_estimate, defaults, parts_to_recompute, validate, wheel_report_js, Workspace};
+pub use js::{
+    check_report, cost_estimate, defaults, line_chart_csv, parts_to_recompute, validate, wheel_report_js, Workspace,
+};

@@ -2,7 +2,7 @@
 //!
 //! Covers the exports the page uses (`defaults`, `validate`, `chartNames`, the `Workspace` object's
 //! `trackReport`, `simulate`, `stale` and `builds`, `partsToRecompute`, `wheelReport`, `drawChart`,
-//! `chartCsv`, `sweepRange`). The checks are on shapes, finiteness, drawing and error messages, not on exact
+//! `chartCsv`, `chartSeries`, `drawLineChart`, `lineChartCsv`, `sweepRange`). The checks are on shapes, finiteness, drawing and error messages, not on exact
 //! numbers (those are the native tests' job). Simulations are short (`simulation.duration_s` = 0.05).
 //!
 //! Run: `scripts/test-wasm.sh` (part of `npm test`), or `wasm-pack test --headless --chrome
@@ -10,8 +10,8 @@
 #![cfg(target_arch = "wasm32")]
 
 use rollnoise::wasm::{
-    chart_csv, chart_names, defaults, draw_chart_js, parts_to_recompute, sweep_range, validate, wheel_report_js,
-    Workspace,
+    chart_csv, chart_names, chart_series, defaults, draw_chart_js, draw_line_chart, line_chart_csv, parts_to_recompute,
+    sweep_range, validate, wheel_report_js, Workspace,
 };
 use wasm_bindgen::prelude::*;
 use wasm_bindgen_test::*;
@@ -188,6 +188,31 @@ fn assert_every_chart_draws(kind: &str, report: &JsValue) {
         let xs: Vec<f64> =
             rows.iter().map(|r| r.rsplitn(3, ',').nth(1).and_then(|x| x.parse().ok()).unwrap_or(f64::NAN)).collect();
         assert!(xs.iter().all(|x| x.is_finite()), "{kind}/{name}: csv x not all numbers");
+
+        // chartSeries: the CSV's data as values (the hover read-out), gaps as NaN where the CSV is empty.
+        let series = chart_series(kind, name, report.clone()).map_err(error_message).unwrap();
+        let mut at = 0;
+        for entry in series.iter() {
+            let label = get(&entry, "name").as_string().unwrap();
+            let (x, y) = (get(&entry, "x"), get(&entry, "y"));
+            assert!(x.is_instance_of::<js_sys::Float64Array>() && y.is_instance_of::<js_sys::Float64Array>());
+            let (x, y) = (js_sys::Float64Array::from(x).to_vec(), js_sys::Float64Array::from(y).to_vec());
+            assert_eq!(x.len(), y.len(), "{kind}/{name}/{label}");
+            for (i, (x, y)) in x.iter().zip(&y).enumerate() {
+                let row = rows[at + i];
+                let quoted = format!("\"{}\",", label.replace('"', "\"\""));
+                assert!(row.starts_with(&quoted), "{kind}/{name}: row {row} is not of {label}");
+                let (cx, cy) = row[quoted.len()..].split_once(',').unwrap();
+                assert_eq!(cx.parse::<f64>().unwrap(), *x, "{kind}/{name}/{label}: x");
+                if cy.is_empty() {
+                    assert!(y.is_nan(), "{kind}/{name}/{label}: a gap is NaN, got {y}");
+                } else {
+                    assert_eq!(cy.parse::<f64>().unwrap(), *y, "{kind}/{name}/{label}: y");
+                }
+            }
+            at += x.len();
+        }
+        assert_eq!(at, rows.len(), "{kind}/{name}: chartSeries has the CSV's points");
     }
 }
 
@@ -403,6 +428,75 @@ fn wheel_report_is_finite_and_its_charts_draw() {
     draw_chart_js(both.clone(), "wheel", "wheel_receptance", r, heavier, None).unwrap();
     let (a, b) = (non_white_pixels(&alone), non_white_pixels(&both));
     assert!(b > a, "reference drew nothing: {a} → {b} pixels");
+}
+
+/// A chart as the page builds one of several runs (www/fig7.js): x as a Float64Array, a NaN gap, a
+/// dashed series, a marker left of the axis. `dash` and `points` set the third series' style.
+fn page_chart(dash: bool, points: bool) -> JsValue {
+    js_sys::Function::new_with_args(
+        "dash, points",
+        r#"const x = new Float64Array([50, 63, 80, 100, 125, 160, 200, 250, 315, 400, 500, 630, 800, 1000]);
+        const y = (shift) => Array.from(x, (f, i) => 60 + shift + 10 * Math.sin(i / 2));
+        const gap = y(0);
+        gap[3] = NaN;
+        return {
+            title: "Contact force, 1/3 octaves",
+            x_label: "Frequency (Hz)",
+            y_label: "Force level (dB re 1 N)",
+            x_log: true,
+            y_span: 90,
+            legend: "lower_left",
+            series: [
+                {name: "smooth, time domain (c)", x, y: gap, colour: 3},
+                {name: "rough, time domain (c)", x, y: y(10), colour: 1},
+                {name: "rough, frequency domain (a)", x, y: y(5), colour: 1, dash, points},
+            ],
+            markers: [{x: 46.3, label: "v/L 46 Hz"}, {x: 400, label: "f 400 Hz"}],
+        };"#,
+    )
+    .call2(&JsValue::NULL, &JsValue::from_bool(dash), &JsValue::from_bool(points))
+    .unwrap()
+}
+
+/// `drawLineChart` draws a chart given as data by the same code as `drawChart` (dashes and dots
+/// included) and returns drawChart's geometry; `lineChartCsv` writes chartCsv's long form.
+#[wasm_bindgen_test]
+fn line_charts_given_as_data_draw_and_return_geometry() {
+    let ink = |dash: bool, points: bool, w: u32, h: u32, ratio: Option<f64>| {
+        let canvas = make_canvas(w, h);
+        let chart = page_chart(dash, points);
+        if let Some(r) = ratio {
+            set(&chart, "pixel_ratio", JsValue::from_f64(r));
+        }
+        let info = draw_line_chart(canvas.clone(), chart).map_err(error_message).unwrap();
+        (non_white_pixels(&canvas), info)
+    };
+    let (solid, info) = ink(false, false, 640, 360, None);
+    assert!(solid > 3000, "{solid} pixels");
+    let px = floats(&info, "plot_px");
+    assert!(px.len() == 4 && px[2] > px[0] && px[3] > px[1] && px[2] <= 640.0 && px[3] <= 360.0, "{px:?}");
+    assert_eq!(floats(&info, "x_range"), vec![50.0, 1000.0]);
+    let y = floats(&info, "y_range");
+    assert!(y[0] < 50.0 && y[1] > 80.0, "{y:?}");
+    assert_eq!(get(&info, "x_log"), JsValue::TRUE);
+    assert_eq!(get(&info, "x_label").as_string().unwrap(), "Frequency (Hz)");
+    assert_eq!(get(&info, "y_label").as_string().unwrap(), "Force level (dB re 1 N)");
+    let (dashed, _) = ink(true, false, 640, 360, None);
+    let (dotted, _) = ink(true, true, 640, 360, None);
+    assert!(dashed < solid && dotted > dashed, "solid {solid}, dashed {dashed}, dashed with dots {dotted} pixels");
+    // HiDPI: on the same bitmap, pixel_ratio 2 is half the CSS size: text sized for 640×360 CSS
+    // pixels, then doubled (more ink, wider axis label areas).
+    let (one, at_one) = ink(true, true, 1280, 720, None);
+    let (two, at_two) = ink(true, true, 1280, 720, Some(2.0));
+    let (left_one, left_two) = (floats(&at_one, "plot_px")[0], floats(&at_two, "plot_px")[0]);
+    assert!(two > one && left_two > left_one, "pixel_ratio 1: {one} pixels, left {left_one}; 2: {two}, {left_two}");
+
+    let csv = line_chart_csv(page_chart(true, false)).map_err(error_message).unwrap();
+    let lines: Vec<&str> = csv.lines().collect();
+    assert_eq!(lines[0], r#"series,"Frequency (Hz)","Force level (dB re 1 N)""#);
+    assert_eq!(lines.len(), 1 + 3 * 14);
+    assert_eq!(lines[4], r#""smooth, time domain (c)",100,"#, "a NaN is a gap");
+    assert!(lines[15].starts_with(r#""rough, time domain (c)",50,70"#), "{}", lines[15]);
 }
 
 /// Unknown chart kinds and names are errors naming them, for drawChart and chartCsv.
@@ -845,6 +939,89 @@ mod garbage {
             );
             assert!(m.contains("at least 16×16"), "{w}×{h}: {m}");
         }
+
+        // chartSeries: kind, name, report as chartCsv's.
+        refuses("chartSeries(kind)", "chartSeries: kind must be", with(junk(), vec![f(5.0), s("sound")]), |v| {
+            js::chart_series(v, s("wheel_irf"), wheel.clone()).map(JsValue::from)
+        });
+        refuses("chartSeries(name)", "chartSeries: name must be a chart name", with(junk(), vec![f(5.0)]), |v| {
+            js::chart_series(s("wheel"), v, wheel.clone()).map(JsValue::from)
+        });
+        refuses("chartSeries(unknown name)", "no wheel chart nope", vec![s("nope")], |v| {
+            js::chart_series(s("wheel"), v, wheel.clone()).map(JsValue::from)
+        });
+        refuses(
+            "chartSeries(report)",
+            "chartSeries: report must be a wheel report object",
+            vec![JsValue::NULL, JsValue::UNDEFINED, f(5.0), s("x"), js_sys::Array::new().into()],
+            |v| js::chart_series(s("wheel"), s("wheel_irf"), v).map(JsValue::from),
+        );
+        refuses("chartSeries({})", "wheel report: missing field", vec![js_sys::Object::new().into()], |v| {
+            js::chart_series(s("wheel"), s("wheel_irf"), v).map(JsValue::from)
+        });
+        assert_eq!(js::chart_series(s("wheel"), s("wheel_irf"), wheel.clone()).unwrap().length(), 2);
+
+        // drawLineChart and lineChartCsv: the canvas, and the chart as data, checked key by key.
+        let chart = || super::page_chart(true, true);
+        let not_objects: Vec<JsValue> = with(junk(), vec![f(5.0), s("{}")])
+            .into_iter()
+            .filter(|v| !(v.is_object() && !js_sys::Array::is_array(v) && !v.is_function()))
+            .collect();
+        let line = |c: JsValue, chart: JsValue| js::draw_line_chart(c, chart);
+        let div: JsValue = web_sys::window().unwrap().document().unwrap().create_element("div").unwrap().into();
+        refuses(
+            "drawLineChart(canvas)",
+            "drawLineChart: canvas must be a <canvas> element",
+            with(junk(), vec![f(5.0), s("canvas"), div]),
+            |v| line(v, chart()),
+        );
+        refuses(
+            "drawLineChart(chart)",
+            "drawLineChart: chart must be a line chart object {title, x_label, y_label, x_log, series, …}",
+            not_objects.clone(),
+            |v| line(make_canvas(100, 100).into(), v),
+        );
+        refuses("lineChartCsv(chart)", "lineChartCsv: chart must be a line chart object", not_objects, |v| {
+            js::line_chart_csv(v).map(JsValue::from)
+        });
+        // Objects that are not charts: each refusal names the key.
+        let edited = |edit: &str| -> JsValue {
+            js_sys::Function::new_with_args("c", &format!("{edit}; return c;")).call1(&JsValue::NULL, &chart()).unwrap()
+        };
+        for (edit, want) in [
+            ("c = {}", "chart: missing field `title`"),
+            ("c.series[0].colour = 8", "chart: series[0].colour = 8 is not a palette index (0 … 7)"),
+            ("c.series[0].colour = 1.5", "chart: series[0].colour: invalid type: floating point `1.5`"),
+            ("c.series[1].colour = '1'", "chart: series[1].colour: invalid type: string \"1\""),
+            ("c.series[0].x = [1, NaN]", "chart: series[0].x[1]: invalid type: null"),
+            ("c.series[2].y = [1, 2]", "chart: series[2].y has 2 values but series[2].x has 14"),
+            ("c.series[2].dashed = true", "chart: series[2].dashed: unknown field `dashed`"),
+            ("c.series[2].dash = 'yes'", "chart: series[2].dash: invalid type: string"),
+            ("c.series = 5", "chart: series: invalid type: integer `5`"),
+            ("c.markers[1].x = 'f'", "chart: markers[1].x: invalid type: string"),
+            ("c.legend = 'centre'", "chart: legend: unknown variant `centre`"),
+            ("c.y_span = -10", "chart: y_span = -10 must be above 0"),
+            ("c.pixel_ratio = 1e9", "chart: pixel_ratio = 1000000000 must be from 0.1 to 16"),
+            ("c.x_log = 1", "chart: x_log: invalid type: integer `1`, expected a boolean"),
+            ("c.self = c", "chart cannot be read as JSON: it contains a cycle"),
+        ] {
+            refuses(edit, &format!("drawLineChart: {want}"), vec![edited(edit)], |v| {
+                line(make_canvas(100, 100).into(), v)
+            });
+            refuses(edit, &format!("lineChartCsv: {want}"), vec![edited(edit)], |v| {
+                js::line_chart_csv(v).map(JsValue::from)
+            });
+        }
+        for (w, h) in [(0, 0), (15, 400)] {
+            let m = message(line(make_canvas(w, h).into(), chart()).unwrap_err());
+            assert!(m.starts_with("drawLineChart: the canvas is") && m.contains("at least 16×16"), "{w}×{h}: {m}");
+        }
+        // And then they work.
+        let c = make_canvas(320, 200);
+        let info = line(c.clone().into(), chart()).unwrap();
+        assert!(key(&info, "caption").is_undefined() && key(&info, "plot_px").is_object());
+        assert!(non_white_pixels(&c) > 1000);
+        assert!(js::line_chart_csv(chart()).unwrap().starts_with("series,"));
 
         // And then a valid drawing works.
         assert_eq!(non_white_pixels(&canvas), 0);

@@ -2,13 +2,15 @@
 // hover read-out, CSV and PNG downloads) and a scheduler that draws at most one chart per animation
 // frame, only charts that are visible and whose data or size changed.
 //
-// A view's `source()` returns what to draw:
-//   wasm charts (kind track | wheel | simulation): {report, reference} → wasm drawChart
-//   JS charts (kind js):                            {chart, caption}    → jschart.draw
-// or null when there is nothing to draw yet.
+// Every chart is drawn by wasm (src/charts/line.rs). A view's `source()` returns what to draw:
+//   charts of a report (kind track | wheel | simulation): {report, reference} → wasm drawChart
+//   charts the page builds of several runs (kind js):     {chart, caption}    → wasm drawLineChart
+// or null when there is nothing to draw yet. `chart` is a plain object in the shape of line.rs'
+// LineChart ({title, x_label, y_label, x_log, series: [{name, x, y, colour, dash?, points?}],
+// markers?, y_span?, legend?}; colours are palette indices, NaN y are gaps), as www/fig7.js and
+// www/sweep.js build it.
 
-import { drawChart, chartCsv } from "./wasm.js";
-import * as jschart from "./jschart.js";
+import { drawChart, chartCsv, chartSeries, drawLineChart, lineChartCsv } from "./wasm.js";
 
 const el = (tag, props = {}, ...children) => {
   const node = Object.assign(document.createElement(tag), props);
@@ -27,22 +29,6 @@ export function fmt(v, digits = 4) {
   const a = Math.abs(v);
   if (a !== 0 && (a < 1e-3 || a >= 1e6)) return v.toExponential(digits - 1);
   return String(Number(v.toPrecision(digits)));
-}
-
-/** Parse the long-form CSV of chartCsv into [{name, x, y}]. */
-function parseCsv(text) {
-  const series = new Map();
-  for (const row of text.split("\n").slice(1)) {
-    if (!row) continue;
-    const end = row.lastIndexOf('"');
-    const name = row.slice(1, end).replaceAll('""', '"');
-    const [, xs, ys] = row.slice(end + 1).split(",");
-    if (!series.has(name)) series.set(name, { name, x: [], y: [] });
-    const s = series.get(name);
-    s.x.push(Number(xs));
-    s.y.push(ys === "" ? NaN : Number(ys));
-  }
-  return [...series.values()];
 }
 
 /** Index of the point of sorted `xs` nearest to `x` (on a log scale if `log`). */
@@ -166,7 +152,7 @@ export class ChartView {
     }
     let caption;
     if (this.kind === "js") {
-      this.info = jschart.draw(this.canvas, data.chart);
+      this.info = drawLineChart(this.canvas, { ...data.chart, pixel_ratio: window.devicePixelRatio || 1 });
       caption = data.caption;
     } else {
       this.info = drawChart(this.canvas, this.kind, this.name, data.report, data.reference ?? null, window.devicePixelRatio || 1);
@@ -186,7 +172,7 @@ export class ChartView {
     if (this.series) return this.series;
     const data = this.source();
     if (!data) return [];
-    this.series = this.kind === "js" ? data.chart.series : parseCsv(chartCsv(this.kind, this.name, data.report));
+    this.series = this.kind === "js" ? data.chart.series : chartSeries(this.kind, this.name, data.report);
     return this.series;
   }
 
@@ -242,7 +228,7 @@ export class ChartView {
   csvText() {
     const data = this.source();
     if (!data) return "";
-    return this.kind === "js" ? jschart.toCsv(data.chart) : chartCsv(this.kind, this.name, data.report);
+    return this.kind === "js" ? lineChartCsv(data.chart) : chartCsv(this.kind, this.name, data.report);
   }
 
   downloadCsv() {

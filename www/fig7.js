@@ -1,5 +1,6 @@
 // The Fig. 7 comparison (Nordborg 2020): the same track and wheel with three roughness levels, the
-// contact force third-octave levels of each overlaid, time domain against frequency domain.
+// contact force third-octave levels of each overlaid, time domain against frequency domain. The chart
+// is data in the shape of the wasm LineChart (src/charts/line.rs), drawn by wasm drawLineChart.
 
 /** The three runs: overrides of the roughness parameters, and the colour (Okabe–Ito index). */
 export const FIG7_RUNS = [
@@ -8,7 +9,11 @@ export const FIG7_RUNS = [
   { label: "TSI + 3 dB", roughness: { spectrum: "iso3095", offset_db: 3 }, colour: 1 },
 ];
 
-/** The chart of the three runs (reports in the order of FIG7_RUNS): {params, chart, caption}. */
+/**
+ * The chart of the three runs (reports in the order of FIG7_RUNS): {params, chart, caption}. Each
+ * run has its own colour; its time-domain levels are solid, its frequency-domain levels dashed;
+ * empty bands (null) are gaps (NaN).
+ */
 export function fig7Chart(params, reports) {
   const series = [];
   reports.forEach((r, i) => {
@@ -30,6 +35,7 @@ export function fig7Chart(params, reports) {
       y_span: 90,
       series,
       markers: [{ x: vl, label: `v/L ${vl.toFixed(0)} Hz` }],
+      legend: "lower_left",
     },
     caption:
       "Solid: time domain; dashed: frequency domain (no parametric excitation). The smaller the roughness, the more " +

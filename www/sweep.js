@@ -1,5 +1,6 @@
 // The sweep: one numeric parameter from lo to hi in n steps (linear or log), simulated in parallel
-// in several Workers (runner.runPool), and L_WA of each model plotted against the parameter.
+// in several Workers (runner.runPool), and L_WA of each model plotted against the parameter (a chart
+// in the shape of the wasm LineChart, src/charts/line.rs, drawn by wasm drawLineChart).
 
 import { sweepRange, validate } from "./wasm.js";
 import { el } from "./dom.js";
@@ -15,7 +16,36 @@ const MODELS = [
   ["lwa_smooth_db", "(d) smooth rail", 3],
 ];
 
-export const WORKERS = Math.max(1, Math.min(4, navigator.hardwareConcurrency || 2));
+export const WORKERS = Math.max(1, Math.min(4, globalThis.navigator?.hardwareConcurrency || 2));
+
+/**
+ * The chart of a sweep of parameter `f` (a schema field: label, unit, scale, key) over the SI
+ * `values`, with `results[i]` = {report} of a finished run, {error} of a failed one or null: L_WA of
+ * each model against the value in display units, one dot per run, NaN (a gap) where there is no
+ * number yet. Returns {chart, caption}.
+ */
+export function sweepChart(f, values, results, log) {
+  const x = values.map((v) => v / f.scale);
+  const series = MODELS.map(([k, name, colour]) => ({
+    name,
+    colour,
+    points: true,
+    x,
+    y: results.map((r) => (r?.report && typeof r.report[k] === "number" ? r.report[k] : NaN)),
+  }));
+  return {
+    chart: {
+      title: `L_WA per wheel against the parameter: ${f.label}`,
+      x_label: `${f.label} (${f.unit})`,
+      y_label: "L_WA (dB(A) re 1 pW)",
+      x_log: log,
+      series,
+      legend: "lower_left",
+    },
+    caption: `Each point is one full simulation at that value of ${f.key}. ` +
+      "Where (c) rises above (a) the time domain finds force that the frequency-domain model misses.",
+  };
+}
 
 /**
  * Build the sweep form and chart into `box`. `readBase(mark)` returns {params} (the form's current,
@@ -93,23 +123,7 @@ export function buildSweep(box, { module, readBase, onChange, checkCost = null }
 
   function rebuild() {
     const f = fieldByKey(state.key);
-    const x = state.values.map((v) => v / f.scale);
-    const series = MODELS.map(([k, name, colour]) => ({
-      name,
-      colour,
-      points: true,
-      x,
-      y: state.results.map((r) => (r?.report && typeof r.report[k] === "number" ? r.report[k] : NaN)),
-    }));
-    state.chart = {
-      title: `L_WA per wheel against the parameter: ${f.label}`,
-      x_label: `${f.label} (${f.unit})`,
-      y_label: "L_WA (dB(A) re 1 pW)",
-      x_log: state.log,
-      series,
-    };
-    state.caption = `Each point is one full simulation at that value of ${f.key}. ` +
-      "Where (c) rises above (a) the time domain finds force that the frequency-domain model misses.";
+    Object.assign(state, sweepChart(f, state.values, state.results, state.log));
     tableBox.replaceChildren(el("table", {},
       el("caption", {}, "Sweep results (dB(A) re 1 pW per wheel)"),
       el("thead", {}, el("tr", {}, el("th", { scope: "col" }, `${f.label} (${f.unit})`), ...MODELS.map(([, name]) => el("th", { scope: "col", className: "n" }, name)), el("th", { scope: "col", className: "n" }, "time (s)"))),

@@ -17,20 +17,8 @@ pub fn chart(data: &ReceptanceSlice, pinned_pinned_hz: Option<f64>) -> LineChart
         y_label: "Receptance (dB re 1 m/N)".into(),
         x_log: true,
         series: vec![
-            Series {
-                name: "mid-span".into(),
-                x: data.frequency_hz.clone(),
-                y: db(&data.receptance_midspan_m_per_n),
-                colour: 0,
-                faint: false,
-            },
-            Series {
-                name: "above sleeper".into(),
-                x: data.frequency_hz.clone(),
-                y: db(&data.receptance_sleeper_m_per_n),
-                colour: 1,
-                faint: false,
-            },
+            Series::new("mid-span", data.frequency_hz.clone(), db(&data.receptance_midspan_m_per_n), 0),
+            Series::new("above sleeper", data.frequency_hz.clone(), db(&data.receptance_sleeper_m_per_n), 1),
         ],
         markers: pinned_pinned_hz.map(|f| Marker { x: f, label: format!("f_pp {f:.0} Hz") }).into_iter().collect(),
         // Receptances fall with frequency: the lower left is free, and the f_pp label stays clear.

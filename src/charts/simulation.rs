@@ -34,8 +34,7 @@ fn harmonics(r: &SimulationReport) -> Vec<Marker> {
 /// # Errors
 /// An unknown chart name.
 pub fn chart(name: &str, r: &SimulationReport) -> Result<(LineChart, &'static str), String> {
-    let s =
-        |name: &str, x: Vec<f64>, y: Vec<f64>, colour: usize| Series { name: name.into(), x, y, colour, faint: false };
+    let s = |name: &str, x: Vec<f64>, y: Vec<f64>, colour: usize| Series::new(name, x, y, colour);
     Ok(match name {
         "force_spectrum" => {
             let (x, y) = narrow(r, &r.force_psd_n2_per_hz, Quantity::Force);

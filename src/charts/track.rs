@@ -14,7 +14,7 @@ fn db10(v: &[f64]) -> Vec<f64> {
 }
 
 fn series(name: &str, x: &[f64], y: Vec<f64>, colour: usize) -> Series {
-    Series { name: name.into(), x: x.to_vec(), y, colour, faint: false }
+    Series::new(name, x.to_vec(), y, colour)
 }
 
 fn track_markers(r: &TrackReport, harmonics: bool) -> Vec<Marker> {

@@ -15,13 +15,7 @@ pub const WHEEL_CHARTS: [&str; 2] = ["wheel_receptance", "wheel_irf"];
 /// # Errors
 /// An unknown chart name.
 pub fn chart(name: &str, r: &WheelReport) -> Result<(LineChart, &'static str), String> {
-    let s = |n: &str, x: &[f64], y: Vec<f64>, c: usize| Series {
-        name: n.into(),
-        x: x.to_vec(),
-        y,
-        colour: c,
-        faint: false,
-    };
+    let s = |n: &str, x: &[f64], y: Vec<f64>, c: usize| Series::new(n, x.to_vec(), y, c);
     let db = |v: &[f64]| v.iter().map(|x| 20.0 * x.log10()).collect::<Vec<_>>();
     let markers: Vec<Marker> = r.mode_hz.iter().map(|&f| Marker { x: f, label: format!("{f:.0}") }).collect();
     Ok(match name {

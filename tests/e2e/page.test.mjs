@@ -230,6 +230,19 @@ test("the Fig. 7 comparison: smooth, TSI − 10 dB and TSI + 3 dB overlaid", asy
   assert.match(await page.textContent("#chart-fig7-caption"), /L_WA \(time domain\): smooth rail [\d.]+ dB\(A\)/);
   const [csv] = await Promise.all([page.waitForEvent("download"), page.click("#chart-fig7-csv")]);
   assert.equal(csv.suggestedFilename(), "rollnoise-fig7.csv");
+  const path = join(TARGET, "e2e-fig7.csv");
+  await csv.saveAs(path);
+  const rows = readFileSync(path, "utf8").trim().split("\n");
+  assert.equal(rows[0], 'series,"Frequency (Hz)","Force level, 1/3 octave (dB re 1 N)"');
+  assert.match(rows[1], /^"smooth rail, time domain \(c\)",\d/);
+  assert.ok(rows.some((r) => r.startsWith('"TSI + 3 dB, frequency domain (a)",')), "every series in the CSV");
+  // The hover read-out of the chart drawn from data (wasm drawLineChart's geometry).
+  await page.locator("#chart-fig7").scrollIntoViewIfNeeded();
+  const box = await page.locator("#chart-fig7").boundingBox();
+  await page.mouse.move(box.x + box.width * 0.6, box.y + box.height * 0.5);
+  const readout = await page.textContent("#chart-fig7-readout");
+  assert.match(readout, /^Frequency [\d.]+ Hz · cursor -?[\d.]+ dB re 1 N · /, readout);
+  assert.match(readout, /TSI \+ 3 dB, frequency domain \(a\): [\d.]+ dB re 1 N at [\d.]+/, readout);
   await page.screenshot({ path: join(TARGET, "screenshot-fig7.png") });
 });
 

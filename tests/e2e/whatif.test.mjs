@@ -218,8 +218,12 @@ test("a sweep runs in parallel Workers and plots L_WA against the parameter", as
   const r = await page.evaluate(() => {
     const v = window.rollnoise.views.find((x) => x.id === "sweep");
     const chart = v.source().chart;
-    return { x: chart.series[0].x, time: chart.series[0].y, label: chart.x_label, names: chart.series.map((s) => s.name) };
+    return { x: chart.series[0].x, time: chart.series[0].y, label: chart.x_label, names: chart.series.map((s) => s.name), csv: v.csvText() };
   });
+  const csv = r.csv.trim().split("\n");
+  assert.equal(csv[0], 'series,"Offset to the TSI limit (dB)","L_WA (dB(A) re 1 pW)"');
+  assert.equal(csv.length, 1 + 4 * 3, "four models of three runs");
+  assert.match(csv[1], /^"\(c\) time domain",-10,\d/);
   assert.deepEqual(r.x, [-10, -5, 0]);
   assert.equal(r.label, "Offset to the TSI limit (dB)");
   assert.deepEqual(r.names, ["(c) time domain", "(a) frequency domain", "(b) local receptance", "(d) smooth rail"]);

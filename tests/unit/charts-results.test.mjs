@@ -1,12 +1,13 @@
-// Unit tests of the page's pure chart and result helpers: the Fig. 7 chart of three runs
-// (www/fig7.js), the JS chart's ranges and CSV (www/jschart.js), number formatting (www/charts.js
-// fmt), the warnings of a run (www/results.js), which field a wasm message is about (www/form.js
-// formError) and the message after a trapped Worker (www/runner.js). Run: node --test tests/unit/
+// Unit tests of the page's pure chart and result helpers: the charts the page builds of several runs
+// as data for wasm drawLineChart (the Fig. 7 chart, www/fig7.js; the sweep chart, www/sweep.js),
+// number formatting (www/charts.js fmt), the warnings of a run (www/results.js), which field a wasm
+// message is about (www/form.js formError) and the message after a trapped Worker (www/runner.js).
+// Run: node --test tests/unit/
 
 import { test } from "node:test";
 import assert from "node:assert/strict";
 import { FIG7_RUNS, fig7Chart } from "../../www/fig7.js";
-import { ranges, toCsv, PALETTE } from "../../www/jschart.js";
+import { sweepChart } from "../../www/sweep.js";
 import { fmt } from "../../www/charts.js";
 import { warningProblem, warningsOf } from "../../www/results.js";
 import { formError } from "../../www/form.js";
@@ -39,22 +40,65 @@ test("the Fig. 7 chart: time domain for each run, frequency domain for the rough
   assert.match(f.caption, /L_WA \(time domain\): smooth rail 88\.0 dB\(A\), TSI − 10 dB 95\.3 dB\(A\), TSI \+ 3 dB 104\.0 dB\(A\)\.$/);
 });
 
-test("JS chart ranges: finite points only, y padded by 5 %, limited to y_span", () => {
-  const chart = { x_log: true, series: [{ x: [0, 10, 100, 1000], y: [5, 0, 20, NaN] }, { x: [50], y: [Infinity] }] };
-  assert.deepEqual(ranges(chart), { x: [10, 100], y: [-1, 21] }, "x ≤ 0 left out on a log axis, NaN and ∞ left out");
-  assert.deepEqual(ranges({ ...chart, x_log: false }), { x: [0, 100], y: [-1, 21] });
-  const span = ranges({ y_span: 10, series: [{ x: [1, 2, 3], y: [0, 50, 100] }] });
-  assert.deepEqual(span, { x: [1, 3], y: [89.5, 100.5] });
-  assert.deepEqual(ranges({ series: [{ x: [5], y: [7] }] }), { x: [4, 6], y: [6.5, 7.5] }, "a single point gets a range");
-  assert.deepEqual(ranges({ x_log: true, series: [{ x: [12], y: [7] }] }), { x: [10, 14.399999999999999], y: [6.5, 7.5] });
-  assert.equal(ranges({ series: [{ x: [1], y: [NaN] }] }), null, "nothing to draw");
-  assert.equal(ranges({ series: [] }), null);
+/** The keys of line.rs' LineChart and Series (serde, deny_unknown_fields): what wasm accepts. */
+const CHART_KEYS = ["title", "x_label", "y_label", "x_log", "series", "markers", "y_span", "legend", "pixel_ratio"];
+const SERIES_KEYS = ["name", "x", "y", "colour", "faint", "dash", "points"];
+
+function assertLineChart(chart) {
+  for (const k of Object.keys(chart)) assert.ok(CHART_KEYS.includes(k), `chart key ${k}`);
+  for (const k of ["title", "x_label", "y_label"]) assert.equal(typeof chart[k], "string", k);
+  assert.equal(typeof chart.x_log, "boolean");
+  assert.ok(["upper_right", "lower_right", "lower_left", "upper_left", undefined].includes(chart.legend));
+  for (const s of chart.series) {
+    for (const k of Object.keys(s)) assert.ok(SERIES_KEYS.includes(k), `series key ${k}`);
+    assert.ok(Number.isInteger(s.colour) && s.colour >= 0 && s.colour < 8, `colour ${s.colour} is a palette index`);
+    assert.equal(s.x.length, s.y.length, s.name);
+    assert.ok(s.x.every(Number.isFinite), `${s.name}: x finite`);
+  }
+}
+
+test("the Fig. 7 chart is a LineChart: one colour per run, the frequency domain dashed, the legend lower left", () => {
+  const report = (shift) => ({
+    third_octave_hz: [50, 63, 80],
+    force_level_third_octave_db: [60 + shift, null, 62 + shift],
+    force_level_third_octave_freq_db: [50 + shift, 51 + shift, 52 + shift],
+    sleeper_passing_hz: 46.296,
+    lwa_time_db: 90 + shift,
+  });
+  const { chart } = fig7Chart({}, [report(0), report(5), report(10)]);
+  assertLineChart(chart);
+  assert.deepEqual(chart.series.map((s) => [s.colour, !!s.dash, !!s.points]), [
+    [3, false, false],
+    [0, false, false],
+    [0, true, false],
+    [1, false, false],
+    [1, true, false],
+  ]);
+  assert.equal(new Set(FIG7_RUNS.map((r) => r.colour)).size, 3, "colours distinct per run");
+  assert.deepEqual(chart.series[1].y, [65, NaN, 67]);
+  assert.equal(chart.legend, "lower_left");
+  assert.equal(chart.y_span, 90);
+  assert.equal(chart.title, "Contact force, 1/3 octaves: smooth, TSI − 10 dB and TSI + 3 dB roughness");
+  assert.equal(chart.y_label, "Force level, 1/3 octave (dB re 1 N)");
 });
 
-test("JS chart CSV: the long form of wasm chartCsv, quotes doubled, gaps empty", () => {
-  const csv = toCsv({ x_label: "Frequency (Hz)", y_label: 'Level "L" (dB)', series: [{ name: "a, b", x: [1, 2], y: [3.5, NaN] }, { name: "c", x: [4], y: [-1] }] });
-  assert.equal(csv, 'series,"Frequency (Hz)","Level ""L"" (dB)"\n"a, b",1,3.5\n"a, b",2,\n"c",4,-1\n');
-  assert.equal(PALETTE.length, 8);
+test("the sweep chart is a LineChart: L_WA of each model with a dot per run, gaps until a run is done", () => {
+  const f = { key: "support.pad_stiffness_n_m", label: "Pad stiffness K_p", unit: "MN/m", scale: 1e6 };
+  const report = (lwa) => ({ lwa_time_db: lwa, lwa_freq_db: lwa - 2, lwa_local_db: lwa - 1, lwa_smooth_db: 60 });
+  const { chart, caption } = sweepChart(f, [1e8, 4e8, 1.6e9], [{ report: report(110) }, null, { error: "failed" }], true);
+  assertLineChart(chart);
+  assert.deepEqual(chart.series.map((s) => s.name), ["(c) time domain", "(a) frequency domain", "(b) local receptance", "(d) smooth rail"]);
+  assert.deepEqual(chart.series.map((s) => s.colour), [0, 1, 2, 3]);
+  assert.ok(chart.series.every((s) => s.points === true && !s.dash));
+  assert.deepEqual(chart.series[0].x, [100, 400, 1600], "x in the form's units");
+  assert.deepEqual(chart.series[0].y, [110, NaN, NaN], "a run not done or failed is a gap");
+  assert.deepEqual(chart.series[1].y, [108, NaN, NaN]);
+  assert.equal(chart.x_log, true);
+  assert.equal(chart.x_label, "Pad stiffness K_p (MN/m)");
+  assert.equal(chart.y_label, "L_WA (dB(A) re 1 pW)");
+  assert.equal(chart.legend, "lower_left");
+  assert.match(caption, /^Each point is one full simulation at that value of support\.pad_stiffness_n_m\. /);
+  assert.equal(sweepChart(f, [1e8, 2e8], [null, null], false).chart.x_log, false);
 });
 
 test("fmt: 4 significant digits, exponents for the very small and large", () => {
