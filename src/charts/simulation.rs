@@ -33,13 +33,7 @@ fn harmonics(r: &SimulationReport) -> Vec<Marker> {
 fn per_mechanism(r: &SimulationReport, levels: impl Fn(&MechanismResult) -> &Levels) -> Vec<Series> {
     Mechanism::ALL
         .into_iter()
-        .map(|m| Series {
-            name: m.label().into(),
-            x: r.third_octave_hz.clone(),
-            y: levels(r.mechanism(m)).0.clone(),
-            colour: m.colour(),
-            faint: false,
-        })
+        .map(|m| Series::new(m.label(), r.third_octave_hz.clone(), levels(r.mechanism(m)).0.clone(), m.colour()))
         .collect()
 }
 
@@ -51,8 +45,7 @@ fn per_mechanism(r: &SimulationReport, levels: impl Fn(&MechanismResult) -> &Lev
 /// # Errors
 /// An unknown chart name.
 pub fn chart(name: &str, r: &SimulationReport) -> Result<(LineChart, &'static str), String> {
-    let s =
-        |name: &str, x: Vec<f64>, y: Vec<f64>, colour: usize| Series { name: name.into(), x, y, colour, faint: false };
+    let s = |name: &str, x: Vec<f64>, y: Vec<f64>, colour: usize| Series::new(name, x, y, colour);
     let time = r.mechanism(Mechanism::Time);
     let freq = r.mechanism(Mechanism::Freq);
     // Band vibration levels: (c) and (a) report them (`MechanismField::mechanisms`).
