@@ -544,7 +544,6 @@ fn read_params(text: &str, saved_run: bool) -> Result<Params, ParamError> {
         let path = parse_path(e.field());
         at(e, &path, Target::Value)
     })?;
-
     Ok(p)
 }
 

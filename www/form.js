@@ -100,7 +100,7 @@ export function fillForm(params) {
       input.dataset.si = "";
     } else {
       // Remember the exact SI value shown, so that an untouched box gives it back unrounded.
-      input.value = String(P.clean(P.getPath(params, f.key) / f.scale));
+      input.value = String(P.clean(P.toDisplay(f, P.getPath(params, f.key))));
       input.dataset.shown = input.value;
       input.dataset.si = String(P.getPath(params, f.key));
     }
@@ -146,7 +146,7 @@ export function showAutoValues(grid) {
   for (const f of P.FIELDS.filter((x) => x.auto)) {
     const input = $(P.inputId(f.key));
     const v = grid?.[f.key.split(".").pop()];
-    input.placeholder = typeof v === "number" && Number.isFinite(v) ? `auto (last run: ${P.clean(v / f.scale, 6)})` : "auto";
+    input.placeholder = typeof v === "number" && Number.isFinite(v) ? `auto (last run: ${P.clean(P.toDisplay(f, v), 6)})` : "auto";
   }
 }
 

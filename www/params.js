@@ -40,6 +40,9 @@ export const clean = (x, digits = 12) => Number(Number(x).toPrecision(digits));
  */
 export const toSI = (f, x) => (f.divisor ? x / f.divisor : clean(x * f.scale, 15));
 
+/** The display value of SI value `si` of field `f`, the inverse of `toSI` (km/h by its divisor). */
+export const toDisplay = (f, si) => (f.divisor ? si * f.divisor : si / f.scale);
+
 /** JSON's number syntax, as the command line reads `--set` values and numeric flags. */
 const JSON_NUMBER = /^-?(0|[1-9][0-9]*)(\.[0-9]+)?([eE][+-]?[0-9]+)?$/;
 
@@ -210,9 +213,6 @@ export const isLive = (f) =>
 
 /** The live fields, in form order. */
 export const LIVE = FIELDS.filter(isLive);
-
-/** The display value of SI value `si` of field `f` (km/h by its divisor). */
-export const toDisplay = (f, si) => (f.divisor ? si * f.divisor : si / f.scale);
 
 const sliderIsLog = (f) => f.min > 0 && f.max / f.min >= 20;
 

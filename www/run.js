@@ -110,7 +110,6 @@ export function runLive() {
     liveFrame = 0;
     if (state.job) return; // the running job's end calls again
     liveWanted = false;
-    state.liveRuns = (state.liveRuns ?? 0) + 1;
     run();
   });
 }

@@ -6,7 +6,7 @@ import { sweepRange, validate } from "./wasm.js";
 import { el } from "./dom.js";
 import { ChartView, fmt } from "./charts.js";
 import { runPool } from "./runner.js";
-import { SWEEPABLE, fieldByKey, getPath, setPath, clean } from "./params.js";
+import { SWEEPABLE, fieldByKey, getPath, setPath, clean, toDisplay } from "./params.js";
 import { messageOf } from "./protocol.js";
 
 const MODELS = [
@@ -25,7 +25,7 @@ export const WORKERS = Math.max(1, Math.min(4, globalThis.navigator?.hardwareCon
  * number yet. Returns {chart, caption}.
  */
 export function sweepChart(f, values, results, log) {
-  const x = values.map((v) => v / f.scale);
+  const x = values.map((v) => toDisplay(f, v));
   const series = MODELS.map(([k, name, colour]) => ({
     name,
     colour,
@@ -101,7 +101,7 @@ export function buildSweep(box, { module, readBase, onChange, checkCost = null }
     const base = readBase(false).params;
     const si = base ? getPath(base, f.key) : null;
     if (typeof si === "number") {
-      const v = si / f.scale;
+      const v = toDisplay(f, si);
       lo.value = String(clean(v / 2, 6));
       hi.value = String(clean(v * 2, 6));
     } else if (base) {
@@ -116,7 +116,7 @@ export function buildSweep(box, { module, readBase, onChange, checkCost = null }
     const f = state.key && fieldByKey(state.key);
     if (!f) return "";
     return state.results
-      .map((r, i) => (r?.report ? `${fmt(state.values[i] / f.scale)} ${f.unit}: ${fmt(r.report.lwa_time_db)} dB(A)` : null))
+      .map((r, i) => (r?.report ? `${fmt(toDisplay(f, state.values[i]))} ${f.unit}: ${fmt(r.report.lwa_time_db)} dB(A)` : null))
       .filter(Boolean)
       .join("; ");
   }
@@ -130,7 +130,7 @@ export function buildSweep(box, { module, readBase, onChange, checkCost = null }
       el("tbody", {}, ...state.values.map((v, i) => {
         const r = state.results[i];
         const cells = r?.report ? MODELS.map(([k]) => fmt(r.report[k])) : MODELS.map(() => (r?.error ? "failed" : "…"));
-        return el("tr", { title: r?.error ?? "" }, el("th", { scope: "row" }, fmt(v / f.scale)), ...cells.map((c) => el("td", { className: "n" }, c)), el("td", { className: "n" }, r ? (r.ms / 1000).toFixed(1) : ""));
+        return el("tr", { title: r?.error ?? "" }, el("th", { scope: "row" }, fmt(toDisplay(f, v))), ...cells.map((c) => el("td", { className: "n" }, c)), el("td", { className: "n" }, r ? (r.ms / 1000).toFixed(1) : ""));
       }))));
     onChange?.();
   }
@@ -158,7 +158,7 @@ export function buildSweep(box, { module, readBase, onChange, checkCost = null }
       try {
         validate(p);
       } catch (e) {
-        return { error: `${f.label} = ${fmt(v / f.scale)} ${f.unit}: ${messageOf(e)}` };
+        return { error: `${f.label} = ${fmt(toDisplay(f, v))} ${f.unit}: ${messageOf(e)}` };
       }
       jobs.push(p);
     }
@@ -192,7 +192,7 @@ export function buildSweep(box, { module, readBase, onChange, checkCost = null }
       const f = fieldByKey(plan.key);
       const i = plan.jobs.findIndex((p) => checkCost(p));
       if (i >= 0) {
-        error.textContent = `Not started: at ${f.label} = ${fmt(plan.values[i] / f.scale)} ${f.unit} ${checkCost(plan.jobs[i]).text}.`;
+        error.textContent = `Not started: at ${f.label} = ${fmt(toDisplay(f, plan.values[i]))} ${f.unit} ${checkCost(plan.jobs[i]).text}.`;
         return;
       }
     }
