@@ -45,6 +45,7 @@ pub mod json;
 pub mod mechanism;
 pub mod model;
 pub mod numerics;
+pub mod parallel;
 pub mod params;
 pub mod pipeline;
 pub mod radiation;

@@ -140,7 +140,11 @@ impl Workspace {
             skey.steps_per_bay *= over;
             skey.time_step_s /= over as f64;
             skey.lags = (g.irf_length_s / skey.time_step_s).ceil() as usize;
-            let stationary = MovingIrfTable::build(&skey, &mut |x| progress("causal stationary receptance", x))?;
+            // Not oversampled (over = 1, e.g. Table 1 at 300 km/h), it is on the moving kernel's time
+            // grid and takes that kernel's lag-0 tail instead of computing it again.
+            let stationary = MovingIrfTable::build_reusing_tail(&skey, Some(&table.lag0_tail), &mut |x| {
+                progress("causal stationary receptance", x)
+            })?;
             self.builds.kernel_tables += 1;
             self.moving = Some(table);
             self.stationary = Some(stationary);

@@ -394,25 +394,28 @@ fn sweep(
         .iter()
         .map(|v| base.with_overrides(&[format!("{}={v}", range.key)]).map_err(|e| e.to_string()))
         .collect::<Result<_, _>>()?;
-    let threads = threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get())).clamp(1, 64);
+    let threads = threads.unwrap_or_else(rollnoise::parallel::threads).clamp(1, 64);
     let next = std::sync::atomic::AtomicUsize::new(0);
     let results = std::sync::Mutex::new(vec![None; runs.len()]);
     std::thread::scope(|s| {
         for _ in 0..threads.min(runs.len()) {
+            // Each value's tables are built on one thread: the sweep's threads already use the cores.
             s.spawn(|| {
-                // Each worker keeps its own cache: values that only change roughness or the wheel
-                // reuse the track tables.
-                let mut workspace = Workspace::new();
-                loop {
-                    let i = next.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
-                    if i >= runs.len() {
-                        break;
+                rollnoise::parallel::with_threads(1, || {
+                    // Each worker keeps its own cache: values that only change roughness or the wheel
+                    // reuse the track tables.
+                    let mut workspace = Workspace::new();
+                    loop {
+                        let i = next.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
+                        if i >= runs.len() {
+                            break;
+                        }
+                        let r = simulate(&runs[i], &mut workspace, &mut |_, _| true)
+                            .map(|(r, t)| SweepPoint::from_report(range.values[i], &r, t.total))
+                            .map_err(|e| format!("{} = {}: {e}", range.key, display_number(range.values[i])));
+                        results.lock().unwrap()[i] = Some(r);
                     }
-                    let r = simulate(&runs[i], &mut workspace, &mut |_, _| true)
-                        .map(|(r, t)| SweepPoint::from_report(range.values[i], &r, t.total))
-                        .map_err(|e| format!("{} = {}: {e}", range.key, display_number(range.values[i])));
-                    results.lock().unwrap()[i] = Some(r);
-                }
+                })
             });
         }
     });
@@ -484,7 +487,7 @@ fn fuzz(sets: u64, first_seed: u64, duration_s: f64, threads: Option<usize>) -> 
     if !(duration_s.is_finite() && (0.01..=20.0).contains(&duration_s)) {
         return Err(format!("--duration-s = {duration_s} s: allowed 0.01 … 20 s"));
     }
-    let threads = threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get())).max(1);
+    let threads = threads.unwrap_or_else(rollnoise::parallel::threads).max(1);
     let next = AtomicU64::new(0);
     let done = AtomicU64::new(0);
     let failed = AtomicU64::new(0);
@@ -494,40 +497,43 @@ fn fuzz(sets: u64, first_seed: u64, duration_s: f64, threads: Option<usize>) -> 
     let results: Vec<(u64, Outcome)> = std::thread::scope(|s| {
         let handles: Vec<_> = (0..threads)
             .map(|_| {
+                // One thread per set's tables: the fuzz's threads already use the cores.
                 s.spawn(|| {
-                    let mut out = Vec::new();
-                    loop {
-                        let i = next.fetch_add(1, Ordering::Relaxed);
-                        if i >= sets {
-                            break out;
-                        }
-                        let seed = first_seed + i;
-                        let o = run_one(&random_params(seed, duration_s));
-                        match &o {
-                            Outcome::Failed(m) => {
-                                failed.fetch_add(1, Ordering::Relaxed);
-                                eprintln!("rollnoise fuzz: seed {seed} failed: {m}");
+                    rollnoise::parallel::with_threads(1, || {
+                        let mut out = Vec::new();
+                        loop {
+                            let i = next.fetch_add(1, Ordering::Relaxed);
+                            if i >= sets {
+                                break out;
                             }
-                            Outcome::Refused(_) => {
-                                refused.fetch_add(1, Ordering::Relaxed);
+                            let seed = first_seed + i;
+                            let o = run_one(&random_params(seed, duration_s));
+                            match &o {
+                                Outcome::Failed(m) => {
+                                    failed.fetch_add(1, Ordering::Relaxed);
+                                    eprintln!("rollnoise fuzz: seed {seed} failed: {m}");
+                                }
+                                Outcome::Refused(_) => {
+                                    refused.fetch_add(1, Ordering::Relaxed);
+                                }
+                                Outcome::Reported(_) => {
+                                    reported.fetch_add(1, Ordering::Relaxed);
+                                }
+                                Outcome::Passed { .. } => {}
                             }
-                            Outcome::Reported(_) => {
-                                reported.fetch_add(1, Ordering::Relaxed);
+                            out.push((seed, o));
+                            let n = done.fetch_add(1, Ordering::Relaxed) + 1;
+                            if n.is_multiple_of(100) {
+                                eprintln!(
+                                    "rollnoise fuzz: {n} of {sets} sets: {} refused, {} reported, {} failed, {:.0} s",
+                                    refused.load(Ordering::Relaxed),
+                                    reported.load(Ordering::Relaxed),
+                                    failed.load(Ordering::Relaxed),
+                                    t0.elapsed().as_secs_f64()
+                                );
                             }
-                            Outcome::Passed { .. } => {}
                         }
-                        out.push((seed, o));
-                        let n = done.fetch_add(1, Ordering::Relaxed) + 1;
-                        if n.is_multiple_of(100) {
-                            eprintln!(
-                                "rollnoise fuzz: {n} of {sets} sets: {} refused, {} reported, {} failed, {:.0} s",
-                                refused.load(Ordering::Relaxed),
-                                reported.load(Ordering::Relaxed),
-                                failed.load(Ordering::Relaxed),
-                                t0.elapsed().as_secs_f64()
-                            );
-                        }
-                    }
+                    })
                 })
             })
             .collect();
@@ -592,6 +598,10 @@ fn bench(p: &Params, repeat: usize) -> Result<String, String> {
     let (irf_s, table) = timed(repeat, || MovingIrfTable::build(&key, &mut |_| true).map_err(|e| e.to_string()))?;
     let (sim_s, (report, stages)) =
         timed(repeat, || simulate(p, &mut Workspace::new(), &mut |_, _| true).map_err(|e| e.to_string()))?;
+    // The same on one thread: what one Worker of the page does, for the browser/native ratio.
+    let (sim1_s, (_, stages1)) = rollnoise::parallel::with_threads(1, || {
+        timed(repeat, || simulate(p, &mut Workspace::new(), &mut |_, _| true).map_err(|e| e.to_string()))
+    })?;
     let steps = report.grid.recorded_steps + report.grid.run_in_steps;
     let mut workspace = Workspace::new();
     simulate(p, &mut workspace, &mut |_, _| true).map_err(|e| e.to_string())?;
@@ -624,11 +634,13 @@ fn bench(p: &Params, repeat: usize) -> Result<String, String> {
             "time_steps_per_run": steps,
             "loop_microseconds_per_step": 1e6 * stages.time_stepping / (2 * steps) as f64,
             "irf_lags_per_step": key.lags,
+            "threads": rollnoise::parallel::threads(),
         },
+        "simulate_reference_run_one_thread": { "seconds_min": sim1_s, "stages_s": stages1 },
         "simulate_rerun_roughness_only_s": rerun_s,
         "sweep_8_pad_stiffnesses": {
             "seconds": sweep_s,
-            "threads": std::thread::available_parallelism().map_or(1, |n| n.get()),
+            "threads": rollnoise::parallel::threads(),
             "values": points.len(),
         },
         "repeat": repeat,

@@ -68,6 +68,9 @@ pub struct MovingIrfTable {
     pub noncausal_energy_fraction: f64,
     /// Largest number of θ samples used by the Floquet transforms.
     pub max_floquet_samples: usize,
+    /// The part of the lag-0 weights above `1/Δt` ([`Lag0Tail`]), kept so that a table on the same
+    /// time grid (the stationary kernel when it is not oversampled) reuses it.
+    pub lag0_tail: Lag0Tail,
     /// [`MovingIrfTable::tail_fraction`] once computed, with the compliance it was computed for.
     tail_cache: std::sync::OnceLock<(f64, f64)>,
 }
@@ -139,6 +142,22 @@ impl MovingIrfTable {
     /// `positions_per_bay` must divide `steps_per_bay` and there must be at least one lag
     /// ([`MovingIrfKey::for_grid`] guarantees all three).
     pub fn build(key: &MovingIrfKey, progress: &mut dyn FnMut(f64) -> bool) -> Result<MovingIrfTable, Error> {
+        Self::build_reusing_tail(key, None, progress)
+    }
+
+    /// [`Self::build`], taking the lag-0 tail from `tail` if it was computed for the same track, time
+    /// step, positions and frequency step ([`Lag0Tail::fits`]); the result is bit-identical to a
+    /// build without it. The load positions are split over [`crate::parallel::threads`] threads and
+    /// the tail computed beside them (each position's sums are independent of the others', so the
+    /// table is the same for any number of threads).
+    ///
+    /// # Errors
+    /// As [`Self::build`].
+    pub fn build_reusing_tail(
+        key: &MovingIrfKey,
+        tail: Option<&Lag0Tail>,
+        progress: &mut dyn FnMut(f64) -> bool,
+    ) -> Result<MovingIrfTable, Error> {
         let grid_bay = key.speed_m_s * key.time_step_s * key.steps_per_bay as f64;
         let on_grid = key.speed_m_s == 0.0 || (grid_bay / key.track.spacing_m() - 1.0).abs() < 1e-9;
         if !on_grid
@@ -155,137 +174,40 @@ impl MovingIrfTable {
                 key.lags
             )));
         }
-        let l = key.track.spacing_m();
-        let dt = key.time_step_s;
-        let steps = key.steps_per_bay;
-        let q_count = key.positions_per_bay;
-        let stride = steps / q_count;
-        let lags = key.lags;
-        // Negative lags for the causality report, at mid-span and above a sleeper.
-        let neg = lags;
-        let probe = [0usize, q_count / 2];
-        let dx = key.speed_m_s * dt; // receiver advance per lag (m)
-        let max_offset = ((l + dx * lags as f64) / l).ceil() as usize + 1;
-        if key.speed_m_s == 0.0 {
-            return Self::build_stationary(key, progress);
-        }
-        let nf = key.frequency_count();
         let df = key.effective_frequency_step_hz();
-        let f_dc = 0.02 * df;
-
-        let mut acc = vec![vec![0.0f64; lags]; q_count];
-        let mut acc_neg = vec![vec![0.0f64; neg]; probe.len()];
-        // Causal lag-0 weight ∫_0^{Δt} h(τ)(1 − τ/Δt) dτ per position (module docs).
-        let mut lag0 = vec![0.0f64; q_count];
-        // Phase e^{i2πf mΔt} per lag (storage index, see `lag_of`), advanced by recurrence over f;
-        // kept as separate real and imaginary arrays so that the lag loops vectorise.
-        let mut ph_re = vec![1.0f64; lags + neg];
-        let mut ph_im = vec![0.0f64; lags + neg];
-        let (step_re, step_im): (Vec<f64>, Vec<f64>) = (0..lags + neg)
-            .map(|i| {
-                let a = 2.0 * PI * df * lag_of(i, lags) as f64 * dt;
-                (a.cos(), a.sin())
-            })
-            .unzip();
-        let mut free = vec![C::new(0.0, 0.0); lags + neg];
-        let (mut free_re, mut free_im) = (vec![0.0f64; lags + neg], vec![0.0f64; lags + neg]);
-        // −K_s × partial-wave coefficients of the receiver at each step position, per wave p.
-        let mut rcv_re = vec![vec![0.0f64; steps]; 4];
-        let mut rcv_im = vec![vec![0.0f64; steps]; 4];
-        let mut max_samples = 0;
-
-        for i in 0..nf {
-            if i % 16 == 0 && !progress(i as f64 / nf as f64) {
-                return Err(Error::Cancelled);
-            }
-            let f = (i as f64 * df).max(f_dc);
-            let trapezoid = df * if i == 0 || i + 1 == nf { 0.5 } else { 1.0 };
-            let weight = trapezoid * 2.0 * dt * sinc(i as f64 * df * dt).powi(2);
-            let weight_causal = trapezoid * 2.0;
-            let k_plus = hold_kernel_causal(i as f64 * df, dt);
-            if i + 1 < nf {
-                let at = key.track.at(f);
-                let table = at.floquet(max_offset);
-                max_samples = max_samples.max(table.samples());
-                for sidx in 0..steps {
-                    let c = at.partial_coefficients(sidx as f64 * l / steps as f64);
-                    for p in 0..4 {
-                        let r = -at.ks * c[p];
-                        rcv_re[p][sidx] = r.re;
-                        rcv_im[p][sidx] = r.im;
-                    }
-                }
-                free_beam_along(&at, dx, lags, &mut free);
-                for (k, g) in free.iter().enumerate() {
-                    free_re[k] = g.re;
-                    free_im[k] = g.im;
-                }
-                for q in 0..q_count {
-                    let src = at.partial_coefficients(q as f64 * l / q_count as f64);
-                    let probe_slot = probe.iter().position(|&p| p == q);
-                    let lo = if probe_slot.is_some() { -(max_offset as i64) } else { 0 };
-                    let w = table.folded_source(&src, lo, max_offset as i64);
-                    let start = q * stride;
-                    let mut g0 = free[0];
-                    for p in 0..4 {
-                        g0 += C::new(rcv_re[p][start % steps], rcv_im[p][start % steps]) * w[(0 - lo) as usize][p];
-                    }
-                    lag0[q] += weight_causal * (g0 * k_plus).re;
-                    // Positive lags, one bay segment at a time: within a segment the receiver bay
-                    // (hence W) is fixed and its step position runs contiguously.
-                    let mut m = 0usize;
-                    while m < lags {
-                        let j = start + m;
-                        let (nx, s0) = (j / steps, j % steps);
-                        let len = (steps - s0).min(lags - m);
-                        let wq = &w[(nx as i64 - lo) as usize];
-                        let a = &mut acc[q][m..m + len];
-                        let (fr, fi) = (&free_re[m..m + len], &free_im[m..m + len]);
-                        let (pr, pi) = (&ph_re[m..m + len], &ph_im[m..m + len]);
-                        let rr: [&[f64]; 4] = std::array::from_fn(|p| &rcv_re[p][s0..s0 + len]);
-                        let ri: [&[f64]; 4] = std::array::from_fn(|p| &rcv_im[p][s0..s0 + len]);
-                        for t in 0..len {
-                            let (mut gr, mut gi) = (fr[t], fi[t]);
-                            for p in 0..4 {
-                                gr += rr[p][t] * wq[p].re - ri[p][t] * wq[p].im;
-                                gi += rr[p][t] * wq[p].im + ri[p][t] * wq[p].re;
-                            }
-                            a[t] += weight * (gr * pr[t] - gi * pi[t]);
-                        }
-                        m += len;
-                    }
-                    if let Some(slot) = probe_slot {
-                        for (k, a) in acc_neg[slot].iter_mut().enumerate() {
-                            let idx = lags + k;
-                            let mlag = lag_of(idx, lags);
-                            let jj = start as i64 + mlag;
-                            let nx = jj.div_euclid(steps as i64);
-                            let sidx = jj.rem_euclid(steps as i64) as usize;
-                            let wq = &w[(nx - lo) as usize];
-                            let mut g = free[idx];
-                            for p in 0..4 {
-                                g += C::new(rcv_re[p][sidx], rcv_im[p][sidx]) * wq[p];
-                            }
-                            *a += weight * (g.re * ph_re[idx] - g.im * ph_im[idx]);
-                        }
-                    }
-                }
-            }
-            for k in 0..lags + neg {
-                let (r, im) = (ph_re[k], ph_im[k]);
-                ph_re[k] = r * step_re[k] - im * step_im[k];
-                ph_im[k] = r * step_im[k] + im * step_re[k];
-            }
+        let tail_of = || match tail {
+            Some(t) if t.fits(key) => t.clone(),
+            _ => Lag0Tail::compute(key, df),
+        };
+        if key.speed_m_s == 0.0 {
+            return Self::build_stationary(key, tail_of(), progress);
         }
+        let q_count = key.positions_per_bay;
+        let ranges = crate::parallel::split(q_count, crate::parallel::threads());
+        let (tail, parts) = crate::parallel::join(tail_of, || {
+            crate::parallel::run_parts(&ranges, &|qs, p| accumulate_positions(key, qs, p), progress)
+        });
+        let parts = parts?;
         progress(1.0);
+        let probe = [0usize, q_count / 2];
+        let mut acc: Vec<Vec<f64>> = Vec::with_capacity(q_count);
+        let mut lag0 = Vec::with_capacity(q_count);
+        let mut negative = Vec::new();
+        let mut max_samples = 0;
+        for part in parts {
+            acc.extend(part.acc);
+            lag0.extend(part.lag0);
+            negative.extend(part.negative);
+            max_samples = max_samples.max(part.max_samples);
+        }
         let mut frac = 0.0;
         for (slot, &q) in probe.iter().enumerate() {
             let pos: f64 = acc[q].iter().map(|w| w * w).sum();
-            let negative: f64 = acc_neg[slot].iter().map(|w| w * w).sum();
-            frac += negative / (pos + negative) / probe.len() as f64;
+            let neg: f64 =
+                negative.iter().find(|(s, _)| *s == slot).map_or(0.0, |(_, n)| n.iter().map(|w| w * w).sum());
+            frac += neg / (pos + neg) / probe.len() as f64;
         }
-        let tail = lag0_tail(key, df);
-        for ((w, a0), t) in acc.iter_mut().zip(&lag0).zip(&tail) {
+        for ((w, a0), t) in acc.iter_mut().zip(&lag0).zip(&tail.weights) {
             w[0] = a0 + t;
         }
         Ok(MovingIrfTable {
@@ -293,39 +215,60 @@ impl MovingIrfTable {
             weights: acc,
             noncausal_energy_fraction: frac,
             max_floquet_samples: max_samples,
+            lag0_tail: tail,
             tail_cache: Default::default(),
         })
     }
 
     /// The stationary kernel (v = 0): the receiver stays at the load, so each position's weights are
-    /// one inverse FFT over the frequency grid of `G(ξ_q|ξ_q; f) Δt sinc²(fΔt)`.
-    fn build_stationary(key: &MovingIrfKey, progress: &mut dyn FnMut(f64) -> bool) -> Result<MovingIrfTable, Error> {
+    /// one inverse FFT over the frequency grid of `G(ξ_q|ξ_q; f) Δt sinc²(fΔt)`. The frequencies are
+    /// split over [`crate::parallel::threads`] threads; the sums over them run in frequency order
+    /// afterwards, so the table is the same for any number of threads.
+    fn build_stationary(
+        key: &MovingIrfKey,
+        tail: Lag0Tail,
+        progress: &mut dyn FnMut(f64) -> bool,
+    ) -> Result<MovingIrfTable, Error> {
         let l = key.track.spacing_m();
         let dt = key.time_step_s;
         let n = key.transform_points();
         let df = key.effective_frequency_step_hz();
         let q_count = key.positions_per_bay;
         let lags = key.lags.min(n / 2);
+        // G(ξ_q|ξ_q; f_i) per frequency and position, and the θ samples used.
+        let greens = |range: std::ops::Range<usize>, progress: &mut dyn FnMut(f64) -> bool| {
+            let mut out = Vec::with_capacity(range.len());
+            for i in range.clone() {
+                if (i - range.start).is_multiple_of(64) && !progress((i - range.start) as f64 / range.len() as f64) {
+                    return Err(Error::Cancelled);
+                }
+                let table = key.track.at((i as f64 * df).max(0.02 * df)).floquet(0);
+                let g: Vec<C> = (0..q_count)
+                    .map(|q| {
+                        let x = q as f64 * l / q_count as f64;
+                        table.green(x, x)
+                    })
+                    .collect();
+                out.push((g, table.samples()));
+            }
+            Ok(out)
+        };
+        let ranges = crate::parallel::split(n, crate::parallel::threads());
+        let per_frequency: Vec<(Vec<C>, usize)> =
+            crate::parallel::run_parts(&ranges, &greens, progress)?.into_iter().flatten().collect();
         let mut spectra = vec![vec![C::new(0.0, 0.0); n]; q_count];
         let mut lag0 = vec![0.0f64; q_count];
         let mut max_samples = 0;
-        for i in 0..n {
-            if i % 64 == 0 && !progress(i as f64 / n as f64) {
-                return Err(Error::Cancelled);
-            }
+        for (i, (g, samples)) in per_frequency.iter().enumerate() {
             let trapezoid = df * if i == 0 { 0.5 } else { 1.0 };
             let weight = trapezoid * 2.0 * dt * sinc(i as f64 * df * dt).powi(2);
             let k_plus = hold_kernel_causal(i as f64 * df, dt);
-            let table = key.track.at((i as f64 * df).max(0.02 * df)).floquet(0);
-            max_samples = max_samples.max(table.samples());
+            max_samples = max_samples.max(*samples);
             for (q, spec) in spectra.iter_mut().enumerate() {
-                let x = q as f64 * l / q_count as f64;
-                let g = table.green(x, x);
-                spec[i] = weight * g;
-                lag0[q] += trapezoid * 2.0 * (g * k_plus).re;
+                spec[i] = weight * g[q];
+                lag0[q] += trapezoid * 2.0 * (g[q] * k_plus).re;
             }
         }
-        let tail = lag0_tail(key, df);
         let ifft = crate::numerics::fft_inverse(n);
         let probe = [0usize, q_count / 2];
         let mut frac = 0.0;
@@ -334,7 +277,7 @@ impl MovingIrfTable {
             ifft.process(&mut spec);
             // w(m) = Re Σ_i c_i e^{i2π i m/N}; index N − k holds lag −k.
             let mut w: Vec<f64> = spec[..key.lags.min(n)].iter().map(|c| c.re).collect();
-            w[0] = lag0[q] + tail[q];
+            w[0] = lag0[q] + tail.weights[q];
             if probe.contains(&q) {
                 let pos: f64 = spec[..lags].iter().map(|c| c.re * c.re).sum();
                 let neg: f64 = spec[n - lags..].iter().map(|c| c.re * c.re).sum();
@@ -348,6 +291,7 @@ impl MovingIrfTable {
             weights,
             noncausal_energy_fraction: frac,
             max_floquet_samples: max_samples,
+            lag0_tail: tail,
             tail_cache: Default::default(),
         })
     }
@@ -465,38 +409,215 @@ impl MovingIrfTable {
     }
 }
 
+/// What the load positions `qs` contribute to a moving table (module docs): their weights without the
+/// lag-0 tail, their causal lag-0 weights below `1/Δt`, and the negative-lag weights of the probe
+/// positions among them (`(probe slot, weights)`, slot 0 above a sleeper, 1 at mid-span).
+struct PositionsPart {
+    acc: Vec<Vec<f64>>,
+    lag0: Vec<f64>,
+    negative: Vec<(usize, Vec<f64>)>,
+    max_samples: usize,
+}
+
+/// The frequency sum of [`MovingIrfTable::build`] for the load positions `qs` alone. Every position's
+/// sums are the same whichever others are computed with it.
+fn accumulate_positions(
+    key: &MovingIrfKey,
+    qs: std::ops::Range<usize>,
+    progress: &mut dyn FnMut(f64) -> bool,
+) -> Result<PositionsPart, Error> {
+    let l = key.track.spacing_m();
+    let dt = key.time_step_s;
+    let steps = key.steps_per_bay;
+    let q_count = key.positions_per_bay;
+    let stride = steps / q_count;
+    let lags = key.lags;
+    // Negative lags for the causality report, above a sleeper and at mid-span.
+    let neg = lags;
+    let probe = [0usize, q_count / 2];
+    let dx = key.speed_m_s * dt; // receiver advance per lag (m)
+    let max_offset = ((l + dx * lags as f64) / l).ceil() as usize + 1;
+    let nf = key.frequency_count();
+    let df = key.effective_frequency_step_hz();
+    let f_dc = 0.02 * df;
+
+    let mut acc = vec![vec![0.0f64; lags]; qs.len()];
+    let mut acc_neg = vec![vec![0.0f64; neg]; probe.len()];
+    // Causal lag-0 weight ∫_0^{Δt} h(τ)(1 − τ/Δt) dτ per position (module docs).
+    let mut lag0 = vec![0.0f64; qs.len()];
+    // Phase e^{i2πf mΔt} per lag (storage index, see `lag_of`), advanced by recurrence over f;
+    // kept as separate real and imaginary arrays so that the lag loops vectorise.
+    let mut ph_re = vec![1.0f64; lags + neg];
+    let mut ph_im = vec![0.0f64; lags + neg];
+    let (step_re, step_im): (Vec<f64>, Vec<f64>) = (0..lags + neg)
+        .map(|i| {
+            let a = 2.0 * PI * df * lag_of(i, lags) as f64 * dt;
+            (a.cos(), a.sin())
+        })
+        .unzip();
+    let mut free = vec![C::new(0.0, 0.0); lags + neg];
+    let (mut free_re, mut free_im) = (vec![0.0f64; lags + neg], vec![0.0f64; lags + neg]);
+    // −K_s × partial-wave coefficients of the receiver at each step position, per wave p.
+    let mut rcv_re = vec![vec![0.0f64; steps]; 4];
+    let mut rcv_im = vec![vec![0.0f64; steps]; 4];
+    let mut max_samples = 0;
+    let probes_here = probe.iter().any(|p| qs.contains(p));
+
+    for i in 0..nf {
+        if i % 16 == 0 && !progress(i as f64 / nf as f64) {
+            return Err(Error::Cancelled);
+        }
+        let f = (i as f64 * df).max(f_dc);
+        let trapezoid = df * if i == 0 || i + 1 == nf { 0.5 } else { 1.0 };
+        let weight = trapezoid * 2.0 * dt * sinc(i as f64 * df * dt).powi(2);
+        let weight_causal = trapezoid * 2.0;
+        let k_plus = hold_kernel_causal(i as f64 * df, dt);
+        if i + 1 < nf {
+            let at = key.track.at(f);
+            let table = at.floquet(max_offset);
+            max_samples = max_samples.max(table.samples());
+            for sidx in 0..steps {
+                let c = at.partial_coefficients(sidx as f64 * l / steps as f64);
+                for p in 0..4 {
+                    let r = -at.ks * c[p];
+                    rcv_re[p][sidx] = r.re;
+                    rcv_im[p][sidx] = r.im;
+                }
+            }
+            free_beam_along(&at, dx, lags, &mut free);
+            for (k, g) in free.iter().enumerate() {
+                free_re[k] = g.re;
+                free_im[k] = g.im;
+            }
+            for q in qs.clone() {
+                let src = at.partial_coefficients(q as f64 * l / q_count as f64);
+                let probe_slot = probe.iter().position(|&p| p == q);
+                let lo = if probe_slot.is_some() { -(max_offset as i64) } else { 0 };
+                let w = table.folded_source(&src, lo, max_offset as i64);
+                let start = q * stride;
+                let mut g0 = free[0];
+                for p in 0..4 {
+                    g0 += C::new(rcv_re[p][start % steps], rcv_im[p][start % steps]) * w[(0 - lo) as usize][p];
+                }
+                lag0[q - qs.start] += weight_causal * (g0 * k_plus).re;
+                // Positive lags, one bay segment at a time: within a segment the receiver bay
+                // (hence W) is fixed and its step position runs contiguously.
+                let acc_q = &mut acc[q - qs.start];
+                let mut m = 0usize;
+                while m < lags {
+                    let j = start + m;
+                    let (nx, s0) = (j / steps, j % steps);
+                    let len = (steps - s0).min(lags - m);
+                    let wq = &w[(nx as i64 - lo) as usize];
+                    let a = &mut acc_q[m..m + len];
+                    let (fr, fi) = (&free_re[m..m + len], &free_im[m..m + len]);
+                    let (pr, pi) = (&ph_re[m..m + len], &ph_im[m..m + len]);
+                    let rr: [&[f64]; 4] = std::array::from_fn(|p| &rcv_re[p][s0..s0 + len]);
+                    let ri: [&[f64]; 4] = std::array::from_fn(|p| &rcv_im[p][s0..s0 + len]);
+                    for t in 0..len {
+                        let (mut gr, mut gi) = (fr[t], fi[t]);
+                        for p in 0..4 {
+                            gr += rr[p][t] * wq[p].re - ri[p][t] * wq[p].im;
+                            gi += rr[p][t] * wq[p].im + ri[p][t] * wq[p].re;
+                        }
+                        a[t] += weight * (gr * pr[t] - gi * pi[t]);
+                    }
+                    m += len;
+                }
+                if let Some(slot) = probe_slot {
+                    for (k, a) in acc_neg[slot].iter_mut().enumerate() {
+                        let idx = lags + k;
+                        let mlag = lag_of(idx, lags);
+                        let jj = start as i64 + mlag;
+                        let nx = jj.div_euclid(steps as i64);
+                        let sidx = jj.rem_euclid(steps as i64) as usize;
+                        let wq = &w[(nx - lo) as usize];
+                        let mut g = free[idx];
+                        for p in 0..4 {
+                            g += C::new(rcv_re[p][sidx], rcv_im[p][sidx]) * wq[p];
+                        }
+                        *a += weight * (g.re * ph_re[idx] - g.im * ph_im[idx]);
+                    }
+                }
+            }
+        }
+        // Only the positive lags' phases are needed unless a probe (negative lags) is here.
+        let advanced = if probes_here { lags + neg } else { lags };
+        for k in 0..advanced {
+            let (r, im) = (ph_re[k], ph_im[k]);
+            ph_re[k] = r * step_re[k] - im * step_im[k];
+            ph_im[k] = r * step_im[k] + im * step_re[k];
+        }
+    }
+    let negative = probe
+        .iter()
+        .enumerate()
+        .filter(|&(slot, q)| qs.contains(q) && probe.iter().position(|p| p == q) == Some(slot))
+        .map(|(slot, _)| (slot, std::mem::take(&mut acc_neg[slot])))
+        .collect();
+    Ok(PositionsPart { acc, lag0, negative, max_samples })
+}
+
 /// The part of the causal lag-0 weights `2 Re ∫ G(ξ_q|ξ_q; f) K₊(f) df` above `1/Δt`, per tabulated
 /// position. Unlike the other lags (whose `sinc²` weight vanishes at 1/Δt) the one-sided hold kernel
 /// decays only like `i/(2πf)`, so stopping at 1/Δt leaves the instantaneous compliance ~2.5 % low
 /// (`tests/reference/simulation_fe.rs`). Here: the trapezoidal rule on [1/Δt, 8/Δt] with steps ≤ 40 Hz (the
 /// point at 1/Δt also carries the main grid's half step `df_main`), plus the remainder beyond
 /// `F = 8/Δt` from the free beam's asymptote `K₊ ≈ i/(2πf)`, `G ≈ G∞(0) ∝ f^{−3/2}`:
-/// `2 Re[i G∞(0; F)]/(3π)`.
-fn lag0_tail(key: &MovingIrfKey, df_main: f64) -> Vec<f64> {
-    let dt = key.time_step_s;
-    let fs = 1.0 / dt;
-    let l = key.track.spacing_m();
-    let q_count = key.positions_per_bay;
-    let span = 7.0 * fs;
-    let points = (span / 40.0).ceil() as usize;
-    let h = span / points as f64;
-    let mut out = vec![0.0; q_count];
-    for j in 0..=points {
-        let f = fs + j as f64 * h;
-        let mut wgt = if j == 0 || j == points { 0.5 * h } else { h };
-        if j == 0 {
-            wgt += 0.5 * df_main;
+/// `2 Re[i G∞(0; F)]/(3π)`. It depends on the track, Δt, the positions and the main grid's step
+/// only, so the moving and the stationary kernel of one time grid share it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Lag0Tail {
+    pub track: super::Track,
+    pub time_step_s: f64,
+    pub positions_per_bay: usize,
+    /// The main grid's frequency step `df_main` (Hz).
+    pub frequency_step_hz: f64,
+    /// The tail per tabulated position (m/N).
+    pub weights: Vec<f64>,
+}
+
+impl Lag0Tail {
+    /// Whether this tail is the one a table of `key` needs.
+    pub fn fits(&self, key: &MovingIrfKey) -> bool {
+        self.track == key.track
+            && self.time_step_s == key.time_step_s
+            && self.positions_per_bay == key.positions_per_bay
+            && self.frequency_step_hz == key.effective_frequency_step_hz()
+    }
+
+    fn compute(key: &MovingIrfKey, df_main: f64) -> Lag0Tail {
+        let dt = key.time_step_s;
+        let fs = 1.0 / dt;
+        let l = key.track.spacing_m();
+        let q_count = key.positions_per_bay;
+        let span = 7.0 * fs;
+        let points = (span / 40.0).ceil() as usize;
+        let h = span / points as f64;
+        let mut out = vec![0.0; q_count];
+        for j in 0..=points {
+            let f = fs + j as f64 * h;
+            let mut wgt = if j == 0 || j == points { 0.5 * h } else { h };
+            if j == 0 {
+                wgt += 0.5 * df_main;
+            }
+            let k_plus = hold_kernel_causal(f, dt);
+            let table = key.track.at(f).floquet(0);
+            for (q, o) in out.iter_mut().enumerate() {
+                let x = q as f64 * l / q_count as f64;
+                *o += wgt * 2.0 * (table.green(x, x) * k_plus).re;
+            }
         }
-        let k_plus = hold_kernel_causal(f, dt);
-        let table = key.track.at(f).floquet(0);
-        for (q, o) in out.iter_mut().enumerate() {
-            let x = q as f64 * l / q_count as f64;
-            *o += wgt * 2.0 * (table.green(x, x) * k_plus).re;
+        let big_f = fs + span;
+        let rest = 2.0 * (C::new(0.0, 1.0) * key.track.at(big_f).free_beam(0.0)).re / (3.0 * PI);
+        Lag0Tail {
+            track: key.track.clone(),
+            time_step_s: dt,
+            positions_per_bay: q_count,
+            frequency_step_hz: df_main,
+            weights: out.iter().map(|o| o + rest).collect(),
         }
     }
-    let big_f = fs + span;
-    let rest = 2.0 * (C::new(0.0, 1.0) * key.track.at(big_f).free_beam(0.0)).re / (3.0 * PI);
-    out.iter().map(|o| o + rest).collect()
 }
 
 /// Lag of storage index: 0 … lags−1 are m ≥ 0; lags … are m = −1, −2, ….

@@ -141,3 +141,37 @@ fn hysteretic_kernel_reports_its_noncausal_energy() {
     let e = table.noncausal_energy_fraction;
     assert!((0.01..0.06).contains(&e), "non-causal energy fraction {e}");
 }
+
+/// The tables are split over threads by load position (moving kernel) and by frequency (stationary
+/// kernel, ESD1), and put together in a fixed order (src/parallel.rs): one thread and three threads
+/// give bit-identical tables, and a stationary kernel that takes the moving kernel's lag-0 tail equals
+/// one that computes its own. A shortened grid (8 positions, 0.02 s) keeps the test quick.
+#[test]
+fn tables_are_bit_identical_for_any_number_of_threads_and_with_a_shared_tail() {
+    use rollnoise::parallel::with_threads;
+    let p = Params::default();
+    let mut key = MovingIrfKey::for_params(&p);
+    key.positions_per_bay = 8;
+    key.lags = (0.02 / key.time_step_s) as usize;
+    let one = with_threads(1, || build(&key));
+    let three = with_threads(3, || build(&key));
+    assert_eq!(one.weights, three.weights);
+    assert_eq!(one.noncausal_energy_fraction, three.noncausal_energy_fraction);
+    assert_eq!(one.lag0_tail, three.lag0_tail);
+    let mut skey = key.clone();
+    skey.speed_m_s = 0.0;
+    let own = with_threads(1, || build(&skey));
+    let shared =
+        with_threads(3, || MovingIrfTable::build_reusing_tail(&skey, Some(&one.lag0_tail), &mut |_| true).unwrap());
+    assert!(one.lag0_tail.fits(&skey));
+    assert_eq!(own.weights, shared.weights);
+    assert_eq!(own.noncausal_energy_fraction, shared.noncausal_energy_fraction);
+    // A tail of another time step is not taken.
+    let mut finer = skey.clone();
+    finer.time_step_s /= 2.0;
+    finer.steps_per_bay *= 2;
+    assert!(!one.lag0_tail.fits(&finer));
+    let track = Track::new(&p);
+    let esd1 = |n| with_threads(n, || rollnoise::track::energy::Esd1Table::build(&track, 2000.0));
+    assert_eq!(esd1(1), esd1(3));
+}

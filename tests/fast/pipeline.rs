@@ -104,6 +104,55 @@ fn sound_power_density_matches_a_brute_force_radiated_power() {
     assert!((radiation_efficiency(Efficiency::Cylinder, 2e5, w, rad.sound_speed_m_s) - 1.0).abs() < 0.01);
 }
 
+/// The closed form per bay (docs/theory.md §1.10) against brute force: `|G(x|x0)|²` from the
+/// Floquet receptance `green`, integrated by a 24-point Gauss–Legendre rule on every bay, the load's
+/// bay split at the load (where G∞ has its kink), over the same bays. Within 1e-9 relative, from
+/// 10 Hz to 10 kHz, at six load positions, on Table 1, soft and stiff pads and both damping laws
+/// (the quadrature itself is good to ~1e-13 per bay; the closed form's rounding is ~1e-12).
+#[test]
+fn esd1_closed_form_per_bay_equals_gauss_legendre_quadrature_of_the_receptance() {
+    let (gx, gw) = rollnoise::numerics::gauss_legendre(24);
+    let integrate = |f: &dyn Fn(f64) -> f64, a: f64, b: f64| -> f64 {
+        gx.iter().zip(&gw).map(|(x, w)| 0.5 * (b - a) * w * f(a + 0.5 * (b - a) * (x + 1.0))).sum()
+    };
+    let mut tracks = vec![Params::default()];
+    for (pad, model) in [(1e8, DampingModel::Hysteretic), (2e9, DampingModel::Viscous), (1e9, DampingModel::Viscous)] {
+        let mut p = Params::default();
+        p.support.pad_stiffness_n_m = pad;
+        p.damping.model = model;
+        tracks.push(p);
+    }
+    let mut worst = 0.0f64;
+    for p in &tracks {
+        let track = Track::new(p);
+        let l = track.spacing_m();
+        for f in [10.0, 63.0, 250.0, 700.0, 1110.0, 2000.0, 4500.0, 10_000.0] {
+            let at = track.at(f);
+            let x0s: Vec<f64> = [0.0, 0.05, 0.2, 0.3, 0.45, 0.59].iter().map(|s| s * l / 0.6).collect();
+            let got = at.esd1_many(&x0s);
+            let decay = at.propagation_constants()[0].re.max(1e-12);
+            let bays = ((1e7f64).ln() / (2.0 * decay)).ceil().clamp(4.0, 20_000.0) as i64;
+            let table = at.floquet(bays as usize);
+            for (&x0, &got) in x0s.iter().zip(&got) {
+                let g2 = |x: f64| table.green(x, x0).norm_sqr();
+                let mut brute = integrate(&g2, 0.0, x0) + integrate(&g2, x0, l);
+                for dn in (-bays..=bays).filter(|&d| d != 0) {
+                    brute += integrate(&g2, dn as f64 * l, (dn + 1) as f64 * l);
+                }
+                let rel = (got / brute - 1.0).abs();
+                worst = worst.max(rel);
+                assert!(
+                    rel < 1e-9,
+                    "pads {} N/m, {:?}, f = {f} Hz, x0 = {x0}: {got:e} vs {brute:e}",
+                    p.support.pad_stiffness_n_m,
+                    p.damping.model
+                );
+            }
+        }
+    }
+    println!("largest relative difference of ESD1 from the quadrature: {worst:e}");
+}
+
 /// The ESD1 table's log–log interpolation agrees with direct evaluation within 0.1 dB between its
 /// nodes (checked at mid-points of the grid, including around f_pp).
 #[test]

@@ -12,6 +12,7 @@ mod common;
 
 mod convergence;
 mod frequency_domain_fe;
+mod golden;
 mod parameter_space;
 mod simulation_fe;
 mod track_brute_force;

@@ -1,0 +1,107 @@
+//! Stored outputs: the speed work on the kernel tables and the Floquet transforms (docs/theory.md
+//! §2.10) must leave every result within 1e-6 dB of what the code gave before it.
+//! `tests/data/golden/*.json` hold the outputs of `rollnoise simulate` and `rollnoise track` at four
+//! operating points (Table 1; 100 km/h on 0.65 m; soft pads at 200 km/h with viscous damping; stiff
+//! pads at 40 km/h on 0.8 m with the rigid wheel), written by `tests/data/golden/make.py` with the
+//! code of commit af17260 plus ESD1 in closed form per bay (docs/theory.md §1.10). That one change
+//! was a correction, not a speed-up: af17260's 16-point rule ran across the free beam's kink at the
+//! load and was off by up to 6e-5 relative (2.7e-4 dB of ESD1 at mid-span, 2.2e-5 dB of a band's
+//! sound power, 3.4e-6 dB of L_WA), where the closed form agrees with a split quadrature to 6e-11
+//! (`tests/fast/pipeline.rs`). Everything else was bit-identical to af17260's output.
+//!
+//! Tolerances: 1e-6 dB on every level (`*_db`); the equivalent relative 2.3e-7 (10 log10(1 + 2.3e-7)
+//! = 1e-6 dB) on every other positive quantity (forces, ESD1, receptance magnitudes); on the moving
+//! IRF, whose values change sign, 2.3e-7 of its largest magnitude. Rounding differences of a changed
+//! summation order are ~1e-13 relative, so these bounds leave room only for rounding, not for a
+//! changed result. To regenerate after a deliberate change of results, run `make.py` and say why in
+//! the commit.
+
+use serde_json::Value;
+use std::process::Command;
+
+const BIN: &str = env!("CARGO_BIN_EXE_rollnoise");
+const DB_TOLERANCE: f64 = 1e-6;
+const RELATIVE_TOLERANCE: f64 = 2.3e-7;
+
+fn run(args: &[Value]) -> Value {
+    let args: Vec<&str> = args.iter().map(|a| a.as_str().expect("string argument")).collect();
+    let out = Command::new(BIN).args(&args).output().expect("run rollnoise");
+    assert!(out.status.success(), "rollnoise {args:?}: {}", String::from_utf8_lossy(&out.stderr));
+    serde_json::from_slice(&out.stdout).expect("JSON output")
+}
+
+/// The numbers of a value, `None` for a `null` (a band without a level).
+fn numbers(v: &Value) -> Vec<Option<f64>> {
+    match v {
+        Value::Array(a) => a.iter().flat_map(numbers).collect(),
+        Value::Number(n) => vec![n.as_f64()],
+        Value::Null => vec![None],
+        other => panic!("not a number or list of numbers: {other}"),
+    }
+}
+
+/// Compare every stored key; returns the failures as text.
+fn compare(section: &str, stored: &serde_json::Map<String, Value>, now: &Value) -> Vec<String> {
+    let mut failures = Vec::new();
+    for (key, want) in stored {
+        let got_value = match key.as_str() {
+            "moving_irf_midspan_m_per_n_s" => &now["moving_irf"]["midspan_m_per_n_s"],
+            _ => &now[key],
+        };
+        let (want, got) = (numbers(want), numbers(got_value));
+        if want.len() != got.len() {
+            failures.push(format!("{section}.{key}: {} values stored, {} now", want.len(), got.len()));
+            continue;
+        }
+        let scale = want.iter().flatten().fold(0.0f64, |m, w| m.max(w.abs()));
+        for (i, (w, g)) in want.iter().zip(&got).enumerate() {
+            let (w, g) = match (w, g) {
+                (Some(w), Some(g)) => (w, g),
+                (None, None) => continue,
+                _ => {
+                    failures.push(format!("{section}.{key}[{i}]: stored {w:?}, now {g:?}"));
+                    continue;
+                }
+            };
+            let (err, limit) = if key.ends_with("_db") {
+                ((g - w).abs(), DB_TOLERANCE)
+            } else if key.starts_with("moving_irf") {
+                ((g - w).abs(), RELATIVE_TOLERANCE * scale)
+            } else {
+                ((g - w).abs(), RELATIVE_TOLERANCE * w.abs())
+            };
+            if !(err <= limit) {
+                failures.push(format!("{section}.{key}[{i}]: stored {w}, now {g} (difference {err:e} > {limit:e})"));
+            }
+        }
+    }
+    failures
+}
+
+#[test]
+fn every_result_is_within_1e_6_db_of_the_stored_outputs() {
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/golden");
+    let mut files: Vec<_> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|x| x == "json"))
+        .collect();
+    files.sort();
+    assert_eq!(files.len(), 4, "four operating points stored in {dir}");
+    let mut failures = Vec::new();
+    for path in files {
+        let stored: Value = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+        let name = path.file_stem().unwrap().to_string_lossy().to_string();
+        let mut simulate_args = vec![Value::from("simulate")];
+        simulate_args.extend(stored["simulate_args"].as_array().unwrap().iter().cloned());
+        let mut track_args = vec![Value::from("track")];
+        track_args.extend(stored["track_args"].as_array().unwrap().iter().cloned());
+        for f in compare(&format!("{name} simulate"), stored["simulate"].as_object().unwrap(), &run(&simulate_args)) {
+            failures.push(f);
+        }
+        for f in compare(&format!("{name} track"), stored["track"].as_object().unwrap(), &run(&track_args)) {
+            failures.push(f);
+        }
+    }
+    assert!(failures.is_empty(), "{} differences:\n{}", failures.len(), failures[..failures.len().min(40)].join("\n"));
+}
