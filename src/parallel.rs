@@ -118,12 +118,19 @@ pub fn join<A: Send, B>(a: impl FnOnce() -> A + Send, b: impl FnOnce() -> B) -> 
     })
 }
 
-/// `f(i)` for `i in 0..n`, on up to [`threads`] threads in contiguous chunks, in order.
+/// `f(i)` for `i in 0..n`, on up to [`threads`] threads, in order. Thread t takes `i = t, t + T, …`
+/// (interleaved, so that a cost that grows along i, such as ESD1's at low frequencies, is shared
+/// evenly).
 pub fn map<T: Send>(n: usize, f: &(dyn Fn(usize) -> T + Sync)) -> Vec<T> {
-    let ranges = split(n, threads());
-    let parts = run_parts(&ranges, &|r, _| Ok(r.map(f).collect::<Vec<T>>()), &mut |_| true)
-        .unwrap_or_else(|_| unreachable!("the parts of a map never fail"));
-    parts.into_iter().flatten().collect()
+    let count = threads().clamp(1, n.max(1));
+    let parts = run_parts(
+        &split(count, count),
+        &|r, _| Ok((r.start..n).step_by(count).map(f).collect::<Vec<T>>()),
+        &mut |_| true,
+    )
+    .unwrap_or_else(|_| unreachable!("the parts of a map never fail"));
+    let mut iters: Vec<_> = parts.into_iter().map(|p| p.into_iter()).collect();
+    (0..n).map(|i| iters[i % count].next().expect("each index computed once")).collect()
 }
 
 #[cfg(test)]
@@ -143,7 +150,11 @@ mod tests {
 
     #[test]
     fn map_keeps_the_order_and_a_failing_part_stops_the_run() {
-        assert_eq!(map(10, &|i| i * i), (0..10).map(|i| i * i).collect::<Vec<_>>());
+        for threads in [1, 2, 3, 16] {
+            let got = with_threads(threads, || map(10, &|i| i * i));
+            assert_eq!(got, (0..10).map(|i| i * i).collect::<Vec<_>>(), "{threads} threads");
+        }
+        assert!(map(0, &|i| i).is_empty());
         let out = run_parts(
             &split(8, 4),
             &|r, _| if r.start >= 4 { Err(Error::Setup(format!("part {}", r.start))) } else { Ok(r.len()) },

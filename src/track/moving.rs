@@ -419,8 +419,16 @@ struct PositionsPart {
     max_samples: usize,
 }
 
-/// The frequency sum of [`MovingIrfTable::build`] for the load positions `qs` alone. Every position's
-/// sums are the same whichever others are computed with it.
+/// The frequency sum of [`MovingIrfTable::build`] for the load positions `qs` alone (docs/theory.md
+/// §2.10). Every position's sums are the same whichever others are computed with it.
+///
+/// With the receiver at step `j = q·stride + m` (bay `j div S`, local step `j mod S`), the weight of
+/// lag m sums, over the frequencies, `Re[(G∞(m vΔt) + Σ_p r_p(j) W_qp(j div S)) e^{iωmΔt}]` times the
+/// frequency weight, where `r_p` are the receiver's partial-wave coefficients times −K_s and `W_q`
+/// the source-folded Floquet transforms. The free beam's part does not depend on q and is summed
+/// once; in the rest, `e^{iωmΔt} = e^{iωjΔt} e^{−iω q·stride Δt}`, so with `P_p(j) = r_p(j) e^{iωjΔt}`
+/// (once per frequency for all positions) and `W'_qp = weight · e^{−iω q·stride Δt} W_qp` (once per
+/// bay) each lag costs four real multiply–adds of `Re(W'_qp P_p(j))` per wave.
 fn accumulate_positions(
     key: &MovingIrfKey,
     qs: std::ops::Range<usize>,
@@ -440,26 +448,32 @@ fn accumulate_positions(
     let nf = key.frequency_count();
     let df = key.effective_frequency_step_hz();
     let f_dc = 0.02 * df;
+    // Receiver steps j = q·stride + m reach below steps + lags.
+    let span = steps + lags;
 
     let mut acc = vec![vec![0.0f64; lags]; qs.len()];
+    let mut free_acc = vec![0.0f64; lags];
     let mut acc_neg = vec![vec![0.0f64; neg]; probe.len()];
     // Causal lag-0 weight ∫_0^{Δt} h(τ)(1 − τ/Δt) dτ per position (module docs).
     let mut lag0 = vec![0.0f64; qs.len()];
-    // Phase e^{i2πf mΔt} per lag (storage index, see `lag_of`), advanced by recurrence over f;
-    // kept as separate real and imaginary arrays so that the lag loops vectorise.
-    let mut ph_re = vec![1.0f64; lags + neg];
-    let mut ph_im = vec![0.0f64; lags + neg];
-    let (step_re, step_im): (Vec<f64>, Vec<f64>) = (0..lags + neg)
-        .map(|i| {
-            let a = 2.0 * PI * df * lag_of(i, lags) as f64 * dt;
-            (a.cos(), a.sin())
-        })
-        .unzip();
+    // Phases e^{i2πf jΔt} for j = 0 … span−1 and e^{−i2πf kΔt} for the negative lags k = 1 … neg,
+    // advanced by recurrence over f; separate real and imaginary arrays so that the loops vectorise.
+    let phase_steps = |n: usize, sign: f64| -> (Vec<f64>, Vec<f64>) {
+        (0..n).map(|i| (sign * 2.0 * PI * df * i as f64 * dt).sin_cos()).map(|(s, c)| (c, s)).unzip()
+    };
+    let (step_re, step_im) = phase_steps(span, 1.0);
+    let (nstep_re, nstep_im): (Vec<f64>, Vec<f64>) = {
+        let (r, i) = phase_steps(neg + 1, -1.0);
+        (r[1..].to_vec(), i[1..].to_vec())
+    };
+    let (mut ph_re, mut ph_im) = (vec![1.0f64; span], vec![0.0f64; span]);
+    let (mut nph_re, mut nph_im) = (vec![1.0f64; neg], vec![0.0f64; neg]);
     let mut free = vec![C::new(0.0, 0.0); lags + neg];
-    let (mut free_re, mut free_im) = (vec![0.0f64; lags + neg], vec![0.0f64; lags + neg]);
-    // −K_s × partial-wave coefficients of the receiver at each step position, per wave p.
-    let mut rcv_re = vec![vec![0.0f64; steps]; 4];
-    let mut rcv_im = vec![vec![0.0f64; steps]; 4];
+    // −K_s × partial-wave coefficients of the receiver at each step position, per wave p, and the
+    // same times e^{i2πf jΔt} along the receiver steps j.
+    let mut rcv = vec![[C::new(0.0, 0.0); 4]; steps];
+    let mut pj_re = vec![vec![0.0f64; span]; 4];
+    let mut pj_im = vec![vec![0.0f64; span]; 4];
     let mut max_samples = 0;
     let probes_here = probe.iter().any(|p| qs.contains(p));
 
@@ -476,18 +490,21 @@ fn accumulate_positions(
             let at = key.track.at(f);
             let table = at.floquet(max_offset);
             max_samples = max_samples.max(table.samples());
-            for sidx in 0..steps {
+            for (sidx, r) in rcv.iter_mut().enumerate() {
                 let c = at.partial_coefficients(sidx as f64 * l / steps as f64);
+                *r = std::array::from_fn(|p| -at.ks * c[p]);
+            }
+            for j in 0..span {
+                let e = C::new(ph_re[j], ph_im[j]);
                 for p in 0..4 {
-                    let r = -at.ks * c[p];
-                    rcv_re[p][sidx] = r.re;
-                    rcv_im[p][sidx] = r.im;
+                    let v = rcv[j % steps][p] * e;
+                    pj_re[p][j] = v.re;
+                    pj_im[p][j] = v.im;
                 }
             }
             free_beam_along(&at, dx, lags, &mut free);
-            for (k, g) in free.iter().enumerate() {
-                free_re[k] = g.re;
-                free_im[k] = g.im;
+            for m in 0..lags {
+                free_acc[m] += weight * (free[m].re * ph_re[m] - free[m].im * ph_im[m]);
             }
             for q in qs.clone() {
                 let src = at.partial_coefficients(q as f64 * l / q_count as f64);
@@ -497,56 +514,54 @@ fn accumulate_positions(
                 let start = q * stride;
                 let mut g0 = free[0];
                 for p in 0..4 {
-                    g0 += C::new(rcv_re[p][start % steps], rcv_im[p][start % steps]) * w[(0 - lo) as usize][p];
+                    g0 += rcv[start % steps][p] * w[(0 - lo) as usize][p];
                 }
                 lag0[q - qs.start] += weight_causal * (g0 * k_plus).re;
                 // Positive lags, one bay segment at a time: within a segment the receiver bay
-                // (hence W) is fixed and its step position runs contiguously.
+                // (hence W) is fixed and the receiver steps run contiguously.
+                let turn = weight * C::new(ph_re[start], -ph_im[start]);
                 let acc_q = &mut acc[q - qs.start];
                 let mut m = 0usize;
                 while m < lags {
                     let j = start + m;
                     let (nx, s0) = (j / steps, j % steps);
                     let len = (steps - s0).min(lags - m);
-                    let wq = &w[(nx as i64 - lo) as usize];
+                    let wq: [C; 4] = std::array::from_fn(|p| turn * w[(nx as i64 - lo) as usize][p]);
                     let a = &mut acc_q[m..m + len];
-                    let (fr, fi) = (&free_re[m..m + len], &free_im[m..m + len]);
-                    let (pr, pi) = (&ph_re[m..m + len], &ph_im[m..m + len]);
-                    let rr: [&[f64]; 4] = std::array::from_fn(|p| &rcv_re[p][s0..s0 + len]);
-                    let ri: [&[f64]; 4] = std::array::from_fn(|p| &rcv_im[p][s0..s0 + len]);
+                    let pr: [&[f64]; 4] = std::array::from_fn(|p| &pj_re[p][j..j + len]);
+                    let pi: [&[f64]; 4] = std::array::from_fn(|p| &pj_im[p][j..j + len]);
                     for t in 0..len {
-                        let (mut gr, mut gi) = (fr[t], fi[t]);
-                        for p in 0..4 {
-                            gr += rr[p][t] * wq[p].re - ri[p][t] * wq[p].im;
-                            gi += rr[p][t] * wq[p].im + ri[p][t] * wq[p].re;
-                        }
-                        a[t] += weight * (gr * pr[t] - gi * pi[t]);
+                        a[t] += wq[0].re * pr[0][t] - wq[0].im * pi[0][t] + wq[1].re * pr[1][t] - wq[1].im * pi[1][t]
+                            + wq[2].re * pr[2][t]
+                            - wq[2].im * pi[2][t]
+                            + wq[3].re * pr[3][t]
+                            - wq[3].im * pi[3][t];
                     }
                     m += len;
                 }
                 if let Some(slot) = probe_slot {
                     for (k, a) in acc_neg[slot].iter_mut().enumerate() {
-                        let idx = lags + k;
-                        let mlag = lag_of(idx, lags);
-                        let jj = start as i64 + mlag;
+                        let jj = start as i64 - (k as i64 + 1);
                         let nx = jj.div_euclid(steps as i64);
                         let sidx = jj.rem_euclid(steps as i64) as usize;
                         let wq = &w[(nx - lo) as usize];
-                        let mut g = free[idx];
+                        let mut g = free[lags + k];
                         for p in 0..4 {
-                            g += C::new(rcv_re[p][sidx], rcv_im[p][sidx]) * wq[p];
+                            g += rcv[sidx][p] * wq[p];
                         }
-                        *a += weight * (g.re * ph_re[idx] - g.im * ph_im[idx]);
+                        *a += weight * (g.re * nph_re[k] - g.im * nph_im[k]);
                     }
                 }
             }
         }
-        // Only the positive lags' phases are needed unless a probe (negative lags) is here.
-        let advanced = if probes_here { lags + neg } else { lags };
-        for k in 0..advanced {
-            let (r, im) = (ph_re[k], ph_im[k]);
-            ph_re[k] = r * step_re[k] - im * step_im[k];
-            ph_im[k] = r * step_im[k] + im * step_re[k];
+        advance(&mut ph_re, &mut ph_im, &step_re, &step_im);
+        if probes_here {
+            advance(&mut nph_re, &mut nph_im, &nstep_re, &nstep_im);
+        }
+    }
+    for row in &mut acc {
+        for (a, f) in row.iter_mut().zip(&free_acc) {
+            *a += f;
         }
     }
     let negative = probe
@@ -556,6 +571,15 @@ fn accumulate_positions(
         .map(|(slot, _)| (slot, std::mem::take(&mut acc_neg[slot])))
         .collect();
     Ok(PositionsPart { acc, lag0, negative, max_samples })
+}
+
+/// Multiply each phase `re + i·im` by its step.
+fn advance(re: &mut [f64], im: &mut [f64], step_re: &[f64], step_im: &[f64]) {
+    for k in 0..re.len() {
+        let (r, i) = (re[k], im[k]);
+        re[k] = r * step_re[k] - i * step_im[k];
+        im[k] = r * step_im[k] + i * step_re[k];
+    }
 }
 
 /// The part of the causal lag-0 weights `2 Re ∫ G(ξ_q|ξ_q; f) K₊(f) df` above `1/Δt`, per tabulated
@@ -617,15 +641,6 @@ impl Lag0Tail {
             frequency_step_hz: df_main,
             weights: out.iter().map(|o| o + rest).collect(),
         }
-    }
-}
-
-/// Lag of storage index: 0 … lags−1 are m ≥ 0; lags … are m = −1, −2, ….
-fn lag_of(idx: usize, lags: usize) -> i64 {
-    if idx < lags {
-        idx as i64
-    } else {
-        -((idx - lags) as i64) - 1
     }
 }
 

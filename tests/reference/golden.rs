@@ -11,9 +11,18 @@
 //!
 //! Tolerances: 1e-6 dB on every level (`*_db`); the equivalent relative 2.3e-7 (10 log10(1 + 2.3e-7)
 //! = 1e-6 dB) on every other positive quantity (forces, ESD1, receptance magnitudes); on the moving
-//! IRF, whose values change sign, 2.3e-7 of its largest magnitude. Rounding differences of a changed
-//! summation order are ~1e-13 relative, so these bounds leave room only for rounding, not for a
-//! changed result. To regenerate after a deliberate change of results, run `make.py` and say why in
+//! IRF, whose values change sign, 2.3e-7 of its largest magnitude. In a band spectrum, a band's power
+//! may also differ by 1e-9 of the spectrum's strongest band (90 dB below it): the smooth rail's bands
+//! without a force harmonic sit at −180 … −215 dB re 1 N, round-off of a 99 dB(re 1 N) preload, and
+//! change by dB when a sum is reordered; and its bands above 2 kHz come from a position dependence of
+//! the kernel that is ~1e-5 of its mean, so that rounding of the kernel at 1e-14 moves them by ~1e-6
+//! dB (measured when the lag loop was reordered: 1.4e-6 dB at 1.25 kHz, 75 dB below the strongest
+//! band). The smooth rail's levels (`*smooth*`) take that allowance relative to the rough rail's
+//! counterpart (`lw_third_octave_time_db` for `lw_third_octave_smooth_db`, `lwa_time_db` for
+//! `lwa_smooth_db`, …): its response is a small perturbation of the static deflection, so its round-off
+//! scales with the track's response, not with its own level (stiff pads at 40 km/h: L_WA −2 dB(A),
+//! 94 dB below the rough rail's, moved by 1.8e-6 dB). Rounding differences of a changed summation order are ~1e-13 relative, so these bounds leave
+//! room only for rounding, not for a changed result. To regenerate after a deliberate change of results, run `make.py` and say why in
 //! the commit.
 
 use serde_json::Value;
@@ -54,6 +63,15 @@ fn compare(section: &str, stored: &serde_json::Map<String, Value>, now: &Value) 
             continue;
         }
         let scale = want.iter().flatten().fold(0.0f64, |m, w| m.max(w.abs()));
+        // The strongest level of this quantity, or of the rough rail's counterpart of a smooth-rail one.
+        let counterpart = [key.replace("_smooth", "_time"), key.replace("_smooth", "")]
+            .into_iter()
+            .find(|k| k != key && stored.contains_key(k));
+        let strongest = want
+            .iter()
+            .chain(counterpart.map_or(vec![], |k| numbers(&stored[&k])).iter())
+            .flatten()
+            .fold(f64::NEG_INFINITY, |m, w| m.max(*w));
         for (i, (w, g)) in want.iter().zip(&got).enumerate() {
             let (w, g) = match (w, g) {
                 (Some(w), Some(g)) => (w, g),
@@ -63,7 +81,10 @@ fn compare(section: &str, stored: &serde_json::Map<String, Value>, now: &Value) 
                     continue;
                 }
             };
-            let (err, limit) = if key.ends_with("_db") {
+            let power = |db: f64| 10f64.powf(db / 10.0);
+            let (err, limit) = if key.ends_with("_db") && (want.len() > 1 || key.contains("smooth")) {
+                ((power(*g) - power(*w)).abs(), RELATIVE_TOLERANCE * power(*w) + 1e-9 * power(strongest))
+            } else if key.ends_with("_db") {
                 ((g - w).abs(), DB_TOLERANCE)
             } else if key.starts_with("moving_irf") {
                 ((g - w).abs(), RELATIVE_TOLERANCE * scale)
