@@ -52,6 +52,14 @@ pub fn integrate_gauss_legendre_8(f: impl Fn(f64) -> f64, a: f64, b: f64) -> f64
     h * X.iter().zip(&W).map(|(x, w)| w * (f(c - h * x) + f(c + h * x))).sum::<f64>()
 }
 
+/// `e^z − 1` without the cancellation of `exp(z) − 1` for small |z|:
+/// `expm1(x) cos y − 2 sin²(y/2) + i eˣ sin y` for `z = x + iy`.
+pub fn expm1(z: num_complex::Complex64) -> num_complex::Complex64 {
+    let (x, y) = (z.re, z.im);
+    let half = (0.5 * y).sin();
+    num_complex::Complex64::new(x.exp_m1() * y.cos() - 2.0 * half * half, x.exp() * y.sin())
+}
+
 thread_local! {
     /// One FFT planner per thread, so that the plan for each size is made once.
     static PLANNER: std::cell::RefCell<FftPlanner<f64>> = std::cell::RefCell::new(FftPlanner::new());
@@ -92,6 +100,16 @@ mod tests {
             let got: f64 = x.iter().zip(&w).map(|(x, w)| w * x.powi(p)).sum();
             let want = if p % 2 == 1 { 0.0 } else { 2.0 / (p as f64 + 1.0) };
             assert!((got - want).abs() < 1e-13, "x^{p}: {got} vs {want}");
+        }
+    }
+
+    #[test]
+    fn complex_expm1_is_accurate_for_small_and_large_arguments() {
+        use num_complex::Complex64 as C;
+        for z in [C::new(1e-12, 0.0), C::new(-3e-9, 2e-9), C::new(0.3, -1.2), C::new(-5.0, 40.0)] {
+            // Series to the fourth power for the small ones, exp − 1 for the large.
+            let want = if z.norm() < 1e-6 { z + z * z / 2.0 + z * z * z / 6.0 } else { z.exp() - 1.0 };
+            assert!((expm1(z) - want).norm() <= 1e-15 * want.norm(), "{z}: {} vs {want}", expm1(z));
         }
     }
 

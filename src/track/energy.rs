@@ -10,8 +10,10 @@
 //! `R_qq' = ∫_0^L φ̄_q φ_q' ds` in closed form, and the sum over all bays but the load's is
 //! `σ^H H σ` with `H = Σ_{Δn≠0} T̄ R Tᵀ`, one matrix per frequency for every load position. The load's
 //! own bay has the free beam's kink at s0 and is integrated in two closed-form pieces, `[0, s0]` and
-//! `[s0, L]`. The sum runs over the bay offsets that hold all but ~1e-7 of the energy
-//! (`ln(1e7)/(2 Re γ_min)` bays each side, at most 20 000).
+//! `[s0, L]`. Beyond the load's bay only the two Floquet waves of each side remain (the free beam's
+//! own wave cancels), so in the regular case `H` is a pair of geometric series over all bays in
+//! closed form; where the Floquet poles nearly coincide it is summed bay by bay over the offsets
+//! that hold all but ~1e-12 of the energy (`ln(1e12)/(2 Re γ_min)` bays each side, at most 20 000).
 
 use super::{log_grid, Track, TrackAtFrequency};
 use num_complex::Complex64;
@@ -21,6 +23,11 @@ type Mat4 = [[C; 4]; 4];
 
 /// Largest number of bays on each side of the load summed for ESD1.
 const MAX_BAYS: usize = 20_000;
+
+/// Local position `s0 ∈ [0, L)` of `x0` in its bay.
+fn split_bay(x0: f64, l: f64) -> f64 {
+    (x0 - (x0 / l).floor() * l).clamp(0.0, l)
+}
 
 /// `∫_a^b e^{βs} ds = e^{βa} (b − a) E(β(b − a))` with `E(z) = (e^z − 1)/z`, by its series for small
 /// |z| (where `e^z − 1` would cancel).
@@ -44,16 +51,85 @@ impl TrackAtFrequency {
         std::array::from_fn(|q| std::array::from_fn(|r| c[q].conj() * c[r] * integral_of_exp(e[q].conj() + e[r], a, b)))
     }
 
-    /// `ESD1(ω; x0)` (m³/N²) for a unit force at each of `x0` (m) (paper eq. 2), sharing one Floquet
-    /// table and one sum over the bays (module docs).
+    /// `ESD1(ω; x0)` (m³/N²) for a unit force at each of `x0` (m) (paper eq. 2), sharing one sum over
+    /// the bays (module docs).
     pub fn esd1_many(&self, x0: &[f64]) -> Vec<f64> {
-        // Bays on each side until the tail of Σ|G|² is below ~1e-7 of the total (|G|² decays as
-        // e^{−2 Re γ n}), at most MAX_BAYS.
-        let decay = self.propagation_constants()[0].re.max(1e-12);
-        let bays = ((1e7f64).ln() / (2.0 * decay)).ceil().clamp(4.0, MAX_BAYS as f64) as i64;
-        let table = self.floquet(bays as usize);
         let l = self.l;
         let r_bay = self.partial_wave_gram(0.0, l);
+        let (h, t0) = self.floquet_wave_sums(&r_bay).unwrap_or_else(|| self.bay_sums(&r_bay));
+        let quadratic = |m: &Mat4, u: &[C; 4], v: &[C; 4]| -> f64 {
+            (0..4).map(|q| u[q].conj() * (0..4).map(|r| m[q][r] * v[r]).sum::<C>()).sum::<C>().re
+        };
+        x0.iter()
+            .map(|&x0| {
+                let s0 = split_bay(x0, l);
+                let src = self.partial_coefficients(s0);
+                let far = quadratic(&h, &src, &src);
+                // The load's bay: A = σᵀT(0) plus the free beam, `c_j e^{−κ_j |s − s0|}`, which is
+                // the wave (j+) times e^{−κ_j s0} left of the load and (j−) times e^{κ_j s0} right of it.
+                let base: [C; 4] = std::array::from_fn(|q| (0..4).map(|p| src[p] * t0[p][q]).sum());
+                let (mut left, mut right) = (base, base);
+                for j in 0..2 {
+                    left[2 * j] += (-self.kappa[j] * s0).exp();
+                    right[2 * j + 1] += (self.kappa[j] * s0).exp();
+                }
+                let near = quadratic(&self.partial_wave_gram(0.0, s0), &left, &left)
+                    + quadratic(&self.partial_wave_gram(s0, l), &right, &right);
+                far + near
+            })
+            .collect()
+    }
+
+    /// `(H, T(0))` in the regular case (the Floquet poles well separated, [`Self::floquet_poles`]):
+    /// beyond the load's bay `T(Δn)` holds only the two Floquet waves of each side (the free beam's
+    /// own wave cancels between `−K_s M` and `F`), `T(Δn) = Σ_w τ_w ρ_w^{|Δn|}` with `ρ_w = e^{−γ_w}`,
+    /// so `H = Σ_side Σ_{w,w'} τ̄_w R τ_w'ᵀ x/(1 − x)`, `x = ρ̄_w ρ_w'`: the geometric series over all
+    /// bays in closed form (docs/theory.md §1.10). Right of the load (Δn ≥ 1) the poles inside the unit
+    /// circle give `τ_w = −K_s r_w/ρ_w`; left of it the poles `1/ρ_w` give `τ_w = K_s r_w ρ_w`; the
+    /// residues `r_w = Φ_p Ψ_q / D'` at the pole. `T(0)` from a Floquet table of offset 0.
+    fn floquet_wave_sums(&self, r_bay: &Mat4) -> Option<(Mat4, Mat4)> {
+        let poles = self.floquet_poles()?;
+        let gamma = self.propagation_constants();
+        let table = self.floquet(0);
+        let t0: Mat4 = std::array::from_fn(|p| std::array::from_fn(|q| -self.ks * table.transform(4 * p + q, 0)));
+        let mut h: Mat4 = [[C::new(0.0, 0.0); 4]; 4];
+        for side in 0..2 {
+            // Pole of wave w on this side: poles[2w] = ρ_w inside (right), poles[2w + 1] = 1/ρ_w (left).
+            let amplitudes: [Mat4; 2] = std::array::from_fn(|w| {
+                let zp = poles[2 * w + side];
+                let rho = poles[2 * w];
+                let dp = self.dispersion_derivative(zp);
+                let factor = if side == 0 { -self.ks / rho } else { self.ks * rho };
+                std::array::from_fn(|p| {
+                    std::array::from_fn(|q| factor * self.source_function(p, zp) * self.receiver_function(q, zp) / dp)
+                })
+            });
+            for w in 0..2 {
+                for w2 in 0..2 {
+                    // Σ_{n≥1} x^n = x/(1 − x), x = ρ̄_w ρ_w' = e^{z}, z = −(γ̄_w + γ_w'); 1 − x = −expm1(z).
+                    let z = -(gamma[w].conj() + gamma[w2]);
+                    let series = z.exp() / -crate::numerics::expm1(z);
+                    let (a, b) = (&amplitudes[w], &amplitudes[w2]);
+                    let rb: Mat4 =
+                        std::array::from_fn(|q| std::array::from_fn(|p2| (0..4).map(|r| r_bay[q][r] * b[p2][r]).sum()));
+                    for (p, hp) in h.iter_mut().enumerate() {
+                        for (p2, hpp) in hp.iter_mut().enumerate() {
+                            *hpp += series * (0..4).map(|q| a[p][q].conj() * rb[q][p2]).sum::<C>();
+                        }
+                    }
+                }
+            }
+        }
+        Some((h, t0))
+    }
+
+    /// `(H, T(0))` when the Floquet poles nearly coincide: `H = Σ_{Δn≠0} T̄ R Tᵀ` summed bay by bay
+    /// from a Floquet table, over the bays that hold all but ~1e-12 of the energy (|G|² decays as
+    /// `e^{−2 Re γ n}`), at most `MAX_BAYS` each side.
+    fn bay_sums(&self, r_bay: &Mat4) -> (Mat4, Mat4) {
+        let decay = self.propagation_constants()[0].re.max(1e-12);
+        let bays = ((1e12f64).ln() / (2.0 * decay)).ceil().clamp(4.0, MAX_BAYS as f64) as i64;
+        let table = self.floquet(bays as usize);
         // T(Δn) = −K_s M(Δn) + F(Δn): coefficients of the receiver's partial waves per unit source
         // partial-wave coefficient (module docs).
         let transfer = |dn: i64| -> Mat4 {
@@ -83,28 +159,7 @@ impl TrackAtFrequency {
                 }
             }
         }
-        let t0 = transfer(0);
-        let quadratic = |m: &Mat4, u: &[C; 4], v: &[C; 4]| -> f64 {
-            (0..4).map(|q| u[q].conj() * (0..4).map(|r| m[q][r] * v[r]).sum::<C>()).sum::<C>().re
-        };
-        x0.iter()
-            .map(|&x0| {
-                let (_, s0) = table.split(x0);
-                let src = self.partial_coefficients(s0);
-                let far = quadratic(&h, &src, &src);
-                // The load's bay: A = σᵀT(0) plus the free beam, `c_j e^{−κ_j |s − s0|}`, which is
-                // the wave (j+) times e^{−κ_j s0} left of the load and (j−) times e^{κ_j s0} right of it.
-                let base: [C; 4] = std::array::from_fn(|q| (0..4).map(|p| src[p] * t0[p][q]).sum());
-                let (mut left, mut right) = (base, base);
-                for j in 0..2 {
-                    left[2 * j] += (-self.kappa[j] * s0).exp();
-                    right[2 * j + 1] += (self.kappa[j] * s0).exp();
-                }
-                let near = quadratic(&self.partial_wave_gram(0.0, s0), &left, &left)
-                    + quadratic(&self.partial_wave_gram(s0, l), &right, &right);
-                far + near
-            })
-            .collect()
+        (h, transfer(0))
     }
 
     /// `ESD1(ω; x0)` (m³/N²) for a unit force at x0 (m) (paper eq. 2).
@@ -170,5 +225,37 @@ impl Esd1Table {
         let i = g.partition_point(|&x| x <= f).min(g.len() - 1).max(1);
         let t = (f.ln() - g[i - 1].ln()) / (g[i].ln() - g[i - 1].ln());
         (v[i - 1].ln() * (1.0 - t) + v[i].ln() * t).exp()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::params::Params;
+
+    /// The bay-by-bay sum (used where the Floquet poles nearly coincide) and the closed-form
+    /// geometric series agree where both apply: H and T(0) within 1e-9 of H's largest entry, on
+    /// Table 1 and soft pads, from 20 Hz to 8 kHz.
+    #[test]
+    fn bay_sums_equal_the_floquet_wave_series() {
+        for pad in [1e9, 1e8] {
+            let mut p = Params::default();
+            p.support.pad_stiffness_n_m = pad;
+            let track = Track::new(&p);
+            for f in [20.0, 150.0, 800.0, 1110.0, 3000.0, 8000.0] {
+                let at = track.at(f);
+                let r = at.partial_wave_gram(0.0, at.l);
+                let (h1, t1) = at.floquet_wave_sums(&r).expect("regular poles");
+                let (h2, t2) = at.bay_sums(&r);
+                let scale = h1.iter().flatten().fold(0.0f64, |m, x| m.max(x.norm()));
+                let tscale = t1.iter().flatten().fold(0.0f64, |m, x| m.max(x.norm()));
+                for (a, b) in h1.iter().flatten().zip(h2.iter().flatten()) {
+                    assert!((a - b).norm() <= 1e-9 * scale, "H at {f} Hz, pads {pad}: {a} vs {b}");
+                }
+                for (a, b) in t1.iter().flatten().zip(t2.iter().flatten()) {
+                    assert!((a - b).norm() <= 1e-9 * tscale, "T(0) at {f} Hz, pads {pad}: {a} vs {b}");
+                }
+            }
+        }
     }
 }

@@ -242,6 +242,26 @@ impl TrackAtFrequency {
         t
     }
 
+    /// Source function `Φ_p(z)` of the bay transform (module docs); p = 2j + (0 for '+', 1 for '−').
+    pub(crate) fn source_function(&self, p: usize, z: C) -> C {
+        let a = self.a[p / 2];
+        if p.is_multiple_of(2) {
+            a / (z - a)
+        } else {
+            1.0 / (1.0 - a * z)
+        }
+    }
+
+    /// Receiver function `Ψ_q(z)` of the bay transform (module docs); q = 2j + (0 for '+', 1 for '−').
+    pub(crate) fn receiver_function(&self, q: usize, z: C) -> C {
+        let a = self.a[q / 2];
+        if q.is_multiple_of(2) {
+            a * z / (1.0 - a * z)
+        } else {
+            z / (z - a)
+        }
+    }
+
     /// Coefficients `c_j e^{σ κ_j s}` of the four partial waves at local position s (0 ≤ s < L), in the
     /// order (j=1,+), (j=1,−), (j=2,+), (j=2,−).
     pub(crate) fn partial_coefficients(&self, s: f64) -> [C; 4] {
@@ -283,23 +303,8 @@ impl FloquetTable {
             *z = C::from_polar(1.0, 2.0 * PI * kk as f64 / n as f64);
             *d = 1.0 / at.dispersion(*z);
         }
-        // Source functions Φ_p and receiver functions Ψ_q; p, q = 2j + (0 for '+', 1 for '−').
-        let phi = |p: usize, z: C| {
-            let a = at.a[p / 2];
-            if p.is_multiple_of(2) {
-                a / (z - a)
-            } else {
-                1.0 / (1.0 - a * z)
-            }
-        };
-        let psi = |q: usize, z: C| {
-            let a = at.a[q / 2];
-            if q.is_multiple_of(2) {
-                a * z / (1.0 - a * z)
-            } else {
-                z / (z - a)
-            }
-        };
+        let phi = |p: usize, z: C| at.source_function(p, z);
+        let psi = |q: usize, z: C| at.receiver_function(q, z);
         let phis: Vec<Vec<C>> = (0..4).map(|p| zs.iter().map(|&z| phi(p, z)).collect()).collect();
         let psis: Vec<Vec<C>> = (0..4).map(|q| zs.iter().map(|&z| psi(q, z)).collect()).collect();
         let floquet_poles = at.floquet_poles();

@@ -106,9 +106,10 @@ fn sound_power_density_matches_a_brute_force_radiated_power() {
 
 /// The closed form per bay (docs/theory.md §1.10) against brute force: `|G(x|x0)|²` from the
 /// Floquet receptance `green`, integrated by a 24-point Gauss–Legendre rule on every bay, the load's
-/// bay split at the load (where G∞ has its kink), over the same bays. Within 1e-9 relative, from
-/// 10 Hz to 10 kHz, at six load positions, on Table 1, soft and stiff pads and both damping laws
-/// (the quadrature itself is good to ~1e-13 per bay; the closed form's rounding is ~1e-12).
+/// bay split at the load (where G∞ has its kink), over the bays that hold all but 1e-14 of the
+/// energy. Within 1e-9 relative, from 10 Hz to 10 kHz and in a stop band, at six load positions, on
+/// Table 1, soft and stiff pads, both damping laws and 0.8 m spacing (the quadrature itself is good
+/// to ~1e-13 per bay; the closed form's rounding is ~1e-12).
 #[test]
 fn esd1_closed_form_per_bay_equals_gauss_legendre_quadrature_of_the_receptance() {
     let (gx, gw) = rollnoise::numerics::gauss_legendre(24);
@@ -116,22 +117,30 @@ fn esd1_closed_form_per_bay_equals_gauss_legendre_quadrature_of_the_receptance()
         gx.iter().zip(&gw).map(|(x, w)| 0.5 * (b - a) * w * f(a + 0.5 * (b - a) * (x + 1.0))).sum()
     };
     let mut tracks = vec![Params::default()];
-    for (pad, model) in [(1e8, DampingModel::Hysteretic), (2e9, DampingModel::Viscous), (1e9, DampingModel::Viscous)] {
+    for (pad, model, spacing) in [
+        (1e8, DampingModel::Hysteretic, 0.6),
+        (2e9, DampingModel::Viscous, 0.6),
+        (1e9, DampingModel::Viscous, 0.6),
+        (2e9, DampingModel::Hysteretic, 0.8),
+    ] {
         let mut p = Params::default();
         p.support.pad_stiffness_n_m = pad;
         p.damping.model = model;
+        p.support.spacing_m = spacing;
         tracks.push(p);
     }
     let mut worst = 0.0f64;
     for p in &tracks {
         let track = Track::new(p);
         let l = track.spacing_m();
-        for f in [10.0, 63.0, 250.0, 700.0, 1110.0, 2000.0, 4500.0, 10_000.0] {
+        // 1228.74 Hz on the 0.8 m track: a stop band (22 dB/m), where few bays hold the energy.
+        for f in [10.0, 63.0, 250.0, 700.0, 1110.0, 1228.74, 2000.0, 4500.0, 10_000.0] {
             let at = track.at(f);
             let x0s: Vec<f64> = [0.0, 0.05, 0.2, 0.3, 0.45, 0.59].iter().map(|s| s * l / 0.6).collect();
             let got = at.esd1_many(&x0s);
+            // Bays until |G|² has decayed by 1e-14 (the closed form sums all of them).
             let decay = at.propagation_constants()[0].re.max(1e-12);
-            let bays = ((1e7f64).ln() / (2.0 * decay)).ceil().clamp(4.0, 20_000.0) as i64;
+            let bays = ((1e14f64).ln() / (2.0 * decay)).ceil().clamp(8.0, 40_000.0) as i64;
             let table = at.floquet(bays as usize);
             for (&x0, &got) in x0s.iter().zip(&got) {
                 let g2 = |x: f64| table.green(x, x0).norm_sqr();

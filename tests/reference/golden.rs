@@ -3,11 +3,14 @@
 //! `tests/data/golden/*.json` hold the outputs of `rollnoise simulate` and `rollnoise track` at four
 //! operating points (Table 1; 100 km/h on 0.65 m; soft pads at 200 km/h with viscous damping; stiff
 //! pads at 40 km/h on 0.8 m with the rigid wheel), written by `tests/data/golden/make.py` with the
-//! code of commit af17260 plus ESD1 in closed form per bay (docs/theory.md §1.10). That one change
-//! was a correction, not a speed-up: af17260's 16-point rule ran across the free beam's kink at the
-//! load and was off by up to 6e-5 relative (2.7e-4 dB of ESD1 at mid-span, 2.2e-5 dB of a band's
-//! sound power, 3.4e-6 dB of L_WA), where the closed form agrees with a split quadrature to 6e-11
-//! (`tests/fast/pipeline.rs`). Everything else was bit-identical to af17260's output.
+//! code of commit af17260, before that work began, except ESD1 (`esd1_*`) and the sound power
+//! (`lw*`), which are those of ESD1 in closed form (docs/theory.md §1.10). That change was a
+//! correction, not a speed-up, made twice over: af17260's 16-point rule per bay ran across the free
+//! beam's kink at the load (up to 6e-5 off: 2.7e-4 dB of ESD1 at mid-span, 2.2e-5 dB of a band's
+//! sound power, 3.4e-6 dB of L_WA), and its sum stopped at the bays holding all but 1e-7 of the
+//! energy (2.6e-7 short in a stop band, where only 4 bays were summed). The closed form sums all
+//! bays and agrees with a split quadrature over the bays holding all but 1e-14 to 1e-10
+//! (`tests/fast/pipeline.rs`). Every other stored output is af17260's.
 //!
 //! Tolerances: 1e-6 dB on every level (`*_db`); the equivalent relative 2.3e-7 (10 log10(1 + 2.3e-7)
 //! = 1e-6 dB) on every other positive quantity (forces, ESD1, receptance magnitudes); on the moving
