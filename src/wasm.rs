@@ -15,6 +15,7 @@ use crate::json::WithTimings;
 use crate::params::Params;
 use crate::pipeline::simulate;
 use crate::track::log_grid;
+use crate::track::moving::{KernelPart, MovingIrfTable};
 use crate::track::report::track_report;
 use plotters::prelude::*;
 use plotters_canvas::CanvasBackend;
@@ -278,6 +279,12 @@ fn grid_from_js(func: &str, fmin_hz: &JsValue, fmax_hz: &JsValue, points: &JsVal
     Ok(log_grid(fmin, fmax, points))
 }
 
+/// A moving-kernel key (`Workspace.kernelRequest`'s `key`) from JS.
+fn key_from_js(func: &str, v: &JsValue) -> Result<crate::track::moving::MovingIrfKey, JsError> {
+    serde_json::from_value(json_of(func, "key", v)?)
+        .map_err(|e| JsError::new(&format!("{func}: key is not a kernel key from kernelRequest: {e}")))
+}
+
 // ---- The exports ---------------------------------------------------------------------------------
 
 /// The functions JS sees (their JS names are camelCase), every argument a `JsValue` checked here.
@@ -419,11 +426,76 @@ pub mod js {
             Ok(to_js(&ws.stale(&p))?)
         }
 
+        /// The moving kernel a run of `params` would build first here, for building it in parts
+        /// on several Workers: `{key, positions}` (`key` an opaque object to pass back, `positions`
+        /// the load positions to split), or null if the kernel tables are cached.
+        #[wasm_bindgen(js_name = kernelRequest)]
+        pub fn kernel_request(&self, params: JsValue) -> Result<JsValue, JsValue> {
+            let p = params_from_js("kernelRequest", &params)?;
+            let ws = self.cache()?;
+            Ok(match ws.moving_key_to_build(&p) {
+                None => JsValue::NULL,
+                Some(key) => to_js(&serde_json::json!({ "key": key, "positions": key.positions_per_bay }))?,
+            })
+        }
+
+        /// Put together the moving kernel of `key` (from `kernelRequest`) from `parts`, an array of
+        /// the `movingKernelPart` results that cover its positions once each, and hold it for the
+        /// next run that needs it. The table is bit-identical to one built here whole.
+        #[wasm_bindgen(js_name = offerMovingKernel)]
+        pub fn offer_moving_kernel(&self, key: JsValue, parts: js_sys::Array) -> Result<(), JsError> {
+            let key = key_from_js("offerMovingKernel", &key)?;
+            let parts = parts
+                .iter()
+                .map(|p| {
+                    let flat = p
+                        .dyn_into::<js_sys::Float64Array>()
+                        .map_err(|_| {
+                            JsError::new("offerMovingKernel: parts must be Float64Arrays from movingKernelPart")
+                        })?
+                        .to_vec();
+                    KernelPart::from_flat(&flat).map_err(|e| JsError::new(&format!("offerMovingKernel: {e}")))
+                })
+                .collect::<Result<Vec<_>, _>>()?;
+            let table = MovingIrfTable::from_parts(&key, parts, None)
+                .map_err(|e| JsError::new(&format!("offerMovingKernel: {e}")))?;
+            self.cache()?.offer_moving_table(table);
+            Ok(())
+        }
+
         /// How many tables this workspace has built: `{kernel_tables, esd1_tables}`.
         pub fn builds(&self) -> Result<JsValue, JsError> {
             let ws = self.cache()?;
             to_js(&ws.builds())
         }
+    }
+
+    /// The part of the moving kernel of `key` (from `Workspace.kernelRequest`) for the load positions
+    /// `start … end − 1`, as a Float64Array for `Workspace.offerMovingKernel` (on another Worker);
+    /// `progress(stage, fraction)` (a function, or null).
+    #[wasm_bindgen(js_name = movingKernelPart)]
+    pub fn moving_kernel_part(
+        key: JsValue,
+        start: JsValue,
+        end: JsValue,
+        progress: JsValue,
+    ) -> Result<js_sys::Float64Array, JsError> {
+        let f = "movingKernelPart";
+        let key = key_from_js(f, &key)?;
+        let count = |name: &str, v: &JsValue| -> Result<usize, JsError> {
+            v.as_f64()
+                .filter(|x| x.fract() == 0.0 && *x >= 0.0 && *x <= key.positions_per_bay as f64)
+                .map(|x| x as usize)
+                .ok_or_else(|| {
+                    JsError::new(&format!("{f}: {name} must be a whole number 0 … {}", key.positions_per_bay))
+                })
+        };
+        let (start, end) = (count("start", &start)?, count("end", &end)?);
+        let progress = arg_progress(f, &progress)?;
+        let mut report = progress_fn(progress.as_ref());
+        let part = MovingIrfTable::build_part(&key, start..end, &mut |x| report("moving impulse response (part)", x))
+            .map_err(|e| JsError::new(&format!("{f}: {e}")))?;
+        Ok(js_sys::Float64Array::from(&part.to_flat()[..]))
     }
 
     /// Which reports a change of parameters from `old` to `new` makes stale: `{track, wheel,

@@ -75,6 +75,9 @@ pub struct Workspace {
     esd1: Option<Esd1Table>,
     /// The smooth-rail run and the parameters it was run for, roughness left out ([`smooth_key`]).
     smooth: Option<(Params, History)>,
+    /// A moving kernel built elsewhere ([`Workspace::offer_moving_table`]), taken by the next
+    /// [`Workspace::kernel_tables`] whose build needs that key.
+    offered: Option<MovingIrfTable>,
     builds: Builds,
 }
 
@@ -121,7 +124,10 @@ impl Workspace {
             self.requested = None;
             let mut g = params.grid();
             let auto = g.irf_length_auto;
-            let mut table = MovingIrfTable::build(&wanted.0, &mut |x| progress("moving impulse response", x))?;
+            let mut table = match self.offered.take() {
+                Some(t) if t.key == wanted.0 => t,
+                _ => MovingIrfTable::build(&wanted.0, &mut |x| progress("moving impulse response", x))?,
+            };
             self.builds.kernel_tables += 1;
             while auto
                 && table.tail_fraction(DECAY_CHECK_CONTACT_COMPLIANCE_M_PER_N) > MAX_TAIL_FRACTION
@@ -151,6 +157,21 @@ impl Workspace {
             self.requested = Some(wanted);
         }
         Ok((self.moving.as_ref().unwrap(), self.stationary.as_ref().unwrap()))
+    }
+
+    /// The key of the moving kernel that a run of `params` (valid) would build first here, or `None`
+    /// if its kernel tables are cached. The page builds that kernel in parts on several Workers
+    /// ([`MovingIrfTable::build_part`]) and offers it ([`Workspace::offer_moving_table`]).
+    pub fn moving_key_to_build(&self, params: &Params) -> Option<MovingIrfKey> {
+        let wanted = tables_key(params);
+        (self.requested.as_ref() != Some(&wanted) || self.moving.is_none()).then_some(wanted.0)
+    }
+
+    /// Hold `table`, built elsewhere for [`Workspace::moving_key_to_build`], for the next
+    /// [`Workspace::kernel_tables`] that needs its key (it is then used exactly as if built there:
+    /// a table from parts is bit-identical to one built whole).
+    pub fn offer_moving_table(&mut self, table: MovingIrfTable) {
+        self.offered = Some(table);
     }
 
     /// The bay-averaged ESD1 table of `track` up to [`ESD1_MAX_FREQUENCY_HZ`], reusing the cached

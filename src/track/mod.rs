@@ -53,7 +53,7 @@ const N_MIN: usize = 32;
 const N_MAX: usize = 1 << 16;
 
 /// Rail, support and damping parameters: everything the track's dynamics depends on.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Track {
     pub rail: RailParams,
     pub support: SupportParams,

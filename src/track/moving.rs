@@ -38,8 +38,9 @@ use std::f64::consts::PI;
 type C = Complex64;
 
 /// Everything the moving-IRF table depends on. Two tables with equal keys are identical: a run that
-/// changes only roughness or wheel parameters reuses the table.
-#[derive(Clone, Debug, PartialEq)]
+/// changes only roughness or wheel parameters reuses the table. It serialises exactly (the page
+/// sends it to the Workers that build parts of a table, [`KernelPart`]).
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct MovingIrfKey {
     pub track: Track,
     /// Speed v (m/s); 0 gives the stationary kernel at each load position.
@@ -73,6 +74,8 @@ pub struct MovingIrfTable {
     pub lag0_tail: Lag0Tail,
     /// [`MovingIrfTable::tail_fraction`] once computed, with the compliance it was computed for.
     tail_cache: std::sync::OnceLock<(f64, f64)>,
+    /// The bay-averaged kernel once [`MovingIrfTable::mean_receptance`] needed it.
+    mean_weights: std::sync::OnceLock<Vec<f64>>,
 }
 
 /// The one-sided hold kernel `K₊(f) = ∫_0^{Δt} (1 − τ/Δt) e^{i2πfτ} dτ` (s): the lag-0 weight of a
@@ -158,22 +161,7 @@ impl MovingIrfTable {
         tail: Option<&Lag0Tail>,
         progress: &mut dyn FnMut(f64) -> bool,
     ) -> Result<MovingIrfTable, Error> {
-        let grid_bay = key.speed_m_s * key.time_step_s * key.steps_per_bay as f64;
-        let on_grid = key.speed_m_s == 0.0 || (grid_bay / key.track.spacing_m() - 1.0).abs() < 1e-9;
-        if !on_grid
-            || key.positions_per_bay == 0
-            || !key.steps_per_bay.is_multiple_of(key.positions_per_bay)
-            || key.lags == 0
-            || !(key.time_step_s > 0.0 && key.frequency_step_hz > 0.0)
-        {
-            return Err(Error::Setup(format!(
-                "moving IRF key off the bay grid: v·Δt·S = {grid_bay} m for L = {} m, S = {} steps, Q = {} positions, {} lags",
-                key.track.spacing_m(),
-                key.steps_per_bay,
-                key.positions_per_bay,
-                key.lags
-            )));
-        }
+        check_key(key)?;
         let df = key.effective_frequency_step_hz();
         let tail_of = || match tail {
             Some(t) if t.fits(key) => t.clone(),
@@ -189,6 +177,68 @@ impl MovingIrfTable {
         });
         let parts = parts?;
         progress(1.0);
+        Self::assemble(key, parts, tail)
+    }
+
+    /// The part of the moving table of `key` (v > 0) for the load positions `qs` alone, to be put
+    /// together with the others by [`Self::from_parts`] (the page's Workers each build one). The
+    /// table so assembled is bit-identical to [`Self::build`]'s.
+    ///
+    /// # Errors
+    /// As [`Self::build`]; [`Error::Setup`] for v = 0 or positions outside `0 … positions_per_bay`.
+    pub fn build_part(
+        key: &MovingIrfKey,
+        qs: std::ops::Range<usize>,
+        progress: &mut dyn FnMut(f64) -> bool,
+    ) -> Result<KernelPart, Error> {
+        check_key(key)?;
+        if key.speed_m_s == 0.0 || qs.is_empty() || qs.end > key.positions_per_bay {
+            return Err(Error::Setup(format!(
+                "kernel part: positions {qs:?} of 0..{} at {} m/s",
+                key.positions_per_bay, key.speed_m_s
+            )));
+        }
+        Ok(KernelPart { positions: qs.clone(), part: accumulate_positions(key, qs, progress)? })
+    }
+
+    /// The moving table of `key` from parts that cover its load positions each once, in any order,
+    /// with the lag-0 tail taken from `tail` if it fits, else computed here.
+    ///
+    /// # Errors
+    /// [`Error::Setup`] if the parts do not cover the positions exactly once or do not fit the key.
+    pub fn from_parts(
+        key: &MovingIrfKey,
+        mut parts: Vec<KernelPart>,
+        tail: Option<&Lag0Tail>,
+    ) -> Result<MovingIrfTable, Error> {
+        check_key(key)?;
+        parts.sort_by_key(|p| p.positions.start);
+        let mut next = 0;
+        for p in &parts {
+            let fits = p.part.acc.len() == p.positions.len()
+                && p.part.lag0.len() == p.positions.len()
+                && p.part.acc.iter().all(|row| row.len() == key.lags);
+            if p.positions.start != next || !fits {
+                return Err(Error::Setup(format!(
+                    "kernel parts do not fit together: positions {:?} after {next}, {} lags wanted",
+                    p.positions, key.lags
+                )));
+            }
+            next = p.positions.end;
+        }
+        if next != key.positions_per_bay || key.speed_m_s == 0.0 {
+            return Err(Error::Setup(format!("kernel parts cover {next} of {} positions", key.positions_per_bay)));
+        }
+        let tail = match tail {
+            Some(t) if t.fits(key) => t.clone(),
+            _ => Lag0Tail::compute(key, key.effective_frequency_step_hz()),
+        };
+        Self::assemble(key, parts.into_iter().map(|p| p.part).collect(), tail)
+    }
+
+    /// The table from its parts in position order and its lag-0 tail.
+    fn assemble(key: &MovingIrfKey, parts: Vec<PositionsPart>, tail: Lag0Tail) -> Result<MovingIrfTable, Error> {
+        let q_count = key.positions_per_bay;
         let probe = [0usize, q_count / 2];
         let mut acc: Vec<Vec<f64>> = Vec::with_capacity(q_count);
         let mut lag0 = Vec::with_capacity(q_count);
@@ -217,6 +267,7 @@ impl MovingIrfTable {
             max_floquet_samples: max_samples,
             lag0_tail: tail,
             tail_cache: Default::default(),
+            mean_weights: Default::default(),
         })
     }
 
@@ -293,6 +344,7 @@ impl MovingIrfTable {
             max_floquet_samples: max_samples,
             lag0_tail: tail,
             tail_cache: Default::default(),
+            mean_weights: Default::default(),
         })
     }
 
@@ -307,15 +359,7 @@ impl MovingIrfTable {
     /// Receptance of the discrete causal kernel, `W(f) = Σ_{m≥0} w(m; ξ_q) e^{−i2πf mΔt}` (m/N): what
     /// the time-stepping loop responds with to a sampled harmonic force.
     pub fn discrete_receptance(&self, q: usize, frequency_hz: f64) -> C {
-        let dt = self.key.time_step_s;
-        let step = C::from_polar(1.0, -2.0 * PI * frequency_hz * dt);
-        let mut ph = C::new(1.0, 0.0);
-        let mut sum = C::new(0.0, 0.0);
-        for &w in &self.weights[q] {
-            sum += w * ph;
-            ph *= step;
-        }
-        sum
+        kernel_transform(&self.weights[q], frequency_hz, self.key.time_step_s)
     }
 
     /// [`Self::receptance`] of every load position at all frequencies `f = k/(nΔt)`, k = 0 … n/2 (the
@@ -340,10 +384,17 @@ impl MovingIrfTable {
             .collect()
     }
 
-    /// Bay average of the complex receptance over the tabulated load positions (m/N).
+    /// Bay average of the complex receptance over the tabulated load positions (m/N): the receptance
+    /// of the mean kernel `(1/Q) Σ_q w(m; ξ_q)` (the transform is linear), one sum over the lags
+    /// instead of one per position.
     pub fn mean_receptance(&self, frequency_hz: f64) -> C {
-        let n = self.weights.len();
-        (0..n).map(|q| self.receptance(q, frequency_hz)).sum::<C>() / n as f64
+        let mean = self.mean_weights.get_or_init(|| {
+            let n = self.weights.len() as f64;
+            (0..self.key.lags.min(self.weights[0].len()))
+                .map(|m| self.weights.iter().map(|w| w[m]).sum::<f64>() / n)
+                .collect()
+        });
+        kernel_transform(mean, frequency_hz, self.key.time_step_s) / sinc(frequency_hz * self.key.time_step_s).powi(2)
     }
 
     /// How far the kernel has not decayed by its last lag: the relative change of the contact's
@@ -409,9 +460,91 @@ impl MovingIrfTable {
     }
 }
 
+/// The key must be on a bay-periodic grid: `speed·Δt·steps_per_bay` equal to L (or the speed 0),
+/// `positions_per_bay` dividing `steps_per_bay`, and at least one lag.
+fn check_key(key: &MovingIrfKey) -> Result<(), Error> {
+    let grid_bay = key.speed_m_s * key.time_step_s * key.steps_per_bay as f64;
+    let on_grid = key.speed_m_s == 0.0 || (grid_bay / key.track.spacing_m() - 1.0).abs() < 1e-9;
+    if !on_grid
+        || key.positions_per_bay == 0
+        || !key.steps_per_bay.is_multiple_of(key.positions_per_bay)
+        || key.lags == 0
+        || !(key.time_step_s > 0.0 && key.frequency_step_hz > 0.0)
+    {
+        return Err(Error::Setup(format!(
+            "moving IRF key off the bay grid: v·Δt·S = {grid_bay} m for L = {} m, S = {} steps, Q = {} positions, {} lags",
+            key.track.spacing_m(),
+            key.steps_per_bay,
+            key.positions_per_bay,
+            key.lags
+        )));
+    }
+    Ok(())
+}
+
+/// The part of a moving table for some of its load positions ([`MovingIrfTable::build_part`]), and
+/// its flat form for a message between Workers ([`KernelPart::to_flat`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct KernelPart {
+    pub positions: std::ops::Range<usize>,
+    part: PositionsPart,
+}
+
+impl KernelPart {
+    /// `[start, end, lags, max_samples, count of negative rows, (slot, lags values)…, lag0…, rows…]`.
+    pub fn to_flat(&self) -> Vec<f64> {
+        let p = &self.part;
+        let lags = p.acc.first().map_or(0, Vec::len);
+        let mut out = vec![
+            self.positions.start as f64,
+            self.positions.end as f64,
+            lags as f64,
+            p.max_samples as f64,
+            p.negative.len() as f64,
+        ];
+        for (slot, row) in &p.negative {
+            out.push(*slot as f64);
+            out.extend(row);
+        }
+        out.extend(&p.lag0);
+        for row in &p.acc {
+            out.extend(row);
+        }
+        out
+    }
+
+    /// The inverse of [`Self::to_flat`].
+    ///
+    /// # Errors
+    /// [`Error::Setup`] if the numbers are not the flat form of a part.
+    pub fn from_flat(v: &[f64]) -> Result<KernelPart, Error> {
+        let bad = || Error::Setup(format!("not a kernel part ({} numbers)", v.len()));
+        let count = |x: f64| if x >= 0.0 && x.fract() == 0.0 && x < 1e9 { Some(x as usize) } else { None };
+        let header: Vec<usize> =
+            v.get(..5).ok_or_else(bad)?.iter().map(|&x| count(x)).collect::<Option<_>>().ok_or_else(bad)?;
+        let (start, end, lags, max_samples, neg) = (header[0], header[1], header[2], header[3], header[4]);
+        let n = end.checked_sub(start).ok_or_else(bad)?;
+        if v.len() != 5 + neg * (lags + 1) + n + n * lags || neg > 2 {
+            return Err(bad());
+        }
+        let mut at = 5;
+        let mut negative = Vec::with_capacity(neg);
+        for _ in 0..neg {
+            let slot = count(v[at]).filter(|&s| s < 2).ok_or_else(bad)?;
+            negative.push((slot, v[at + 1..at + 1 + lags].to_vec()));
+            at += 1 + lags;
+        }
+        let lag0 = v[at..at + n].to_vec();
+        at += n;
+        let acc = (0..n).map(|i| v[at + i * lags..at + (i + 1) * lags].to_vec()).collect();
+        Ok(KernelPart { positions: start..end, part: PositionsPart { acc, lag0, negative, max_samples } })
+    }
+}
+
 /// What the load positions `qs` contribute to a moving table (module docs): their weights without the
 /// lag-0 tail, their causal lag-0 weights below `1/Δt`, and the negative-lag weights of the probe
 /// positions among them (`(probe slot, weights)`, slot 0 above a sleeper, 1 at mid-span).
+#[derive(Clone, Debug, PartialEq)]
 struct PositionsPart {
     acc: Vec<Vec<f64>>,
     lag0: Vec<f64>,
@@ -580,6 +713,18 @@ fn advance(re: &mut [f64], im: &mut [f64], step_re: &[f64], step_im: &[f64]) {
         re[k] = r * step_re[k] - i * step_im[k];
         im[k] = r * step_im[k] + i * step_re[k];
     }
+}
+
+/// `Σ_m w(m) e^{−i2πf mΔt}` of a kernel `w` (m/N).
+fn kernel_transform(weights: &[f64], frequency_hz: f64, dt: f64) -> C {
+    let step = C::from_polar(1.0, -2.0 * PI * frequency_hz * dt);
+    let mut ph = C::new(1.0, 0.0);
+    let mut sum = C::new(0.0, 0.0);
+    for &w in weights {
+        sum += w * ph;
+        ph *= step;
+    }
+    sum
 }
 
 /// The part of the causal lag-0 weights `2 Re ∫ G(ξ_q|ξ_q; f) K₊(f) df` above `1/Δt`, per tabulated

@@ -175,3 +175,62 @@ fn tables_are_bit_identical_for_any_number_of_threads_and_with_a_shared_tail() {
     let esd1 = |n| with_threads(n, || rollnoise::track::energy::Esd1Table::build(&track, 2000.0));
     assert_eq!(esd1(1), esd1(3));
 }
+
+/// The page builds the moving kernel in parts on several Workers: parts of any split, each through
+/// its flat (Float64Array) form, put together in any order, give the table `build` gives, bit for
+/// bit; a Workspace that is offered it uses it (and runs to the same report as one that built its
+/// own); parts that do not cover the positions once are refused.
+#[test]
+fn a_kernel_built_in_parts_is_the_kernel_built_whole() {
+    use rollnoise::track::moving::KernelPart;
+    let p = Params::default();
+    let mut key = MovingIrfKey::for_params(&p);
+    key.positions_per_bay = 8;
+    key.lags = (0.02 / key.time_step_s) as usize;
+    let whole = build(&key);
+    for cuts in [vec![0, 8], vec![0, 3, 8], vec![0, 1, 4, 5, 8]] {
+        let mut parts: Vec<KernelPart> = cuts
+            .windows(2)
+            .map(|c| {
+                let part = MovingIrfTable::build_part(&key, c[0]..c[1], &mut |_| true).unwrap();
+                KernelPart::from_flat(&part.to_flat()).unwrap()
+            })
+            .collect();
+        parts.reverse();
+        let assembled = MovingIrfTable::from_parts(&key, parts, None).unwrap();
+        assert_eq!(assembled.weights, whole.weights, "cuts {cuts:?}");
+        assert_eq!(assembled.noncausal_energy_fraction, whole.noncausal_energy_fraction);
+        assert_eq!(assembled.max_floquet_samples, whole.max_floquet_samples);
+    }
+    let half = MovingIrfTable::build_part(&key, 0..4, &mut |_| true).unwrap();
+    assert!(MovingIrfTable::from_parts(&key, vec![half.clone()], None).is_err(), "half the positions");
+    assert!(MovingIrfTable::from_parts(&key, vec![half.clone(), half.clone()], None).is_err(), "twice the same half");
+    assert!(KernelPart::from_flat(&half.to_flat()[1..]).is_err(), "a truncated part");
+    assert!(MovingIrfTable::build_part(&key, 4..9, &mut |_| true).is_err(), "beyond the positions");
+
+    // The workspace takes an offered table of the key it needs, and the run is the same.
+    use rollnoise::workspace::Workspace;
+    let mut q = Params::default();
+    q.simulation.duration_s = 0.1;
+    let mut own = Workspace::new();
+    let (want, _) = rollnoise::pipeline::simulate(&q, &mut own, &mut |_, _| true).unwrap();
+    let mut offered = Workspace::new();
+    let needed = offered.moving_key_to_build(&q).expect("an empty workspace needs a kernel");
+    let parts = [0..5, 5..needed.positions_per_bay]
+        .into_iter()
+        .map(|r| MovingIrfTable::build_part(&needed, r, &mut |_| true).unwrap())
+        .collect();
+    let table = MovingIrfTable::from_parts(&needed, parts, None).unwrap();
+    offered.offer_moving_table(table.clone());
+    let (got, _) = rollnoise::pipeline::simulate(&q, &mut offered, &mut |_, _| true).unwrap();
+    assert_eq!(serde_json::to_string(&got).unwrap(), serde_json::to_string(&want).unwrap());
+    assert_eq!(offered.moving_key_to_build(&q), None, "cached after the run");
+    // It is the offered table that the run uses: a doctored one changes the result.
+    let mut doctored = table;
+    doctored.weights.iter_mut().flatten().for_each(|w| *w *= 1.01);
+    let mut other = Workspace::new();
+    other.offer_moving_table(doctored);
+    let (changed, _) = rollnoise::pipeline::simulate(&q, &mut other, &mut |_, _| true).unwrap();
+    use rollnoise::mechanism::Mechanism;
+    assert_ne!(changed.mechanisms[Mechanism::Time].lwa_db.0, want.mechanisms[Mechanism::Time].lwa_db.0);
+}
