@@ -41,12 +41,15 @@ async function whatIf(id, value) {
 }
 
 const first = [];
-const worker = { track: [], simulation: [] };
+const worker = { kernel: [], track: [], simulation: [] };
+let kernelWorkers = 0;
 for (let i = 0; i < REPEAT; i++) {
   const t0 = Date.now();
   await page.goto(`${b.server.url}?bench=${i}`);
   await settled(page);
   first.push(Date.now() - t0);
+  worker.kernel.push(await state("s.timings.kernel_parts_ms"));
+  kernelWorkers = await state("s.timings.kernel_workers");
   worker.track.push(await state("s.timings.track_ms"));
   worker.simulation.push(await state("s.timings.simulation_ms"));
 }
@@ -92,6 +95,7 @@ await settled(page);
 const lines = [
   `rollnoise page benchmark: headless Chromium, ${REPEAT} repetitions (medians)`,
   row("first run: load → all charts", first),
+  row(`  of which the moving kernel in parts (${kernelWorkers} Workers)`, worker.kernel),
   row("  of which the Worker's track report", worker.track),
   row("  of which the Worker's simulation", worker.simulation),
   row("non-track what-if (roughness): Run → charts", roughness),

@@ -15,7 +15,7 @@ use crate::json::WithTimings;
 use crate::params::Params;
 use crate::pipeline::simulate;
 use crate::track::log_grid;
-use crate::track::moving::{KernelPart, MovingIrfTable};
+use crate::track::moving::{KernelPart, Lag0Tail, MovingIrfTable};
 use crate::track::report::track_report;
 use plotters::prelude::*;
 use plotters_canvas::CanvasBackend;
@@ -442,9 +442,30 @@ pub mod js {
         /// Put together the moving kernel of `key` (from `kernelRequest`) from `parts`, an array of
         /// the `movingKernelPart` results that cover its positions once each, and hold it for the
         /// next run that needs it. The table is bit-identical to one built here whole.
+        /// `tail` is the `movingKernelTail(key)` result, or null to compute it here.
         #[wasm_bindgen(js_name = offerMovingKernel)]
-        pub fn offer_moving_kernel(&self, key: JsValue, parts: js_sys::Array) -> Result<(), JsError> {
+        pub fn offer_moving_kernel(&self, key: JsValue, parts: js_sys::Array, tail: JsValue) -> Result<(), JsError> {
             let key = key_from_js("offerMovingKernel", &key)?;
+            let tail = if tail.is_null() || tail.is_undefined() {
+                None
+            } else {
+                let weights = tail
+                    .dyn_into::<js_sys::Float64Array>()
+                    .map_err(|_| {
+                        JsError::new("offerMovingKernel: tail must be null or the Float64Array of movingKernelTail")
+                    })?
+                    .to_vec();
+                if weights.len() != key.positions_per_bay {
+                    return Err(JsError::new("offerMovingKernel: tail is not of this key (one weight per position)"));
+                }
+                Some(Lag0Tail {
+                    track: key.track.clone(),
+                    time_step_s: key.time_step_s,
+                    positions_per_bay: key.positions_per_bay,
+                    frequency_step_hz: key.effective_frequency_step_hz(),
+                    weights,
+                })
+            };
             let parts = parts
                 .iter()
                 .map(|p| {
@@ -457,7 +478,7 @@ pub mod js {
                     KernelPart::from_flat(&flat).map_err(|e| JsError::new(&format!("offerMovingKernel: {e}")))
                 })
                 .collect::<Result<Vec<_>, _>>()?;
-            let table = MovingIrfTable::from_parts(&key, parts, None)
+            let table = MovingIrfTable::from_parts(&key, parts, tail.as_ref())
                 .map_err(|e| JsError::new(&format!("offerMovingKernel: {e}")))?;
             self.cache()?.offer_moving_table(table);
             Ok(())
@@ -496,6 +517,14 @@ pub mod js {
         let part = MovingIrfTable::build_part(&key, start..end, &mut |x| report("moving impulse response (part)", x))
             .map_err(|e| JsError::new(&format!("{f}: {e}")))?;
         Ok(js_sys::Float64Array::from(&part.to_flat()[..]))
+    }
+
+    /// The lag-0 tail of the moving kernel of `key` (one weight per load position, m/N), for
+    /// `Workspace.offerMovingKernel`: computed on one Worker while others build the positions.
+    #[wasm_bindgen(js_name = movingKernelTail)]
+    pub fn moving_kernel_tail(key: JsValue) -> Result<js_sys::Float64Array, JsError> {
+        let key = key_from_js("movingKernelTail", &key)?;
+        Ok(js_sys::Float64Array::from(&Lag0Tail::for_key(&key).weights[..]))
     }
 
     /// Which reports a change of parameters from `old` to `new` makes stale: `{track, wheel,
@@ -731,5 +760,6 @@ pub fn sweep_range(spec: &str, log: bool) -> Result<JsValue, JsError> {
 }
 
 pub use js::{
-    check_report, cost_estimate, defaults, line_chart_csv, parts_to_recompute, validate, wheel_report_js, Workspace,
+    check_report, cost_estimate, defaults, line_chart_csv, moving_kernel_part, moving_kernel_tail, parts_to_recompute,
+    validate, wheel_report_js, Workspace,
 };

@@ -1,7 +1,8 @@
 //! The wasm boundary (`src/wasm.rs`) in a real browser: headless Chromium through ChromeDriver.
 //!
 //! Covers the exports the page uses (`defaults`, `validate`, `chartNames`, the `Workspace` object's
-//! `trackReport`, `simulate`, `stale` and `builds`, `partsToRecompute`, `wheelReport`, `drawChart`,
+//! `trackReport`, `simulate`, `stale`, `builds`, `kernelRequest` and `offerMovingKernel`,
+//! `movingKernelPart`, `movingKernelTail`, `partsToRecompute`, `wheelReport`, `drawChart`,
 //! `chartCsv`, `chartSeries`, `drawLineChart`, `lineChartCsv`, `sweepRange`). The checks are on shapes, finiteness, drawing and error messages, not on exact
 //! numbers (those are the native tests' job). Simulations are short (`simulation.duration_s` = 0.05).
 //!
@@ -572,6 +573,39 @@ fn workspace_reuses_its_tables_and_says_what_is_stale() {
     assert_eq!(get(&ws.stale(r).unwrap(), "kernel_tables"), JsValue::TRUE);
 }
 
+/// The page's kernel helpers: the moving kernel built in parts (`movingKernelPart` on other Workers,
+/// `movingKernelTail`, put together by `offerMovingKernel`) gives the simulation a Workspace that
+/// built it whole gives, to the last bit; parts that do not cover the positions are refused.
+#[wasm_bindgen_test]
+fn a_kernel_built_in_parts_gives_the_same_simulation() {
+    use rollnoise::wasm::{moving_kernel_part, moving_kernel_tail};
+    let p = short_params();
+    let without_timings = |report: JsValue| {
+        js_sys::Reflect::delete_property(&report.clone().into(), &JsValue::from_str("timings_s")).unwrap();
+        String::from(js_sys::JSON::stringify(&report).unwrap())
+    };
+    let whole = Workspace::new();
+    let want = without_timings(whole.simulate(p.clone(), JsValue::NULL).map_err(error_message).unwrap());
+
+    let ws = Workspace::new();
+    let request = ws.kernel_request(p.clone()).map_err(error_message).unwrap();
+    let (key, positions) = (get(&request, "key"), number(&request, "positions"));
+    let cut = (positions / 3.0).round();
+    let parts = js_sys::Array::new();
+    for (a, b) in [(cut, positions), (0.0, cut)] {
+        let part = moving_kernel_part(key.clone(), a.into(), b.into(), JsValue::NULL).map_err(error_message).unwrap();
+        parts.push(&part);
+    }
+    let half = js_sys::Array::of1(&parts.get(0));
+    let refused = ws.offer_moving_kernel(key.clone(), half, JsValue::NULL).map_err(error_message).unwrap_err();
+    assert!(refused.contains("positions"), "{refused}");
+    let tail = moving_kernel_tail(key.clone()).map_err(error_message).unwrap();
+    ws.offer_moving_kernel(key, parts, tail.into()).map_err(error_message).unwrap();
+    let got = without_timings(ws.simulate(p.clone(), JsValue::NULL).map_err(error_message).unwrap());
+    assert_eq!(got, want);
+    assert!(ws.kernel_request(p).unwrap().is_null(), "the kernel is cached after the run");
+}
+
 // ---- Hostile input: every export refuses garbage arguments with an Error naming them, and then works ----
 // (src/wasm.rs `js::*`, the functions as JS sees them: every argument a JsValue.)
 
@@ -667,6 +701,36 @@ mod garbage {
     fn with(mut base: Vec<JsValue>, more: Vec<JsValue>) -> Vec<JsValue> {
         base.extend(more);
         base
+    }
+
+    /// The kernel-part exports refuse what is not a key from kernelRequest, positions outside the
+    /// key's, and parts or tails that are not theirs.
+    #[wasm_bindgen_test]
+    fn kernel_parts_are_type_checked() {
+        let ws = js::Workspace::new();
+        let request = ws.kernel_request(short_params()).map_err(message).unwrap();
+        let good = key(&request, "key");
+        let keys = with(junk(), vec![s("key"), f(3.0), js_sys::JSON::parse(r#"{"speed_m_s": 1}"#).unwrap()]);
+        refuses("movingKernelPart(key)", "movingKernelPart: key", keys.clone(), |k| {
+            js::moving_kernel_part(k, f(0.0), f(1.0), JsValue::NULL).map(JsValue::from)
+        });
+        refuses("movingKernelTail(key)", "movingKernelTail: key", keys, |k| {
+            js::moving_kernel_tail(k).map(JsValue::from)
+        });
+        let counts = with(junk(), vec![f(-1.0), f(0.5), f(1e9), f(f64::NAN), s("1")]);
+        refuses("movingKernelPart(start)", "movingKernelPart: start", counts.clone(), |v| {
+            js::moving_kernel_part(good.clone(), v, f(1.0), JsValue::NULL).map(JsValue::from)
+        });
+        refuses("movingKernelPart(end)", "movingKernelPart: end", counts, |v| {
+            js::moving_kernel_part(good.clone(), f(0.0), v, JsValue::NULL).map(JsValue::from)
+        });
+        let not_parts = js_sys::Array::of2(&f(1.0), &js_sys::Float64Array::new_with_length(7));
+        let m = message(ws.offer_moving_kernel(good.clone(), not_parts, JsValue::NULL).unwrap_err());
+        assert!(m.starts_with("offerMovingKernel: "), "{m}");
+        let part = js::moving_kernel_part(good.clone(), f(0.0), f(1.0), JsValue::NULL).map_err(message).unwrap();
+        let short_tail = js_sys::Float64Array::new_with_length(3);
+        let m = message(ws.offer_moving_kernel(good, js_sys::Array::of1(&part), short_tail.into()).unwrap_err());
+        assert!(m.starts_with("offerMovingKernel: tail"), "{m}");
     }
 
     #[wasm_bindgen_test]

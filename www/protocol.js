@@ -44,6 +44,19 @@
 //                form's units: "Pad stiffness K_p = -1 MN/m is out of range: allowed 10 … 10000
 //                MN/m"); null otherwise.
 //
+// Kernel helpers (runner.js connects each compute Worker to the page's helper Workers):
+//   main → compute worker   {type: "helper", port}   a MessagePort to one helper Worker
+//   main → helper worker    {type: "serve", port}    the other end: serve kernel parts on it
+//   compute → helper (port) {type: "kernel-part", rid, key, start, end}
+//       key: the `key` of wasm Workspace.kernelRequest(params); start, end: the load positions
+//            start … end − 1 of the moving kernel to build (wasm movingKernelPart).
+//   helper → compute (port) {type: "kernel-part-done", rid, part, message}
+//       part: the Float64Array for wasm Workspace.offerMovingKernel (transferred), or null with
+//             message saying why (the compute Worker then builds that part itself).
+//   A compute Worker with helpers builds a new moving kernel in parts before the run's first
+//   track or simulation part; its `done` timings then carry kernel_workers (Workers that built it)
+//   and kernel_parts_ms. The result is bit-identical to one Worker's.
+//
 // A worker handles runs one after another. To stop a run at once the page terminates the Worker
 // (wasm cannot be interrupted) and starts a fresh one; the fresh one's cache is empty.
 // The page also listens to the Worker's `error` (crash, out of memory, script failed to load) and
@@ -63,6 +76,8 @@ export const run = (id, params, parts, grid = TRACK_GRID) => ({ type: "run", id,
 export const progress = (id, part, stage, fraction) => ({ type: "progress", id, part, stage, fraction });
 export const part = (id, name, report, ms) => ({ type: "part", id, part: name, report, ms });
 export const done = (id, timings) => ({ type: "done", id, timings });
+export const kernelPart = (rid, key, start, end) => ({ type: "kernel-part", rid, key, start, end });
+export const kernelPartDone = (rid, part, message = null) => ({ type: "kernel-part-done", rid, part, message });
 export const error = (id, part, message, fatal = false, detail = null) => ({ type: "error", id, part, message: String(message), fatal, detail });
 
 /** The message of a thrown value (wasm throws JS Errors; be lenient about anything else). */

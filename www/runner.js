@@ -6,7 +6,8 @@
 //   w.terminate();   // the pending run rejects with a RunError of kind "cancelled"
 //
 // `Runner` keeps one Worker for the page's runs plus one warm spare, so that Cancel swaps in a
-// ready Worker (no script fetch, works offline). `runPool` spreads many runs over several Workers.
+// ready Worker (no script fetch, works offline), and helper Workers that build shares of a new
+// moving kernel for them (protocol.js). `runPool` spreads many runs over several Workers.
 
 import * as msg from "./protocol.js";
 
@@ -96,13 +97,49 @@ export class ComputeWorker {
   }
 }
 
-/** The page's Worker plus a warm spare; `cancel()` stops the current run at once. */
-export class Runner {
+/**
+ * Helper Workers besides the compute Worker: the machine's cores less one, at most 3. Each builds a
+ * share of a new moving kernel for the compute Worker (worker.js buildKernelInParts).
+ */
+export const KERNEL_HELPERS = Math.max(0, Math.min(3, (globalThis.navigator?.hardwareConcurrency || 1) - 1));
+
+/** A Worker that only serves kernel parts to the compute Workers connected to it. */
+class HelperWorker {
   constructor(module) {
+    this.dead = false;
+    this.worker = new Worker(WORKER_URL, { type: "module" });
+    this.worker.addEventListener("error", (event) => {
+      event.preventDefault();
+      this.dead = true; // the compute Workers build its parts themselves after their grace period
+    });
+    if (module) this.worker.postMessage(msg.init(module));
+  }
+
+  /** Connect compute Worker `w` to this helper by a MessageChannel. */
+  serve(w) {
+    const channel = new MessageChannel();
+    this.worker.postMessage({ type: "serve", port: channel.port1 }, [channel.port1]);
+    w.worker.postMessage({ type: "helper", port: channel.port2 }, [channel.port2]);
+  }
+}
+
+/**
+ * The page's Worker plus a warm spare, and the kernel helpers they share; `cancel()` stops the
+ * current run at once.
+ */
+export class Runner {
+  constructor(module, helpers = KERNEL_HELPERS) {
     this.module = module;
-    this.active = new ComputeWorker(module);
+    this.helpers = Array.from({ length: helpers }, () => new HelperWorker(module));
+    this.active = this.#connect(new ComputeWorker(module));
     this.spare = null;
     this.replacements = 0; // Workers replaced after a crash or trap
+  }
+
+  #connect(w) {
+    this.helpers = this.helpers.map((h) => (h.dead ? new HelperWorker(this.module) : h));
+    for (const h of this.helpers) h.serve(w);
+    return w;
   }
 
   get busy() {
@@ -138,11 +175,11 @@ export class Runner {
 
   /** Start a spare Worker if there is none (call when the machine is idle). */
   warmSpare() {
-    if (!this.spare || this.spare.dead) this.spare = new ComputeWorker(this.module);
+    if (!this.spare || this.spare.dead) this.spare = this.#connect(new ComputeWorker(this.module));
   }
 
   #take() {
-    const w = this.spare && !this.spare.dead ? this.spare : new ComputeWorker(this.module);
+    const w = this.spare && !this.spare.dead ? this.spare : this.#connect(new ComputeWorker(this.module));
     this.spare = null;
     return w;
   }

@@ -16,7 +16,7 @@ export const state = {
   fig7: null, // {chart, caption, params}
   job: null, // "run" | "fig7" while the page's Worker is busy
   runs: 0, // completed runs
-  timings: {}, // page-side: main_wasm_load_ms, worker_wasm_load_ms, track_ms, simulation_ms, draw_ms, run_ms, …
+  timings: {}, // page-side: main_wasm_load_ms, worker_wasm_load_ms, kernel_parts_ms, kernel_workers, track_ms, simulation_ms, draw_ms, run_ms, …
   drawLog: [], // {chart, ms} of every drawing
   longTasks: [], // main-thread tasks > 50 ms while a run goes on: {start, duration, during}
 };
@@ -71,6 +71,8 @@ export function completeRun(params, timings, runMs) {
   Object.assign(state.timings, {
     worker_wasm_load_ms: timings.wasm_load_ms || state.timings.worker_wasm_load_ms,
     track_ms: timings.track_ms ?? 0,
+    kernel_workers: timings.kernel_workers ?? 0,
+    kernel_parts_ms: timings.kernel_parts_ms ?? 0,
     wheel_ms: timings.wheel_ms ?? 0,
     simulation_ms: timings.simulation_ms,
     compute_ms: timings.compute_ms,

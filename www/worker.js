@@ -2,12 +2,16 @@
 // Started by runner.js as `new Worker(new URL("./worker.js", import.meta.url), {type: "module"})`.
 // It computes only; drawing needs `window` (plotters-canvas) and happens on the main thread.
 
-import init, { Workspace, validate, wheelReport } from "./pkg/rollnoise.js";
+import init, { Workspace, movingKernelPart, movingKernelTail, validate, wheelReport } from "./pkg/rollnoise.js";
 import * as msg from "./protocol.js";
 
 let ready = null; // Promise of the loaded wasm
 let loadMs = 0; // time the load took, reported with the first run
 let workspace = null; // this Worker's cache of rail kernels and ESD1 (a wasm Workspace)
+const helpers = []; // {port, pending: Map(rid → {resolve})}: Workers that build kernel parts for this one
+let nextRid = 1;
+
+const WASM_URL = new URL("./pkg/rollnoise_bg.wasm", import.meta.url);
 
 function load(moduleOrPath) {
   const t = performance.now();
@@ -36,9 +40,62 @@ const COMPUTE = {
   simulation: (params, _grid, progress) => workspace.simulate(params, progress),
 };
 
+/** Ask a helper for the kernel part `start … end − 1` of `key`; resolves with a Float64Array or null. */
+function askHelper(helper, key, start, end) {
+  const rid = nextRid++;
+  return new Promise((resolve) => {
+    helper.pending.set(rid, resolve);
+    helper.port.postMessage(msg.kernelPart(rid, key, start, end));
+  });
+}
+
+/**
+ * The load positions `0 … n − 1` cut into contiguous [start, end) ranges: the first (this Worker's,
+ * which also computes the lag-0 tail, worth about n/3 positions) smaller, the rest for `helpers`.
+ */
+function shares(n, helpers) {
+  const tail = n / 3;
+  const own = Math.max(0, Math.min(n, Math.round((n + tail) / (helpers + 1) - tail)));
+  const rest = n - own;
+  const out = [[0, own]];
+  for (let i = 0; i < helpers; i++) out.push([own + Math.floor((i * rest) / helpers), own + Math.floor(((i + 1) * rest) / helpers)]);
+  return out;
+}
+
+/**
+ * If this Worker has helpers and the run needs a new moving kernel, build it in parts: the load
+ * positions split over the helpers and this Worker, which also computes the lag-0 tail
+ * (src/track/moving.rs build_part, from_parts; the table put together is bit-identical to one built
+ * here whole). A helper that has not answered when this Worker's share and a grace period are over
+ * is not waited for: its part is computed here. Returns the number of Workers that built the kernel
+ * (0: not built in parts).
+ */
+async function buildKernelInParts(params, report) {
+  if (!helpers.length) return 0;
+  const request = workspace.kernelRequest(params);
+  if (!request) return 0;
+  const ranges = shares(request.positions, Math.min(helpers.length, request.positions)).filter(([a, b]) => b > a || a === 0);
+  const asked = ranges.slice(1).map(([a, b], i) => askHelper(helpers[i], request.key, a, b));
+  const t = performance.now();
+  const stage = "moving impulse response (in parts)";
+  report(stage, 0);
+  const tail = movingKernelTail(request.key);
+  const parts = [];
+  if (ranges[0][1] > ranges[0][0]) parts.push(movingKernelPart(request.key, ranges[0][0], ranges[0][1], (_s, f) => report(stage, 0.6 * f)));
+  report(stage, 0.6);
+  const grace = Math.max(2000, 3 * (performance.now() - t));
+  for (const [i, reply] of asked.entries()) {
+    const timeout = new Promise((resolve) => setTimeout(() => resolve(null), grace));
+    const part = await Promise.race([reply, timeout]);
+    parts.push(part ?? movingKernelPart(request.key, ranges[i + 1][0], ranges[i + 1][1], null));
+  }
+  workspace.offerMovingKernel(request.key, parts, tail);
+  return ranges.length;
+}
+
 async function handleRun({ id, params, parts, grid }) {
   postMessage(msg.progress(id, null, "loading wasm", 0));
-  await (ready ?? load(new URL("./pkg/rollnoise_bg.wasm", import.meta.url)));
+  await (ready ?? load(WASM_URL));
   const timings = { wasm_load_ms: loadMs };
   loadMs = 0;
   validate(params); // throws with the field name, unit and range
@@ -46,6 +103,19 @@ async function handleRun({ id, params, parts, grid }) {
   const total = todo.reduce((s, p) => s + msg.PART_WEIGHTS[p], 0) || 1;
   let done = 0;
   const t0 = performance.now();
+  const kernelPart = todo.find((p) => p === "track" || p === "simulation");
+  if (kernelPart) {
+    const weight = msg.PART_WEIGHTS[kernelPart];
+    const t = performance.now();
+    try {
+      timings.kernel_workers = await buildKernelInParts(params, (stage, fraction) =>
+        postMessage(msg.progress(id, kernelPart, stage, (weight * Math.min(1, Math.max(0, fraction))) / total)),
+      );
+    } catch (e) {
+      throw Object.assign(new Error(msg.messageOf(e)), { part: kernelPart, fatal: fatal(e), detail: null });
+    }
+    if (timings.kernel_workers) timings.kernel_parts_ms = performance.now() - t;
+  }
   for (const part of todo) {
     const weight = msg.PART_WEIGHTS[part];
     const report = (stage, fraction) =>
@@ -73,6 +143,34 @@ self.onmessage = (event) => {
   const m = event.data;
   if (m?.type === "init") {
     load(m.module);
+    return;
+  }
+  if (m?.type === "helper") {
+    // A port to a helper Worker: its replies settle the asks of buildKernelInParts.
+    const helper = { port: m.port, pending: new Map() };
+    m.port.onmessage = (e) => {
+      const resolve = helper.pending.get(e.data?.rid);
+      helper.pending.delete(e.data?.rid);
+      resolve?.(e.data?.part instanceof Float64Array ? e.data.part : null);
+    };
+    helpers.push(helper);
+    return;
+  }
+  if (m?.type === "serve") {
+    // This Worker is a helper: build the kernel parts asked on the port, one after another.
+    let serving = Promise.resolve();
+    m.port.onmessage = (e) => {
+      const ask = e.data;
+      serving = serving.then(async () => {
+        try {
+          await (ready ?? load(WASM_URL));
+          const part = movingKernelPart(ask.key, ask.start, ask.end, null);
+          m.port.postMessage(msg.kernelPartDone(ask.rid, part), [part.buffer]);
+        } catch (err) {
+          m.port.postMessage(msg.kernelPartDone(ask.rid, null, msg.messageOf(err)));
+        }
+      });
+    };
     return;
   }
   if (m?.type !== "run") {

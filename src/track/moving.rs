@@ -623,22 +623,9 @@ fn accumulate_positions(
             let at = key.track.at(f);
             let table = at.floquet(max_offset);
             max_samples = max_samples.max(table.samples());
-            for (sidx, r) in rcv.iter_mut().enumerate() {
-                let c = at.partial_coefficients(sidx as f64 * l / steps as f64);
-                *r = std::array::from_fn(|p| -at.ks * c[p]);
-            }
-            for j in 0..span {
-                let e = C::new(ph_re[j], ph_im[j]);
-                for p in 0..4 {
-                    let v = rcv[j % steps][p] * e;
-                    pj_re[p][j] = v.re;
-                    pj_im[p][j] = v.im;
-                }
-            }
+            receiver_waves(&at, &ph_re, &ph_im, &mut rcv, &mut pj_re, &mut pj_im);
             free_beam_along(&at, dx, lags, &mut free);
-            for m in 0..lags {
-                free_acc[m] += weight * (free[m].re * ph_re[m] - free[m].im * ph_im[m]);
-            }
+            add_free_beam(&mut free_acc, &free, weight, &ph_re, &ph_im);
             for q in qs.clone() {
                 let src = at.partial_coefficients(q as f64 * l / q_count as f64);
                 let probe_slot = probe.iter().position(|&p| p == q);
@@ -653,25 +640,7 @@ fn accumulate_positions(
                 // Positive lags, one bay segment at a time: within a segment the receiver bay
                 // (hence W) is fixed and the receiver steps run contiguously.
                 let turn = weight * C::new(ph_re[start], -ph_im[start]);
-                let acc_q = &mut acc[q - qs.start];
-                let mut m = 0usize;
-                while m < lags {
-                    let j = start + m;
-                    let (nx, s0) = (j / steps, j % steps);
-                    let len = (steps - s0).min(lags - m);
-                    let wq: [C; 4] = std::array::from_fn(|p| turn * w[(nx as i64 - lo) as usize][p]);
-                    let a = &mut acc_q[m..m + len];
-                    let pr: [&[f64]; 4] = std::array::from_fn(|p| &pj_re[p][j..j + len]);
-                    let pi: [&[f64]; 4] = std::array::from_fn(|p| &pj_im[p][j..j + len]);
-                    for t in 0..len {
-                        a[t] += wq[0].re * pr[0][t] - wq[0].im * pi[0][t] + wq[1].re * pr[1][t] - wq[1].im * pi[1][t]
-                            + wq[2].re * pr[2][t]
-                            - wq[2].im * pi[2][t]
-                            + wq[3].re * pr[3][t]
-                            - wq[3].im * pi[3][t];
-                    }
-                    m += len;
-                }
+                add_lags(&mut acc[q - qs.start], &w, lo, start, steps, turn, &pj_re, &pj_im);
                 if let Some(slot) = probe_slot {
                     for (k, a) in acc_neg[slot].iter_mut().enumerate() {
                         let jj = start as i64 - (k as i64 + 1);
@@ -706,7 +675,83 @@ fn accumulate_positions(
     Ok(PositionsPart { acc, lag0, negative, max_samples })
 }
 
+// The per-frequency and per-position pieces of `accumulate_positions` are functions of their own
+// (not inlined), called thousands of times per build: a WebAssembly engine runs a function's first
+// call in its baseline tier and optimises it only for later calls, so the hot loops must not sit
+// inside the one long call of the build (docs/theory.md §2.10).
+
+/// The receiver's partial-wave coefficients times −K_s at every step position of the bay (`rcv`), and
+/// those times the phase `e^{iωjΔt}` along the receiver steps j (`pj_re`, `pj_im`, per wave).
+#[inline(never)]
+fn receiver_waves(
+    at: &super::TrackAtFrequency,
+    ph_re: &[f64],
+    ph_im: &[f64],
+    rcv: &mut [[C; 4]],
+    pj_re: &mut [Vec<f64>],
+    pj_im: &mut [Vec<f64>],
+) {
+    let steps = rcv.len();
+    for (sidx, r) in rcv.iter_mut().enumerate() {
+        let c = at.partial_coefficients(sidx as f64 * at.l / steps as f64);
+        *r = std::array::from_fn(|p| -at.ks * c[p]);
+    }
+    for j in 0..ph_re.len() {
+        let e = C::new(ph_re[j], ph_im[j]);
+        for p in 0..4 {
+            let v = rcv[j % steps][p] * e;
+            pj_re[p][j] = v.re;
+            pj_im[p][j] = v.im;
+        }
+    }
+}
+
+/// The free beam's part of every lag, the same for all positions: `weight · Re(G∞(m) e^{iωmΔt})`.
+#[inline(never)]
+fn add_free_beam(free_acc: &mut [f64], free: &[C], weight: f64, ph_re: &[f64], ph_im: &[f64]) {
+    for m in 0..free_acc.len() {
+        free_acc[m] += weight * (free[m].re * ph_re[m] - free[m].im * ph_im[m]);
+    }
+}
+
+/// The positive lags of one position at one frequency, one bay segment at a time: within a segment
+/// the receiver bay (hence W) is fixed and the receiver steps run contiguously;
+/// `acc[m] += Re Σ_p W'_p P_p(start + m)`, `W'_p = turn · W_p(bay)`.
+#[inline(never)]
+#[allow(clippy::too_many_arguments)]
+fn add_lags(
+    acc_q: &mut [f64],
+    w: &[[C; 4]],
+    lo: i64,
+    start: usize,
+    steps: usize,
+    turn: C,
+    pj_re: &[Vec<f64>],
+    pj_im: &[Vec<f64>],
+) {
+    let lags = acc_q.len();
+    let mut m = 0usize;
+    while m < lags {
+        let j = start + m;
+        let (nx, s0) = (j / steps, j % steps);
+        let len = (steps - s0).min(lags - m);
+        let wq: [C; 4] = std::array::from_fn(|p| turn * w[(nx as i64 - lo) as usize][p]);
+        let a = &mut acc_q[m..m + len];
+        let pr: [&[f64]; 4] = std::array::from_fn(|p| &pj_re[p][j..j + len]);
+        let pi: [&[f64]; 4] = std::array::from_fn(|p| &pj_im[p][j..j + len]);
+        for t in 0..len {
+            a[t] += wq[0].re * pr[0][t] - wq[0].im * pi[0][t] + wq[1].re * pr[1][t] - wq[1].im * pi[1][t]
+                + wq[2].re * pr[2][t]
+                - wq[2].im * pi[2][t]
+                + wq[3].re * pr[3][t]
+                - wq[3].im * pi[3][t];
+        }
+        m += len;
+    }
+}
+
 /// Multiply each phase `re + i·im` by its step.
+#[inline(never)]
 fn advance(re: &mut [f64], im: &mut [f64], step_re: &[f64], step_im: &[f64]) {
     for k in 0..re.len() {
         let (r, i) = (re[k], im[k]);
@@ -753,6 +798,12 @@ impl Lag0Tail {
             && self.time_step_s == key.time_step_s
             && self.positions_per_bay == key.positions_per_bay
             && self.frequency_step_hz == key.effective_frequency_step_hz()
+    }
+
+    /// The tail a table of `key` needs (the page computes it on one Worker while others build the
+    /// positions, [`MovingIrfTable::from_parts`]).
+    pub fn for_key(key: &MovingIrfKey) -> Lag0Tail {
+        Self::compute(key, key.effective_frequency_step_hz())
     }
 
     fn compute(key: &MovingIrfKey, df_main: f64) -> Lag0Tail {

@@ -78,11 +78,17 @@ test("the default run: every chart drawn, headline numbers shown, page responsiv
   const drawMs = draws.reduce((a, d) => a + d.ms, 0);
   const maxDraw = draws.reduce((a, d) => (d.ms > a.ms ? d : a), { ms: 0 });
   const tm = st.timings;
+  // The moving kernel was built in parts by the compute Worker and its helpers (one per further
+  // core, at most 3: www/runner.js KERNEL_HELPERS); that the result is the same as one Worker's is
+  // tests/wasm.rs's check.
+  const cores = await page.evaluate(() => navigator.hardwareConcurrency || 1);
+  assert.equal(tm.kernel_workers, cores >= 2 ? Math.min(4, cores) : 0, `kernel Workers on ${cores} cores`);
   const fmt = (v) => `${Number(v ?? NaN).toFixed(0)} ms`;
   const report = [
     `page load to result ${loadToResult} ms`,
     `main wasm load ${fmt(tm.main_wasm_load_ms)}`,
     `worker wasm load ${fmt(tm.worker_wasm_load_ms)}`,
+    `moving kernel in parts on ${tm.kernel_workers} Workers ${fmt(tm.kernel_parts_ms)}`,
     `track report ${fmt(tm.track_ms)} (moving IRF ${(tm.track_stages_s.moving_irf * 1e3).toFixed(0)} ms, ESD1 ${(tm.track_stages_s.esd1 * 1e3).toFixed(0)} ms)`,
     `simulation ${fmt(tm.simulation_ms)} (time stepping ${(tm.simulation_stages_s.time_stepping * 1e3).toFixed(0)} ms)`,
     `run ${fmt(tm.run_ms)}`,

@@ -53,7 +53,7 @@ test("a first run: every part computed, the timings kept", () => {
   assert.equal(state.job, "run");
   assert.deepEqual(state.pending, { params, parts: ["track", "wheel", "simulation"] });
   Object.assign(state.pending, { track: report("track"), wheel: report("wheel"), simulation: report("simulation") });
-  const timings = { wasm_load_ms: 80, track_ms: 500, wheel_ms: 5, simulation_ms: 700, compute_ms: 1205 };
+  const timings = { wasm_load_ms: 80, kernel_workers: 2, kernel_parts_ms: 300, track_ms: 500, wheel_ms: 5, simulation_ms: 700, compute_ms: 1205 };
   const parts = completeRun(params, timings, 1300);
   assert.deepEqual(parts, ["track", "wheel", "simulation"]);
   assert.equal(state.pending, null);
@@ -69,6 +69,8 @@ test("a first run: every part computed, the timings kept", () => {
   });
   assert.deepEqual(state.timings, {
     worker_wasm_load_ms: 80,
+    kernel_workers: 2,
+    kernel_parts_ms: 300,
     track_ms: 500,
     wheel_ms: 5,
     simulation_ms: 700,
