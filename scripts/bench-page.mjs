@@ -6,6 +6,7 @@
 //   pad change      pad stiffness changed, Run → all charts updated (the track is rebuilt)
 //   live slider     the roughness-offset slider dragged for 3 s at one move per frame:
 //                   headline updates per second, and the longest main-thread task meanwhile
+//   sweep           8 pad stiffnesses 100 … 2000 MN/m on the page's Workers, and the CLI's sweep
 //
 // plus the Worker's own compute times, and, for scale, the native CLI's cold default `simulate` when a
 // release build is there (target/release/rollnoise). (Not a ratio: the page's first run splits the
@@ -16,7 +17,7 @@
 import { execFileSync } from "node:child_process";
 import { existsSync } from "node:fs";
 import { join } from "node:path";
-import { open, settled, ROOT } from "../tests/e2e/helpers.mjs";
+import { open, settled, showTab, ROOT } from "../tests/e2e/helpers.mjs";
 
 const REPEAT = Math.max(1, Number(process.argv[2] ?? 5));
 const median = (xs) => {
@@ -78,7 +79,9 @@ for (let i = 0; i < Math.min(REPEAT, 3); i++) {
     const t0 = performance.now();
     let k = 0;
     while (performance.now() - t0 < 3000) {
-      s.value = String(450 + (k++ % 150));
+      // 23 positions a frame (more than the field's step of 1 dB), so that every frame asks for a
+      // new value: the count is then the page's rate, not the drag's.
+      s.value = String(300 + ((23 * k++) % 400));
       s.dispatchEvent(new Event("input", { bubbles: true }));
       await new Promise((r) => requestAnimationFrame(r));
     }
@@ -92,6 +95,17 @@ for (let i = 0; i < Math.min(REPEAT, 3); i++) {
 }
 await settled(page);
 
+// The sweep of 8 pad stiffnesses (100 … 2000 MN/m, the CLI's `rollnoise bench` sweep), once.
+await showTab(page, "sweep");
+await page.selectOption("#sweep-key", "support.pad_stiffness_n_m");
+await page.fill("#sweep-lo", "100");
+await page.fill("#sweep-hi", "2000");
+await page.fill("#sweep-n", "8");
+const tSweep = await page.evaluate(() => performance.now());
+await page.click("#sweep-run");
+await page.waitForFunction(() => /Sweep done/.test(document.getElementById("sweep-status").textContent), null, { timeout: 300_000 });
+const sweepMs = (await page.evaluate(() => performance.now())) - tSweep;
+
 const lines = [
   `rollnoise page benchmark: headless Chromium, ${REPEAT} repetitions (medians)`,
   row("first run: load → all charts", first),
@@ -102,6 +116,7 @@ const lines = [
   row("pad-stiffness change: Run → charts", pad),
   row("live slider: headline updates", rates, "/s"),
   row("live slider: longest main-thread task", longest),
+  row("sweep of 8 pad stiffnesses on the page", [sweepMs]),
 ];
 
 // The native CLI on the same default run, if a release build is there.
@@ -113,6 +128,11 @@ if (existsSync(cli)) {
     totals.push(out.timings_s.total * 1000);
   }
   lines.push(row("native CLI: default simulate, cold (kernels, ESD1, loop)", totals));
+  const t = Date.now();
+  execFileSync(cli, ["sweep", "--set-range", "support.pad_stiffness_n_m=1e8:2e9:8"], { maxBuffer: 1 << 28 });
+  const cliSweep = Date.now() - t;
+  lines.push(row("native CLI: the same sweep", [cliSweep]));
+  lines.push(`page sweep / CLI sweep                       ${(sweepMs / cliSweep).toFixed(2).padStart(8)}`);
 } else {
   lines.push("(no target/release/rollnoise: `cargo build --release` for the browser/native ratio)");
 }

@@ -52,6 +52,23 @@ pub fn integrate_gauss_legendre_8(f: impl Fn(f64) -> f64, a: f64, b: f64) -> f64
     h * X.iter().zip(&W).map(|(x, w)| w * (f(c - h * x) + f(c + h * x))).sum::<f64>()
 }
 
+/// `Σ a_i b_i` over the common length, in eight interleaved partial sums (so that the compiler keeps
+/// them in vector registers: one sequential sum waits a floating-point add latency per term), added
+/// pairwise at the end. Differs from the sequential sum by rounding only.
+pub fn dot(a: &[f64], b: &[f64]) -> f64 {
+    let n = a.len().min(b.len());
+    let (a, b) = (&a[..n], &b[..n]);
+    let mut acc = [0.0f64; 8];
+    let (ca, cb) = (a.chunks_exact(8), b.chunks_exact(8));
+    let tail: f64 = ca.remainder().iter().zip(cb.remainder()).map(|(x, y)| x * y).sum();
+    for (x, y) in ca.zip(cb) {
+        for i in 0..8 {
+            acc[i] += x[i] * y[i];
+        }
+    }
+    ((acc[0] + acc[4]) + (acc[1] + acc[5])) + ((acc[2] + acc[6]) + (acc[3] + acc[7])) + tail
+}
+
 /// `e^z − 1` without the cancellation of `exp(z) − 1` for small |z|:
 /// `expm1(x) cos y − 2 sin²(y/2) + i eˣ sin y` for `z = x + iy`.
 pub fn expm1(z: num_complex::Complex64) -> num_complex::Complex64 {
@@ -101,6 +118,18 @@ mod tests {
             let want = if p % 2 == 1 { 0.0 } else { 2.0 / (p as f64 + 1.0) };
             assert!((got - want).abs() < 1e-13, "x^{p}: {got} vs {want}");
         }
+    }
+
+    #[test]
+    fn dot_equals_the_sequential_sum_to_rounding() {
+        for n in [0usize, 1, 7, 8, 9, 889, 1000] {
+            let a: Vec<f64> = (0..n).map(|i| ((i * 7919) % 101) as f64 / 50.0 - 1.0).collect();
+            let b: Vec<f64> = (0..n).map(|i| ((i * 104_729) % 97) as f64 / 40.0 - 1.2).collect();
+            let want: f64 = a.iter().zip(&b).map(|(x, y)| x * y).sum();
+            let scale: f64 = a.iter().zip(&b).map(|(x, y)| (x * y).abs()).sum::<f64>().max(1.0);
+            assert!((dot(&a, &b) - want).abs() <= 1e-14 * scale, "n = {n}");
+        }
+        assert_eq!(dot(&[1.0, 2.0, 3.0], &[4.0, 5.0]), 14.0, "the common length");
     }
 
     #[test]

@@ -176,7 +176,7 @@ pub fn run(
     let history = |force: &[f64], c: usize| -> f64 {
         let n = force.len();
         let row = &kernel.rows[c];
-        row.iter().zip(&force[n - row.len()..]).map(|(a, b)| a * b).sum()
+        crate::numerics::dot(row, &force[n - row.len()..])
     };
 
     // Static equilibrium: rail under the rolling static load, Hertz compression under P, elastic
