@@ -31,14 +31,23 @@ const b = await open();
 const { page } = b;
 const state = (expr) => page.evaluate(`(() => { const s = window.rollnoise.state; return ${expr}; })()`);
 
-/** Change field `id` to `value`, press Run, and time it to every chart drawn (ms). */
+/**
+ * Change field `id` to `value`, press Run, and time it to every visible chart drawn (ms), timed in
+ * the page (the end is seen at the first animation frame after it, not at a test driver's poll).
+ */
 async function whatIf(id, value) {
   await page.fill(id, String(value));
-  const t0 = await page.evaluate(() => performance.now());
-  await page.click("#run");
-  await page.waitForFunction(() => window.rollnoise.state.job !== null, null, { timeout: 5000 });
+  const ms = await page.evaluate(async () => {
+    const r = window.rollnoise;
+    const frame = () => new Promise((resolve) => requestAnimationFrame(resolve));
+    const t0 = performance.now();
+    document.getElementById("run").click();
+    while (r.state.job === null && r.state.status !== "running") await frame();
+    while (!(r.state.job === null && r.scheduler.idle)) await frame();
+    return performance.now() - t0;
+  });
   await settled(page);
-  return (await page.evaluate(() => performance.now())) - t0;
+  return ms;
 }
 
 const first = [];
