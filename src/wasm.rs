@@ -428,7 +428,8 @@ pub mod js {
 
         /// The moving kernel a run of `params` would build first here, for building it in parts
         /// on several Workers: `{key, positions}` (`key` an opaque object to pass back, `positions`
-        /// the load positions to split), or null if the kernel tables are cached.
+        /// the load positions to split), or null if the kernel tables are cached (or the run is
+        /// above the browser's cost budget, which its run then refuses).
         #[wasm_bindgen(js_name = kernelRequest)]
         pub fn kernel_request(&self, params: JsValue) -> Result<JsValue, JsValue> {
             let p = params_from_js("kernelRequest", &params)?;

@@ -162,9 +162,12 @@ impl Workspace {
     /// The key of the moving kernel that a run of `params` (valid) would build first here, or `None`
     /// if its kernel tables are cached. The page builds that kernel in parts on several Workers
     /// ([`MovingIrfTable::build_part`]) and offers it ([`Workspace::offer_moving_table`]).
+    /// A run above the platform's cost budget gets `None` too: its run refuses it before any work
+    /// ([`crate::cost`]), and no part of its kernel should be built meanwhile.
     pub fn moving_key_to_build(&self, params: &Params) -> Option<MovingIrfKey> {
         let wanted = tables_key(params);
-        (self.requested.as_ref() != Some(&wanted) || self.moving.is_none()).then_some(wanted.0)
+        let affordable = crate::cost::estimate_grid(params, &params.grid(), crate::cost::Budget::this_platform()).ok;
+        (affordable && (self.requested.as_ref() != Some(&wanted) || self.moving.is_none())).then_some(wanted.0)
     }
 
     /// Hold `table`, built elsewhere for [`Workspace::moving_key_to_build`], for the next

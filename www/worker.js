@@ -112,7 +112,10 @@ async function handleRun({ id, params, parts, grid }) {
         postMessage(msg.progress(id, kernelPart, stage, (weight * Math.min(1, Math.max(0, fraction))) / total)),
       );
     } catch (e) {
-      throw Object.assign(new Error(msg.messageOf(e)), { part: kernelPart, fatal: fatal(e), detail: null });
+      // A trap leaves this instance unusable; anything else only means the kernel is not built in
+      // parts: the run builds it whole (and reports whatever is wrong with the run itself).
+      if (fatal(e)) throw Object.assign(new Error(msg.messageOf(e)), { part: kernelPart, fatal: true, detail: null });
+      timings.kernel_workers = 0;
     }
     if (timings.kernel_workers) timings.kernel_parts_ms = performance.now() - t;
   }

@@ -225,6 +225,12 @@ fn a_kernel_built_in_parts_is_the_kernel_built_whole() {
     let (got, _) = rollnoise::pipeline::simulate(&q, &mut offered, &mut |_, _| true).unwrap();
     assert_eq!(serde_json::to_string(&got).unwrap(), serde_json::to_string(&want).unwrap());
     assert_eq!(offered.moving_key_to_build(&q), None, "cached after the run");
+    // A run above the cost budget gets no key: it is refused before any part is built.
+    let mut costly = q.clone();
+    costly.simulation.irf_length_s = Some(0.5);
+    costly.simulation.irf_frequency_step_hz = Some(0.5);
+    assert!(!rollnoise::cost::estimate_run(&costly, rollnoise::cost::Budget::this_platform()).ok);
+    assert_eq!(Workspace::new().moving_key_to_build(&costly), None);
     // It is the offered table that the run uses: a doctored one changes the result.
     let mut doctored = table;
     doctored.weights.iter_mut().flatten().for_each(|w| *w *= 1.01);
