@@ -76,6 +76,21 @@ export const run = (id, params, parts, grid = TRACK_GRID) => ({ type: "run", id,
 export const progress = (id, part, stage, fraction) => ({ type: "progress", id, part, stage, fraction });
 export const part = (id, name, report, ms) => ({ type: "part", id, part: name, report, ms });
 export const done = (id, timings) => ({ type: "done", id, timings });
+/**
+ * The load positions `0 … n − 1` of a moving kernel cut into contiguous [start, end) shares for a
+ * compute Worker and `helpers` helper Workers: the first, the compute Worker's, smaller by the lag-0
+ * tail it also computes (worth about n/3 positions); no empty share for a helper.
+ */
+export function kernelShares(n, helpers) {
+  const h = Math.max(0, Math.min(helpers, n));
+  const tail = n / 3;
+  const own = Math.max(0, Math.min(n, Math.round((n + tail) / (h + 1) - tail)));
+  const rest = n - own;
+  const out = [[0, own]];
+  for (let i = 0; i < h; i++) out.push([own + Math.floor((i * rest) / h), own + Math.floor(((i + 1) * rest) / h)]);
+  return out.filter(([a, b], i) => i === 0 || b > a);
+}
+
 export const kernelPart = (rid, key, start, end) => ({ type: "kernel-part", rid, key, start, end });
 export const kernelPartDone = (rid, part, message = null) => ({ type: "kernel-part-done", rid, part, message });
 export const error = (id, part, message, fatal = false, detail = null) => ({ type: "error", id, part, message: String(message), fatal, detail });

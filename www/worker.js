@@ -50,32 +50,20 @@ function askHelper(helper, key, start, end) {
 }
 
 /**
- * The load positions `0 … n − 1` cut into contiguous [start, end) ranges: the first (this Worker's,
- * which also computes the lag-0 tail, worth about n/3 positions) smaller, the rest for `helpers`.
- */
-function shares(n, helpers) {
-  const tail = n / 3;
-  const own = Math.max(0, Math.min(n, Math.round((n + tail) / (helpers + 1) - tail)));
-  const rest = n - own;
-  const out = [[0, own]];
-  for (let i = 0; i < helpers; i++) out.push([own + Math.floor((i * rest) / helpers), own + Math.floor(((i + 1) * rest) / helpers)]);
-  return out;
-}
-
-/**
  * If this Worker has helpers and the run needs a new moving kernel, build it in parts: the load
  * positions split over the helpers and this Worker, which also computes the lag-0 tail
  * (src/track/moving.rs build_part, from_parts; the table put together is bit-identical to one built
  * here whole). A helper that has not answered when this Worker's share and a grace period are over
- * is not waited for: its part is computed here. Returns the number of Workers that built the kernel
- * (0: not built in parts).
+ * is not waited for (its part is computed here) and not asked again. Returns the number of Workers
+ * that built the kernel (0: not built in parts).
  */
 async function buildKernelInParts(params, report) {
   if (!helpers.length) return 0;
   const request = workspace.kernelRequest(params);
   if (!request) return 0;
-  const ranges = shares(request.positions, Math.min(helpers.length, request.positions)).filter(([a, b]) => b > a || a === 0);
-  const asked = ranges.slice(1).map(([a, b], i) => askHelper(helpers[i], request.key, a, b));
+  const ranges = msg.kernelShares(request.positions, helpers.length);
+  const working = helpers.slice(0, ranges.length - 1);
+  const asked = ranges.slice(1).map(([a, b], i) => askHelper(working[i], request.key, a, b));
   const t = performance.now();
   const stage = "moving impulse response (in parts)";
   report(stage, 0);
@@ -85,9 +73,13 @@ async function buildKernelInParts(params, report) {
   report(stage, 0.6);
   const grace = Math.max(2000, 3 * (performance.now() - t));
   for (const [i, reply] of asked.entries()) {
-    const timeout = new Promise((resolve) => setTimeout(() => resolve(null), grace));
+    let timer;
+    const timeout = new Promise((resolve) => (timer = setTimeout(() => resolve("late"), grace)));
     const part = await Promise.race([reply, timeout]);
-    parts.push(part ?? movingKernelPart(request.key, ranges[i + 1][0], ranges[i + 1][1], null));
+    clearTimeout(timer);
+    // A helper that did not answer in time is not asked again (it stopped, or is stuck).
+    if (part === "late" && helpers.includes(working[i])) helpers.splice(helpers.indexOf(working[i]), 1);
+    parts.push(part instanceof Float64Array ? part : movingKernelPart(request.key, ranges[i + 1][0], ranges[i + 1][1], null));
   }
   workspace.offerMovingKernel(request.key, parts, tail);
   return ranges.length;

@@ -184,6 +184,28 @@ test("optional grid fields: empty means automatic, a value overrides, in the for
   assert.deepEqual(b.problems, [], "no console errors");
 });
 
+test("a kernel helper that stopped does not hold a run up: its share is built by the compute Worker, to the same result", async (t) => {
+  await page.goto(`${b.server.url}?${SHORT}`);
+  await settled(page);
+  if ((await page.evaluate(() => window.rollnoise.runner.helpers.length)) === 0) {
+    t.skip("one core: no kernel helpers");
+    return;
+  }
+  // The helper stops without a word (as a crashed or killed Worker would), then a track change.
+  await page.evaluate(() => window.rollnoise.runner.helpers.forEach((h) => h.worker.terminate()));
+  await runs(page, async () => {
+    await page.fill("#f-support-pad_stiffness_n_m", "700");
+    await page.click("#run");
+  });
+  assert.equal(await current("s.current.timings.kernel_workers"), 1 + (await page.evaluate(() => window.rollnoise.runner.helpers.length)));
+  const lwa = await current("s.current.simulation.lwa_time_db");
+  // A clean page with live helpers: the same result, to the bit.
+  await page.goto(`${b.server.url}?${SHORT}&support.pad_stiffness_n_m=700000000`);
+  await settled(page);
+  assert.equal(await current("s.current.simulation.lwa_time_db"), lwa);
+  assert.deepEqual(b.problems, [], "no console errors");
+});
+
 test("a trapped compute Worker is replaced by a fresh one, with a message a person understands", async () => {
   await page.goto(`${b.server.url}?${SHORT}`);
   await settled(page);

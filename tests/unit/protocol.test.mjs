@@ -15,6 +15,30 @@ test("the parts, their progress weights and the track grid", () => {
   assert.throws(() => msg.PARTS.push("sweep"), TypeError);
 });
 
+test("kernel shares cover the load positions once, in order, the compute Worker's smaller", () => {
+  for (const [n, helpers] of [[32, 1], [32, 2], [32, 3], [8, 3], [2, 3], [1, 3], [32, 0]]) {
+    const shares = msg.kernelShares(n, helpers);
+    assert.equal(shares[0][0], 0, `${n}/${helpers}: starts at 0`);
+    assert.equal(shares.at(-1)[1], n, `${n}/${helpers}: ends at n`);
+    for (let i = 1; i < shares.length; i++) {
+      assert.equal(shares[i][0], shares[i - 1][1], `${n}/${helpers}: contiguous`);
+      assert.ok(shares[i][1] > shares[i][0], `${n}/${helpers}: no empty helper share`);
+    }
+    assert.ok(shares.length <= helpers + 1);
+    const helperSizes = shares.slice(1).map(([a, b]) => b - a);
+    if (helperSizes.length) assert.ok(shares[0][1] - shares[0][0] <= Math.min(...helperSizes), `${n}/${helpers}: ${JSON.stringify(shares)}`);
+  }
+  assert.deepEqual(msg.kernelShares(32, 1), [[0, 11], [11, 32]], "Table 1 on two Workers");
+  assert.deepEqual(msg.kernelShares(32, 0), [[0, 32]]);
+});
+
+test("kernel-part messages", () => {
+  assert.deepEqual(msg.kernelPart(3, { k: 1 }, 0, 8), { type: "kernel-part", rid: 3, key: { k: 1 }, start: 0, end: 8 });
+  const part = new Float64Array(2);
+  assert.deepEqual(msg.kernelPartDone(3, part), { type: "kernel-part-done", rid: 3, part, message: null });
+  assert.deepEqual(msg.kernelPartDone(4, null, "no"), { type: "kernel-part-done", rid: 4, part: null, message: "no" });
+});
+
 test("main → worker messages", () => {
   const module = { stand: "in" };
   assert.deepEqual(msg.init(module), { type: "init", module });
