@@ -1,4 +1,4 @@
-//! Stored outputs: the speed work on the kernel tables and the Floquet transforms (docs/theory.md
+//! Stored outputs: the speed work on the kernel tables, ESD1 and the rolling loop (docs/theory.md
 //! §2.10) must leave every result within 1e-6 dB of what the code gave before it.
 //! `tests/data/golden/*.json` hold the outputs of `rollnoise simulate` and `rollnoise track` at four
 //! operating points (Table 1; 100 km/h on 0.65 m; soft pads at 200 km/h with viscous damping; stiff
@@ -16,17 +16,21 @@
 //! = 1e-6 dB) on every other positive quantity (forces, ESD1, receptance magnitudes); on the moving
 //! IRF, whose values change sign, 2.3e-7 of its largest magnitude. In a band spectrum, a band's power
 //! may also differ by 1e-9 of the spectrum's strongest band (90 dB below it): the smooth rail's bands
-//! without a force harmonic sit at −180 … −215 dB re 1 N, round-off of a 99 dB(re 1 N) preload, and
+//! without a force harmonic sit at −180 … −215 dB re 1 N, round-off of a 99 dB (re 1 N) preload, and
 //! change by dB when a sum is reordered; and its bands above 2 kHz come from a position dependence of
 //! the kernel that is ~1e-5 of its mean, so that rounding of the kernel at 1e-14 moves them by ~1e-6
 //! dB (measured when the lag loop was reordered: 1.4e-6 dB at 1.25 kHz, 75 dB below the strongest
 //! band). The smooth rail's levels (`*smooth*`) take that allowance relative to the rough rail's
 //! counterpart (`lw_third_octave_time_db` for `lw_third_octave_smooth_db`, `lwa_time_db` for
-//! `lwa_smooth_db`, …): its response is a small perturbation of the static deflection, so its round-off
-//! scales with the track's response, not with its own level (stiff pads at 40 km/h: L_WA −2 dB(A),
-//! 94 dB below the rough rail's, moved by 1.8e-6 dB). Rounding differences of a changed summation order are ~1e-13 relative, so these bounds leave
-//! room only for rounding, not for a changed result. To regenerate after a deliberate change of results, run `make.py` and say why in
-//! the commit.
+//! `lwa_smooth_db`, …): its response is a small perturbation of the static deflection, so its
+//! round-off scales with the track's response, not with its own level (stiff pads at 40 km/h: L_WA
+//! −2 dB(A), 94 dB below the rough rail's, moved by 1.8e-6 dB). Rounding differences of a changed
+//! summation order are ~1e-13 relative, so these bounds leave room only for rounding, not for a
+//! changed result. They are not loose: a change of the Floquet tables' rounding (tried: the
+//! reciprocals `1/(z − z_p)` shared by the 16 pairs instead of a division per pair) moved the smooth
+//! rail's bands above 1.5 kHz by up to 3e-3 dB and its L_WA by 8e-4 dB, and failed here (the
+//! pole-subtracted integrand cancels to ~1e-8 near the unit circle). To regenerate after a
+//! deliberate change of results, run `make.py` and say why in the commit.
 
 use serde_json::Value;
 use std::process::Command;
