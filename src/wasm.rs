@@ -279,6 +279,13 @@ fn grid_from_js(func: &str, fmin_hz: &JsValue, fmax_hz: &JsValue, points: &JsVal
     Ok(log_grid(fmin, fmax, points))
 }
 
+/// The numbers of a Float64Array argument `name` of `func`; else an error saying it must be `what`.
+fn float64s(func: &str, name: &str, v: JsValue, what: &str) -> Result<Vec<f64>, JsError> {
+    v.dyn_into::<js_sys::Float64Array>()
+        .map(|a| a.to_vec())
+        .map_err(|_| JsError::new(&format!("{func}: {name} must be {what}")))
+}
+
 /// A moving-kernel key (`Workspace.kernelRequest`'s `key`) from JS.
 fn key_from_js(func: &str, v: &JsValue) -> Result<crate::track::moving::MovingIrfKey, JsError> {
     serde_json::from_value(json_of(func, "key", v)?)
@@ -447,36 +454,20 @@ pub mod js {
         #[wasm_bindgen(js_name = offerMovingKernel)]
         pub fn offer_moving_kernel(&self, key: JsValue, parts: js_sys::Array, tail: JsValue) -> Result<(), JsError> {
             let key = key_from_js("offerMovingKernel", &key)?;
+            let f = "offerMovingKernel";
             let tail = if tail.is_null() || tail.is_undefined() {
                 None
             } else {
-                let weights = tail
-                    .dyn_into::<js_sys::Float64Array>()
-                    .map_err(|_| {
-                        JsError::new("offerMovingKernel: tail must be null or the Float64Array of movingKernelTail")
-                    })?
-                    .to_vec();
-                if weights.len() != key.positions_per_bay {
-                    return Err(JsError::new("offerMovingKernel: tail is not of this key (one weight per position)"));
-                }
-                Some(Lag0Tail {
-                    track: key.track.clone(),
-                    time_step_s: key.time_step_s,
-                    positions_per_bay: key.positions_per_bay,
-                    frequency_step_hz: key.effective_frequency_step_hz(),
-                    weights,
-                })
+                let weights = float64s(f, "tail", tail, "null or the Float64Array of movingKernelTail")?;
+                Some(Lag0Tail::from_weights(&key, weights).ok_or_else(|| {
+                    JsError::new("offerMovingKernel: tail is not of this key (one weight per position)")
+                })?)
             };
             let parts = parts
                 .iter()
                 .map(|p| {
-                    let flat = p
-                        .dyn_into::<js_sys::Float64Array>()
-                        .map_err(|_| {
-                            JsError::new("offerMovingKernel: parts must be Float64Arrays from movingKernelPart")
-                        })?
-                        .to_vec();
-                    KernelPart::from_flat(&flat).map_err(|e| JsError::new(&format!("offerMovingKernel: {e}")))
+                    let flat = float64s(f, "parts", p, "Float64Arrays from movingKernelPart")?;
+                    KernelPart::from_flat(&flat).map_err(|e| JsError::new(&format!("{f}: {e}")))
                 })
                 .collect::<Result<Vec<_>, _>>()?;
             let table = MovingIrfTable::from_parts(&key, parts, tail.as_ref())

@@ -24,11 +24,6 @@ type Mat4 = [[C; 4]; 4];
 /// Largest number of bays on each side of the load summed for ESD1.
 const MAX_BAYS: usize = 20_000;
 
-/// Local position `s0 ∈ [0, L)` of `x0` in its bay.
-fn split_bay(x0: f64, l: f64) -> f64 {
-    (x0 - (x0 / l).floor() * l).clamp(0.0, l)
-}
-
 /// `∫_a^b e^{βs} ds = e^{βa} (b − a) E(β(b − a))` with `E(z) = (e^z − 1)/z`, by its series for small
 /// |z| (where `e^z − 1` would cancel).
 fn integral_of_exp(beta: C, a: f64, b: f64) -> C {
@@ -62,7 +57,7 @@ impl TrackAtFrequency {
         };
         x0.iter()
             .map(|&x0| {
-                let s0 = split_bay(x0, l);
+                let (_, s0) = super::split_position(x0, l);
                 let src = self.partial_coefficients(s0);
                 let far = quadratic(&h, &src, &src);
                 // The load's bay: A = σᵀT(0) plus the free beam, `c_j e^{−κ_j |s − s0|}`, which is

@@ -271,6 +271,13 @@ impl TrackAtFrequency {
     }
 }
 
+/// Bay index and local position of x (m) on supports L (m) apart: `x = n L + s`, 0 ≤ s < L.
+pub(crate) fn split_position(x: f64, l: f64) -> (i64, f64) {
+    let n = (x / l).floor();
+    let s = (x - n * l).clamp(0.0, l);
+    (n as i64, s)
+}
+
 /// `γ` with `cosh γ = c` and `Re γ ≥ 0`, computed without cancellation: `e^{γ} = c ± √(c²−1)`
 /// (the root of larger modulus).
 fn cosh_inverse_decaying(c: C) -> C {
@@ -403,10 +410,7 @@ impl FloquetTable {
 
     /// Split a position x (m) into bay index and local position `x = n L + s`, 0 ≤ s < L.
     pub fn split(&self, x: f64) -> (i64, f64) {
-        let l = self.at.l;
-        let n = (x / l).floor();
-        let s = (x - n * l).clamp(0.0, l);
-        (n as i64, s)
+        split_position(x, self.at.l)
     }
 
     /// Stationary Green's function (receptance) `G(x|x0)` (m/N): displacement at x (m) for a unit

@@ -162,11 +162,7 @@ impl MovingIrfTable {
         progress: &mut dyn FnMut(f64) -> bool,
     ) -> Result<MovingIrfTable, Error> {
         check_key(key)?;
-        let df = key.effective_frequency_step_hz();
-        let tail_of = || match tail {
-            Some(t) if t.fits(key) => t.clone(),
-            _ => Lag0Tail::compute(key, df),
-        };
+        let tail_of = || Lag0Tail::given_or_computed(tail, key);
         if key.speed_m_s == 0.0 {
             return Self::build_stationary(key, tail_of(), progress);
         }
@@ -229,10 +225,7 @@ impl MovingIrfTable {
         if next != key.positions_per_bay || key.speed_m_s == 0.0 {
             return Err(Error::Setup(format!("kernel parts cover {next} of {} positions", key.positions_per_bay)));
         }
-        let tail = match tail {
-            Some(t) if t.fits(key) => t.clone(),
-            _ => Lag0Tail::compute(key, key.effective_frequency_step_hz()),
-        };
+        let tail = Lag0Tail::given_or_computed(tail, key);
         Self::assemble(key, parts.into_iter().map(|p| p.part).collect(), tail)
     }
 
@@ -800,13 +793,30 @@ impl Lag0Tail {
             && self.frequency_step_hz == key.effective_frequency_step_hz()
     }
 
+    /// `tail` if it is the one a table of `key` needs ([`Self::fits`]), else that one computed.
+    fn given_or_computed(tail: Option<&Lag0Tail>, key: &MovingIrfKey) -> Lag0Tail {
+        match tail {
+            Some(t) if t.fits(key) => t.clone(),
+            _ => Self::for_key(key),
+        }
+    }
+
+    /// The tail of `key` from its weights (one per position, as [`Self::for_key`] computed them on
+    /// another Worker), or `None` if there are not one per position.
+    pub fn from_weights(key: &MovingIrfKey, weights: Vec<f64>) -> Option<Lag0Tail> {
+        (weights.len() == key.positions_per_bay).then(|| Lag0Tail {
+            track: key.track.clone(),
+            time_step_s: key.time_step_s,
+            positions_per_bay: key.positions_per_bay,
+            frequency_step_hz: key.effective_frequency_step_hz(),
+            weights,
+        })
+    }
+
     /// The tail a table of `key` needs (the page computes it on one Worker while others build the
     /// positions, [`MovingIrfTable::from_parts`]).
     pub fn for_key(key: &MovingIrfKey) -> Lag0Tail {
-        Self::compute(key, key.effective_frequency_step_hz())
-    }
-
-    fn compute(key: &MovingIrfKey, df_main: f64) -> Lag0Tail {
+        let df_main = key.effective_frequency_step_hz();
         let dt = key.time_step_s;
         let fs = 1.0 / dt;
         let l = key.track.spacing_m();

@@ -142,6 +142,14 @@ fn hysteretic_kernel_reports_its_noncausal_energy() {
     assert!((0.01..0.06).contains(&e), "non-causal energy fraction {e}");
 }
 
+/// The key of `p`'s moving kernel shortened to 8 positions and 0.02 s, for quick tests.
+fn short_key(p: &Params) -> MovingIrfKey {
+    let mut key = MovingIrfKey::for_params(p);
+    key.positions_per_bay = 8;
+    key.lags = (0.02 / key.time_step_s) as usize;
+    key
+}
+
 /// The tables are split over threads by load position (moving kernel) and by frequency (stationary
 /// kernel, ESD1), and put together in a fixed order (src/parallel.rs): one thread and three threads
 /// give bit-identical tables, and a stationary kernel that takes the moving kernel's lag-0 tail equals
@@ -150,9 +158,7 @@ fn hysteretic_kernel_reports_its_noncausal_energy() {
 fn tables_are_bit_identical_for_any_number_of_threads_and_with_a_shared_tail() {
     use rollnoise::parallel::with_threads;
     let p = Params::default();
-    let mut key = MovingIrfKey::for_params(&p);
-    key.positions_per_bay = 8;
-    key.lags = (0.02 / key.time_step_s) as usize;
+    let key = short_key(&p);
     let one = with_threads(1, || build(&key));
     let three = with_threads(3, || build(&key));
     assert_eq!(one.weights, three.weights);
@@ -184,9 +190,7 @@ fn tables_are_bit_identical_for_any_number_of_threads_and_with_a_shared_tail() {
 fn a_kernel_built_in_parts_is_the_kernel_built_whole() {
     use rollnoise::track::moving::KernelPart;
     let p = Params::default();
-    let mut key = MovingIrfKey::for_params(&p);
-    key.positions_per_bay = 8;
-    key.lags = (0.02 / key.time_step_s) as usize;
+    let key = short_key(&p);
     let whole = build(&key);
     for cuts in [vec![0, 8], vec![0, 3, 8], vec![0, 1, 4, 5, 8]] {
         let mut parts: Vec<KernelPart> = cuts
