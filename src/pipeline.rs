@@ -45,14 +45,31 @@ pub struct SimulationTimings {
     pub total: f64,
 }
 
-/// A short excerpt of the time histories for plotting.
-#[derive(Clone, Debug, Serialize, Deserialize)]
+/// A short excerpt of the time histories for plotting and for the page's rolling animation: the
+/// first [`EXCERPT_S`] of the record, or [`EXCERPT_BAYS`] bays if that is longer (never more than the
+/// record). The smooth-rail and roughness histories were added later: a run saved before them loads
+/// with them empty.
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
 pub struct TimeExcerpt {
     pub time_s: Vec<f64>,
     pub force_n: Vec<f64>,
     pub rail_displacement_m: Vec<f64>,
     pub wheel_displacement_m: Vec<f64>,
+    /// Contact force of the smooth-rail run (N), same times.
+    #[serde(default)]
+    pub smooth_force_n: Vec<f64>,
+    /// Rail displacement under the wheel in the smooth-rail run (m, down positive).
+    #[serde(default)]
+    pub smooth_rail_displacement_m: Vec<f64>,
+    /// Roughness under the wheel of the rough-rail run (m).
+    #[serde(default)]
+    pub roughness_m: Vec<f64>,
 }
+
+/// Shortest excerpt (s).
+pub const EXCERPT_S: f64 = 0.05;
+/// Whole bays the excerpt covers at least (so that an animation can loop over whole bays).
+pub const EXCERPT_BAYS: usize = 2;
 
 /// What `rollnoise simulate` prints: the shared axes and run statistics, and one [`MechanismResult`]
 /// per mechanism (docs/theory.md §6.3). PSDs are one-sided Welch estimates (Hann, 50 % overlap, mean
@@ -732,7 +749,9 @@ fn assemble(
             tel_db: Tel.reported_by(m).then_some(Level(pass_by.map_or(f64::NAN, |l| l.tel_db))),
         })
     })?;
-    let excerpt_len = ((0.05 * fs) as usize).min(h.force_n.len());
+    let steps_per_bay = params.support.spacing_m / (params.speed_m_s * h.time_step_s);
+    let excerpt_len = ((EXCERPT_S * fs).max(EXCERPT_BAYS as f64 * steps_per_bay).round() as usize).min(h.force_n.len());
+    let cut = |v: &[f64]| v[..excerpt_len.min(v.len())].to_vec();
     Ok(SimulationReport {
         frequency_hz: freqs.clone(),
         roughness_psd_m2_per_hz: fd.roughness_psd_m2_per_hz,
@@ -769,9 +788,12 @@ fn assemble(
         warnings: Vec::new(),
         excerpt: TimeExcerpt {
             time_s: (0..excerpt_len).map(|k| k as f64 / fs).collect(),
-            force_n: h.force_n[..excerpt_len].to_vec(),
-            rail_displacement_m: h.rail_displacement_m[..excerpt_len].to_vec(),
-            wheel_displacement_m: h.wheel_displacement_m[..excerpt_len].to_vec(),
+            force_n: cut(&h.force_n),
+            rail_displacement_m: cut(&h.rail_displacement_m),
+            wheel_displacement_m: cut(&h.wheel_displacement_m),
+            smooth_force_n: cut(&hs.force_n),
+            smooth_rail_displacement_m: cut(&hs.rail_displacement_m),
+            roughness_m: cut(&h.roughness_m),
         },
     })
 }

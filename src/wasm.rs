@@ -547,6 +547,18 @@ pub mod js {
         Ok(to_js(&crate::wheel::Wheel::new(&p).report())?)
     }
 
+    /// The rail's deflection lines around the wheel for the rolling animation
+    /// (`track::deflection::DeflectionTable`, docs/theory.md §1.12): `positions` wheel positions per bay,
+    /// `points` offsets per bay (each 1 … 256).
+    #[wasm_bindgen(js_name = deflectionTable)]
+    pub fn deflection_table_js(params: JsValue, positions: usize, points: usize) -> Result<JsValue, JsValue> {
+        let p = params_from_js("deflectionTable", &params)?;
+        if !(1..=256).contains(&positions) || !(1..=256).contains(&points) {
+            return Err(JsError::new("deflectionTable: positions and points per bay must be 1 … 256").into());
+        }
+        Ok(to_js(&crate::track::deflection::DeflectionTable::new(&p, positions, points))?)
+    }
+
     /// Names of the charts of a kind (`track`, `simulation`, `wheel`), in page order.
     #[wasm_bindgen(js_name = chartNames)]
     pub fn chart_names(kind: JsValue) -> Result<Vec<String>, JsError> {
@@ -831,6 +843,6 @@ pub fn import_roughness(
 }
 
 pub use js::{
-    check_report, cost_estimate, defaults, line_chart_csv, moving_kernel_part, moving_kernel_tail, parts_to_recompute,
-    validate, wheel_report_js, Workspace,
+    check_report, cost_estimate, defaults, deflection_table_js, line_chart_csv, moving_kernel_part, moving_kernel_tail,
+    parts_to_recompute, validate, wheel_report_js, Workspace,
 };

@@ -202,6 +202,16 @@ pub fn simulation(r: &SimulationReport) -> Result<(), String> {
     c.along("excerpt.time_s", &e.time_s, "excerpt.force_n", &e.force_n);
     c.along("excerpt.time_s", &e.time_s, "excerpt.rail_displacement_m", &e.rail_displacement_m);
     c.along("excerpt.time_s", &e.time_s, "excerpt.wheel_displacement_m", &e.wheel_displacement_m);
+    // Added later: empty in a run saved before them.
+    for (name, v) in [
+        ("excerpt.smooth_force_n", &e.smooth_force_n),
+        ("excerpt.smooth_rail_displacement_m", &e.smooth_rail_displacement_m),
+        ("excerpt.roughness_m", &e.roughness_m),
+    ] {
+        if !v.is_empty() {
+            c.along("excerpt.time_s", &e.time_s, name, v);
+        }
+    }
     c.finite("sleeper_passing_hz", r.sleeper_passing_hz);
     c.finite("mean_force_n", r.mean_force_n);
     c.finish()

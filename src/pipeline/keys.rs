@@ -312,12 +312,7 @@ impl SimulationReport {
             pinned_pinned_hz: 0.0,
             grid: GridReport::default(),
             warnings: Vec::new(),
-            excerpt: TimeExcerpt {
-                time_s: Vec::new(),
-                force_n: Vec::new(),
-                rail_displacement_m: Vec::new(),
-                wheel_displacement_m: Vec::new(),
-            },
+            excerpt: TimeExcerpt::default(),
         }
     }
 }

@@ -39,6 +39,7 @@ use num_complex::Complex64;
 use std::f64::consts::PI;
 
 pub mod decay;
+pub mod deflection;
 pub mod energy;
 pub mod moving;
 pub mod report;

@@ -20,6 +20,7 @@ mod cli;
 mod cli_contract;
 mod cli_input;
 mod cost;
+mod deflection;
 mod export;
 mod measured_profile;
 mod moving_irf;
