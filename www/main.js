@@ -27,7 +27,7 @@ import { exportRun, importRun } from "./io.js";
 import { buildComponentMenus, chosen, withPreset, showProvenance } from "./components.js";
 import { buildRoughnessFile, showSummary } from "./roughfile.js";
 
-window.rollnoise = { state, wasm: W.current, get views() { return page.views; }, get scheduler() { return page.scheduler; }, get runner() { return page.runner; } };
+window.rollnoise = { state, wasm: W.current, get views() { return page.views; }, get scheduler() { return page.scheduler; }, get runner() { return page.runner; }, get animation() { return page.animation; } };
 
 // ---- Edits, presets, reset ----------------------------------------------------------------------
 /** After any edit: validate in place, mark changed fields and stale results, update the URL. */

@@ -170,6 +170,7 @@ export function showResults() {
   F.showAutoValues(state.current?.simulation?.grid);
   renderTables($("sound-tables"), state.current, cmp.run, cmp.name);
   $("wheel-provenance").textContent = state.current?.wheel?.provenance ?? "";
+  page.animation?.setRun(state.current);
   const { params } = readForm();
   markChanged(params);
   updateStale(checkForm().params ?? null);

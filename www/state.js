@@ -32,6 +32,7 @@ export const page = {
   scheduler: null, // charts.js Scheduler of `views`
   sweep: null, // sweep.js, if a tab has the sweep
   roughnessFile: null, // roughfile.js's {load(name, text, unit)} of the roughness file field
+  animation: null, // animation.js's controller of the rolling animation
 };
 
 /** When the page's Worker was busy: [{name, start, end}] (performance.now(); end null while busy). */

@@ -48,6 +48,16 @@ export const TABS = [
     charts: [["simulation", "sound_power", "Rail sound power"], ["simulation", "sound_components", "Rail and sleepers"]],
     tables: true,
   },
+  {
+    id: "rolling",
+    title: "Animation",
+    intro:
+      "The wheel rolling over the sleepers, slowed down. Above a sleeper the track is stiffest and the rail " +
+      "deflects least; at mid-span it gives most. The wheel rides over that varying stiffness at v/L, and the " +
+      "contact force follows: that is the parametric excitation, even on a smooth rail.",
+    charts: [],
+    animation: true,
+  },
   { id: "sweep", title: "Sweep", intro: "", charts: [], sweep: true },
 ];
 

@@ -12,6 +12,7 @@ import { state, page } from "./state.js";
 import { overBudget } from "./budget.js";
 import { checkForm, runFig7 } from "./run.js";
 import { comparisonOf } from "./compare.js";
+import { buildAnimation } from "./animation.js";
 
 /**
  * What a wasm chart of `kind` draws: the pending or current report, and as its reference (faint,
@@ -65,6 +66,7 @@ export function buildTabs() {
     if (tab.id === "force") grid.querySelector("#figure-fig7")?.append(fig7Controls());
     if (tab.tables) panel.append(el("div", { id: "sound-tables", className: "tables" }));
     if (tab.id === "wheel") panel.append(el("details", { className: "provenance" }, el("summary", {}, "Where the wheel modes come from"), el("p", { id: "wheel-provenance" })));
+    if (tab.animation) page.animation = buildAnimation(panel, $("mini-roll"));
     if (tab.sweep) {
       page.sweep = buildSweep(grid, { module: page.module, readBase: (mark) => { const c = checkForm({ mark }); return c.params ? { params: c.params } : { error: c.errors.map((e) => e.message).join("; ") }; }, onChange: () => page.scheduler?.schedule(), checkCost: overBudget });
       page.sweep.view.tab = tab.id;
@@ -92,6 +94,7 @@ export function selectTab(id, focus = false) {
     $(`panel-${t.id}`).hidden = !on;
   }
   if (focus) $(`tab-${id}`).focus();
+  if (id === "rolling") page.animation?.redraw();
   if (location.hash !== `#${id}`) history.replaceState(null, "", `${location.pathname}${location.search}#${id}`);
   page.scheduler?.schedule();
 }

@@ -106,6 +106,7 @@ export const drawLineChart = (...a) => call("drawLineChart", a);
 export const lineChartCsv = (...a) => call("lineChartCsv", a);
 export const checkReport = (...a) => call("checkReport", a);
 export const wheelReport = (...a) => call("wheelReport", a);
+export const deflectionTable = (...a) => call("deflectionTable", a);
 export const sweepRange = (...a) => call("sweepRange", a);
 export const costEstimate = (...a) => call("costEstimate", a);
 export const partsToRecompute = (...a) => call("partsToRecompute", a);
