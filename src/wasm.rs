@@ -316,6 +316,8 @@ pub mod js {
     #[derive(serde::Serialize)]
     struct Geometry {
         plot_px: [i32; 4],
+        /// The size of the chart's text in CSS px (`LineChart::font_css_px`).
+        font_css_px: f64,
         x_range: [f64; 2],
         y_range: [f64; 2],
         x_log: bool,
@@ -341,6 +343,8 @@ pub mod js {
                 canvas.height()
             )));
         }
+        let ratio = chart.ratio();
+        let font_css_px = chart.font_css_px(canvas.width() as f64 / ratio, canvas.height() as f64 / ratio);
         let backend = CanvasBackend::with_canvas_object(canvas).ok_or_else(|| JsError::new("no 2d canvas context"))?;
         let root = backend.into_drawing_area();
         let plot_px = line::draw(&root, chart).map_err(|e| JsError::new(&e.to_string()))?;
@@ -348,6 +352,7 @@ pub mod js {
         let ((x0, x1), (y0, y1)) = chart.ranges().unwrap_or(((1.0, 10.0), (0.0, 1.0)));
         Ok(Geometry {
             plot_px,
+            font_css_px,
             x_range: [x0, x1],
             y_range: [y0, y1],
             x_log: chart.x_log,
@@ -610,8 +615,9 @@ pub mod js {
     /// Draw chart `name` of a report of `kind` onto `canvas`; with `reference` (an earlier report of the
     /// same kind, or null) its curves are added faint and dashed, named "… (`reference_label`)"
     /// ("previous" if undefined: e.g. "baseline" for a pinned run); `pixel_ratio` (devicePixelRatio,
-    /// default 1) scales text and lines for HiDPI canvases. Returns `{caption, plot_px, x_range,
-    /// y_range, x_log, x_label, y_label}`.
+    /// default 1) scales text and lines for HiDPI canvases; `text_px` (the canvas' CSS font size,
+    /// or undefined) is the size the chart's text follows (`LineChart::text_px`). Returns
+    /// `{caption, plot_px, x_range, y_range, x_log, x_label, y_label}`.
     #[wasm_bindgen(js_name = drawChart)]
     pub fn draw_chart_js(
         canvas: JsValue,
@@ -621,6 +627,7 @@ pub mod js {
         reference: JsValue,
         pixel_ratio: JsValue,
         reference_label: JsValue,
+        text_px: JsValue,
     ) -> Result<JsValue, JsError> {
         let f = "drawChart";
         let canvas = arg_canvas(f, &canvas)?;
@@ -638,8 +645,16 @@ pub mod js {
                 &format!("a device pixel ratio from 0.1 to {max}, or undefined"),
             )?
         };
+        let text = if text_px.is_undefined() || text_px.is_null() {
+            0.0
+        } else {
+            let (lo, hi) = (*line::TEXT_PX_RANGE.start(), *line::TEXT_PX_RANGE.end());
+            let want = format!("the page's text size from {lo} to {hi} CSS px, or undefined");
+            arg_f64(f, "text_px", &text_px, lo, hi, &want)?
+        };
         let (mut chart, caption) = chart_of(f, &kind, &name, "report", &report)?;
         chart.pixel_ratio = ratio;
+        chart.text_px = text;
         if !reference.is_null() && !reference.is_undefined() {
             let (r, _) = chart_of(f, &kind, &name, "reference", &reference)?;
             let label = if reference_label.is_undefined() || reference_label.is_null() {
@@ -803,6 +818,7 @@ pub fn draw_chart_js(
         report,
         reference,
         pixel_ratio.map_or(JsValue::UNDEFINED, JsValue::from_f64),
+        JsValue::UNDEFINED,
         JsValue::UNDEFINED,
     )
 }

@@ -131,7 +131,13 @@ export class ChartView {
     return true;
   }
 
-  /** Whether the chart must be drawn again (data or size changed). */
+  /** The page's text size at the chart (CSS px): the chart's text follows it (zoom, projector mode). */
+  #textPx() {
+    const px = parseFloat(getComputedStyle(this.canvas).fontSize);
+    return Number.isFinite(px) ? Math.min(Math.max(px, 6), 48) : undefined;
+  }
+
+  /** Whether the chart must be drawn again (data, size or text size changed). */
   get dirty() {
     const data = this.source();
     const dpr = window.devicePixelRatio || 1;
@@ -139,7 +145,7 @@ export class ChartView {
     const h = Math.round(this.canvas.clientHeight * dpr);
     const [a, b, c] = this.#identity(data);
     const d = this.drawn;
-    return !d || d.a !== a || d.b !== b || d.c !== c || d.w !== w || d.h !== h;
+    return !d || d.a !== a || d.b !== b || d.c !== c || d.w !== w || d.h !== h || d.t !== this.#textPx();
   }
 
   #identity(data) {
@@ -152,7 +158,8 @@ export class ChartView {
     const t = performance.now();
     this.#size();
     const [a, b, c] = this.#identity(data);
-    this.drawn = { a, b, c, w: this.canvas.width, h: this.canvas.height };
+    const textPx = this.#textPx();
+    this.drawn = { a, b, c, w: this.canvas.width, h: this.canvas.height, t: textPx };
     this.series = null;
     if (!data) {
       this.canvas.getContext("2d").clearRect(0, 0, this.canvas.width, this.canvas.height);
@@ -163,10 +170,10 @@ export class ChartView {
     }
     let caption;
     if (this.kind === "js") {
-      this.info = drawLineChart(this.canvas, { ...data.chart, pixel_ratio: window.devicePixelRatio || 1 });
+      this.info = drawLineChart(this.canvas, { ...data.chart, pixel_ratio: window.devicePixelRatio || 1, text_px: textPx ?? 0 });
       caption = data.caption;
     } else {
-      this.info = drawChart(this.canvas, this.kind, this.name, data.report, data.reference ?? null, window.devicePixelRatio || 1, data.referenceLabel ?? undefined);
+      this.info = drawChart(this.canvas, this.kind, this.name, data.report, data.reference ?? null, window.devicePixelRatio || 1, data.referenceLabel ?? undefined, textPx);
       caption = this.info.caption;
     }
     this.caption.textContent = caption;

@@ -81,6 +81,28 @@ function applyPreset(preset) {
   applyParams(base, true);
 }
 
+// ---- Projector mode ------------------------------------------------------------------------------
+/** Larger text everywhere, charts included (they follow the page's font size), kept for next time. */
+function setProjector(on) {
+  document.documentElement.classList.toggle("projector", on);
+  $("projector").setAttribute("aria-pressed", String(on));
+  try {
+    localStorage.setItem("rollnoise.projector", on ? "1" : "0");
+  } catch {
+    // storage refused (a private window): the mode lasts as long as the page
+  }
+  page.scheduler?.schedule();
+  page.animation?.redraw();
+}
+
+function storedProjector() {
+  try {
+    return localStorage.getItem("rollnoise.projector") === "1";
+  } catch {
+    return false;
+  }
+}
+
 // ---- Start --------------------------------------------------------------------------------------
 /** Compile the wasm once (the Workers get the compiled module); any static server will do. */
 async function compileWasm(url) {
@@ -113,6 +135,8 @@ function warmUp() {
 
 async function main() {
   watchLongTasks();
+  setProjector(storedProjector());
+  $("projector").addEventListener("click", () => setProjector($("projector").getAttribute("aria-pressed") !== "true"));
   F.buildForm({ onPreset: applyPreset, onReset: () => applyParams(structuredClone(state.defaults), true) });
   buildComponentMenus(applyComponent);
   page.roughnessFile = buildRoughnessFile({ readParams: readForm, onImported: applyImport });

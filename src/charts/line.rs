@@ -82,7 +82,16 @@ pub struct LineChart {
     /// and margins scale with it so the chart reads the same. 0 means 1.
     #[serde(default)]
     pub pixel_ratio: f64,
+    /// The page's text size in CSS pixels (the canvas' computed `font-size`): the chart's text
+    /// follows it, so that it grows with the browser's zoom and with the page's projector mode, but
+    /// never beyond what the chart's size holds ([`LineChart::font_css_px`]). 0 (the default, and
+    /// the SVG of the command line) sizes the text from the chart's size alone.
+    #[serde(default)]
+    pub text_px: f64,
 }
+
+/// The range of [`LineChart::text_px`] (CSS px) other than 0.
+pub const TEXT_PX_RANGE: std::ops::RangeInclusive<f64> = 6.0..=48.0;
 
 /// Legend placement (JSON: `"auto"`, `"upper_right"`, …, `"below"`, `"right"`).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
@@ -218,6 +227,13 @@ impl LineChart {
         if !(ratio == 0.0 || (0.1..=MAX_PIXEL_RATIO).contains(&ratio)) {
             problems.push(format!("pixel_ratio = {ratio} must be from 0.1 to {MAX_PIXEL_RATIO} (0 or missing: 1)"));
         }
+        let text = chart.text_px;
+        if !(text == 0.0 || TEXT_PX_RANGE.contains(&text)) {
+            let (lo, hi) = (TEXT_PX_RANGE.start(), TEXT_PX_RANGE.end());
+            problems.push(format!(
+                "text_px = {text} must be from {lo} to {hi} CSS px (0 or missing: from the chart's size)"
+            ));
+        }
         if problems.is_empty() {
             Ok(chart)
         } else {
@@ -250,9 +266,7 @@ pub fn draw<DB: DrawingBackend>(
     };
     let (w, h) = area.dim_in_pixel();
     let ratio = chart.ratio();
-    // Text scales with the chart (in CSS pixels) but stays readable, and the y-axis title fits the
-    // height; then everything is scaled to device pixels.
-    let font = ((w as f64 / ratio / 50.0).min(h as f64 / ratio / 24.0).clamp(11.0, 20.0) * ratio) as u32;
+    let font = (chart.font_css_px(w as f64 / ratio, h as f64 / ratio) * ratio) as u32;
     let margin = (10.0 * ratio) as i32;
     let inner = titled(&area.margin(margin, margin, margin, margin), &chart.title, font + 2)?;
     let look = Look { font, ratio, x_area: font * 3, y_area: font * 5 };
@@ -341,8 +355,21 @@ fn titled<DB: DrawingBackend>(
 }
 
 impl LineChart {
+    /// The text size (CSS px) on a chart of `width` × `height` CSS px. With the page's
+    /// [`LineChart::text_px`]: that size, but at most a 28th of the width and a 16th of the height
+    /// (never below 11 px for either), so that the tick labels and the y-axis title fit. Without it:
+    /// a 50th of the width or a 24th of the height, 11 … 20 px. Text, then, scales with the chart
+    /// and stays readable.
+    pub fn font_css_px(&self, width: f64, height: f64) -> f64 {
+        if self.text_px > 0.0 {
+            self.text_px.min((width / 28.0).max(11.0)).min((height / 16.0).max(11.0))
+        } else {
+            (width / 50.0).min(height / 24.0).clamp(11.0, 20.0)
+        }
+    }
+
     /// Device pixels per CSS pixel, as drawn (0 means 1; kept to 0.5 … 4).
-    fn ratio(&self) -> f64 {
+    pub fn ratio(&self) -> f64 {
         if self.pixel_ratio > 0.0 {
             self.pixel_ratio.clamp(0.5, 4.0)
         } else {

@@ -24,8 +24,11 @@ const ARGS = [
   "--disable-sync",
 ];
 
-/** Server + browser + one page at 1280×720. `problems` collects console errors and failed requests. */
-export async function open({ width = 1280, height = 720 } = {}) {
+/**
+ * Server + browser + one page at 1280×720 (CSS px; `scale`: devicePixelRatio, 1.5 for 150 % browser
+ * zoom of a 1280×720 screen at 853×480). `problems` collects console errors and failed requests.
+ */
+export async function open({ width = 1280, height = 720, scale = 1 } = {}) {
   assert.ok(existsSync(join(ROOT, "www/pkg/rollnoise_bg.wasm")), "www/pkg missing: run scripts/build-wasm.sh first");
   assert.ok(existsSync(CHROMIUM), `no Chromium at ${CHROMIUM} (set CHROMIUM_PATH or run scripts/setup.sh)`);
   mkdirSync(TARGET, { recursive: true });
@@ -37,6 +40,7 @@ export async function open({ width = 1280, height = 720 } = {}) {
     headless: true,
     args: ARGS,
     viewport: { width, height },
+    deviceScaleFactor: scale,
     acceptDownloads: true,
   });
   const page = context.pages()[0] ?? (await context.newPage());

@@ -1,6 +1,8 @@
 // End-to-end test of the page's layouts: on a phone (390×844) the results come first, above the
 // form, with links between the two and the header's subtitle kept; a laptop at 150 % zoom (1280 px
-// wide, 853 CSS px) keeps the two columns; an empty chart says "Computing" while the first run goes.
+// wide, 853 CSS px) keeps the two columns, and its chart text is 1.5 times as many screen pixels;
+// the projector toggle makes the page's and the charts' text larger, and is kept for the next
+// visit; an empty chart says "Computing" while the first run goes.
 // It saves the phone layout to target/phone.png (docs/phone.png is made from it).
 
 import { test } from "node:test";
@@ -51,8 +53,39 @@ test("on a phone the results come first, the form below, with links between them
   }
 });
 
-test("a laptop at 150 % zoom keeps the form beside the results; the jump links are hidden", async () => {
-  const b = await open({ width: 853, height: 480 });
+/** The chart text size (CSS px) of the track receptance chart, as drawn. */
+const chartFont = (page) => page.evaluate(() => window.rollnoise.views.find((v) => v.id === "receptance").info.font_css_px);
+
+test("chart text follows the page: at 100 % zoom 15 px, in projector mode 20 px, kept for the next visit", async () => {
+  const b = await open({ width: 1280, height: 720 });
+  try {
+    const { page } = b;
+    await page.goto(`${b.server.url}?simulation.duration_s=0.1`);
+    const s = await settled(page);
+    assert.equal(s.status, "done", `${s.stage} ${s.error}`);
+    assert.equal(await chartFont(page), 15, "the page's 15 px");
+    assert.equal(await page.getAttribute("#projector", "aria-pressed"), "false");
+    await page.click("#projector");
+    await settled(page);
+    assert.equal(await page.getAttribute("#projector", "aria-pressed"), "true");
+    assert.equal(await chartFont(page), 20, "projector mode: 20 px");
+    const sizes = await page.evaluate(() => ({ root: getComputedStyle(document.documentElement).fontSize, form: getComputedStyle(document.getElementById("params")).fontSize }));
+    assert.deepEqual(sizes, { root: "20px", form: "18.6px" }, "the page's text grows too");
+    await page.reload();
+    await settled(page);
+    assert.equal(await page.getAttribute("#projector", "aria-pressed"), "true", "kept for the next visit");
+    assert.equal(await chartFont(page), 20);
+    await page.click("#projector");
+    await settled(page);
+    assert.equal(await chartFont(page), 15, "off again");
+    assert.deepEqual(b.problems, []);
+  } finally {
+    await b.close();
+  }
+});
+
+test("a laptop at 150 % zoom keeps the form beside the results, its chart text grows with the zoom; the jump links are hidden", async () => {
+  const b = await open({ width: 853, height: 480, scale: 1.5 });
   try {
     const { page } = b;
     await page.goto(`${b.server.url}?simulation.duration_s=0.1`);
@@ -62,6 +95,9 @@ test("a laptop at 150 % zoom keeps the form beside the results; the jump links a
     const form = await box(page, "#params");
     assert.ok(form.left < headline.left && Math.abs(form.top - headline.top) < 80, `two columns: ${JSON.stringify({ headline, form })}`);
     assert.equal((await box(page, ".results a.jump")).visible, false);
+    // 15 CSS px at devicePixelRatio 1.5: 22.5 screen pixels against 15 at 100 % zoom.
+    const font = await chartFont(page);
+    assert.ok(font * 1.5 >= 1.4 * 15, `the chart text grows with the zoom: ${font} CSS px at 1.5 device px each`);
     assert.deepEqual(b.problems, []);
   } finally {
     await b.close();

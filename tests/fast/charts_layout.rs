@@ -8,13 +8,21 @@
 //! the layout code, so that a renderer that places its legend badly fails here whatever it believes.
 //!
 //! The canvas sizes, from www/style.css (root font 15 px; `.plot canvas` is 100 % of its figure,
-//! `height: clamp(260px, 100vh − 23rem, 600px)`, a 1 px border, and www/charts.js sizes the bitmap to
+//! `height: clamp(300px, 100vh − 23rem, 600px)`, a 1 px border, and www/charts.js sizes the bitmap to
 //! the element's client box × devicePixelRatio):
 //! - 1280×720: the form column is 23rem = 345 px, `.results` pads 1rem each side and scrolls (a
 //!   15 px scroll bar): 1280 − 345 − 30 − 15 = 890 px, one column of charts (two need 2 × 38rem + 1rem);
 //!   height 720 − 345 = 375 px; less the border: 888 × 373.
 //! - 390×844 (below 900 px the page is one column): 390 − 30 = 360 px wide, 844 − 345 = 499 px
 //!   high; less the border: 358 × 497, at devicePixelRatio 1 and 3 (a phone's).
+//! - 1280×720 at 150 % browser zoom (853×480 CSS px, still two columns): 853 − 345 − 45 = 463 px
+//!   wide, the height's floor of 300 px; less the border: 461 × 298 at devicePixelRatio 1.5.
+//! - 1280×720 in projector mode (root font 20 px; the canvas `clamp(300px, 100vh − 12rem, 700px)`
+//!   high): the form column is 460 px, 1280 − 460 − 40 − 15 = 765 px wide, 720 − 240 = 480 px high:
+//!   763 × 478.
+//!
+//! The page gives every chart its text size (`text_px`, the canvas' CSS font size: 15 px, 20 in
+//! projector mode); the command line's SVG has none (0: from the chart's size alone).
 
 // Native only (the browser's own check of the boxes is the page test's).
 #![cfg(not(target_arch = "wasm32"))]
@@ -29,8 +37,15 @@ use rollnoise::workspace::Workspace;
 use serde_json::Value;
 use std::sync::OnceLock;
 
-/// (CSS width, CSS height, devicePixelRatio) of a chart's canvas.
-const CANVASES: [(u32, u32, f64); 3] = [(888, 373, 1.0), (358, 497, 1.0), (358, 497, 3.0)];
+/// (CSS width, CSS height, devicePixelRatio, the page's text size in CSS px) of a chart's canvas.
+const CANVASES: [(u32, u32, f64, f64); 6] = [
+    (888, 373, 1.0, 15.0),
+    (358, 497, 1.0, 15.0),
+    (358, 497, 3.0, 15.0),
+    (461, 298, 1.5, 15.0),
+    (763, 478, 1.0, 20.0),
+    (888, 373, 1.0, 0.0),
+];
 
 /// The operating points: name and the parameter change from Table 1.
 fn operating_points() -> Vec<(&'static str, Params)> {
@@ -410,9 +425,10 @@ fn charts_legends_cover_no_data_and_no_marker_label_at_the_page_sizes() {
     let mut checked = 0;
     for (what, chart) in charts() {
         let names = legend_names(&chart);
-        for (w, h, ratio) in CANVASES {
+        for (w, h, ratio, text_px) in CANVASES {
             let mut c = chart.clone();
             c.pixel_ratio = ratio;
+            c.text_px = text_px;
             let (pw, ph) = ((w as f64 * ratio).round() as u32, (h as f64 * ratio).round() as u32);
             let svg = to_svg(&c, pw, ph).unwrap();
             checked += 1;
@@ -420,14 +436,18 @@ fn charts_legends_cover_no_data_and_no_marker_label_at_the_page_sizes() {
             if let Some(dir) = std::env::var_os("ROLLNOISE_CHART_DUMP") {
                 let file: String = what.chars().map(|c| if c.is_ascii_alphanumeric() { c } else { '_' }).collect();
                 std::fs::create_dir_all(&dir).unwrap();
-                std::fs::write(std::path::Path::new(&dir).join(format!("{file}_{w}x{h}x{ratio}.svg")), &svg).unwrap();
+                std::fs::write(
+                    std::path::Path::new(&dir).join(format!("{file}_{w}x{h}x{ratio}_{text_px}px.svg")),
+                    &svg,
+                )
+                .unwrap();
             }
             for p in problems(&svg, pw as f64, ph as f64, &names, c.x_log) {
-                failures.push(format!("{what}, {w}×{h} at ratio {ratio}: {p}"));
+                failures.push(format!("{what}, {w}×{h} at ratio {ratio}, text {text_px} px: {p}"));
             }
         }
     }
-    assert!(checked >= 4 * 13 * 3, "only {checked} drawings");
+    assert!(checked >= 4 * 13 * CANVASES.len(), "only {checked} drawings");
     assert!(failures.is_empty(), "{} problems in {checked} drawings:\n{}", failures.len(), failures.join("\n"));
 }
 

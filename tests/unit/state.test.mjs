@@ -21,7 +21,7 @@ test("the initial state and the page's objects", async () => {
   assert.deepEqual([fresh.state.current, fresh.state.previous, fresh.state.pending, fresh.state.job], [null, null, null, null]);
   assert.equal(fresh.state.runs, 0);
   assert.equal(fresh.state.showReference, true);
-  assert.deepEqual(Object.keys(fresh.page), ["module", "runner", "views", "scheduler", "sweep", "roughnessFile"]);
+  assert.deepEqual(Object.keys(fresh.page), ["module", "runner", "views", "scheduler", "sweep", "roughnessFile", "animation"]);
   assert.deepEqual(fresh.page.views, []);
   assert.notEqual(fresh.state, state);
   assert.ok(Array.isArray(page.views));
