@@ -934,6 +934,26 @@ fn pixel_box<DB: DrawingBackend, C: plotters::coord::CoordTranslate>(a: &Drawing
     [x.start, y.start, x.end, y.end]
 }
 
+/// The font size and text of the y-axis title, which plotters centres on the plot's height
+/// `plot_y` (pixels from the canvas' top): at `font` if it fits between the canvas' top and the
+/// x-axis title `x_area` below the plot (0.62 em a character, generously), else smaller, down to
+/// 0.7 of `font`, and then cut with "…" (a short plot under a legend placed below it).
+fn y_title_fit(title: &str, font: u32, plot_y: (i32, i32), x_area: i32) -> (u32, String) {
+    let mid = 0.5 * f64::from(plot_y.0 + plot_y.1);
+    let room = 2.0 * mid.min(f64::from(plot_y.1 + x_area) - mid) - 4.0;
+    let chars = title.chars().count().max(1) as f64;
+    let wanted = room / (0.62 * chars);
+    let smallest = (0.7 * f64::from(font)).ceil();
+    if wanted >= f64::from(font) {
+        return (font, title.to_string());
+    }
+    if wanted >= smallest {
+        return (wanted.floor() as u32, title.to_string());
+    }
+    let keep = ((room / (0.62 * smallest)).floor() as usize).saturating_sub(1).max(1);
+    (smallest as u32, format!("{}…", title.chars().take(keep).collect::<String>().trim_end()))
+}
+
 fn body<'a, DB: DrawingBackend + 'a, X, Y>(
     ctx: &mut ChartContext<'a, DB, Cartesian2d<X, Y>>,
     chart: &LineChart,
@@ -950,13 +970,17 @@ where
     let log = chart.x_log;
     let x_fmt = move |x: &f64| if log { log_label(*x) } else { linear_label(*x, x_step) };
     let y_fmt = move |y: &f64| linear_label(*y, y_step);
+    let (desc_font, y_desc) = {
+        let (_, ys) = ctx.plotting_area().get_pixel_range();
+        y_title_fit(&chart.y_label, font, (ys.start, ys.end), look.x_area as i32)
+    };
     ctx.configure_mesh()
         .x_desc(chart.x_label.as_str())
-        .y_desc(chart.y_label.as_str())
+        .y_desc(y_desc.as_str())
         .x_label_formatter(&x_fmt)
         .y_label_formatter(&y_fmt)
         .label_style(("sans-serif", font))
-        .axis_desc_style(("sans-serif", font))
+        .axis_desc_style(("sans-serif", desc_font))
         .light_line_style(RGBColor(235, 235, 235))
         .draw()?;
     let (xa, xb) = (ctx.x_range().start, ctx.x_range().end);
@@ -997,6 +1021,25 @@ where
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The y-axis title keeps its size where it fits, shrinks to 0.7 of it, then is cut with "…";
+    /// whatever it returns fits the room (0.62 em a character).
+    #[test]
+    fn y_title_fits_the_height_it_has() {
+        let title = "Sound power level, 1/3 octave (dB re 1 pW)"; // 42 characters
+        assert_eq!(y_title_fit(title, 15, (20, 420), 45), (15, title.to_string()));
+        let (f, t) = y_title_fit(title, 15, (20, 300), 45);
+        assert!((11..15).contains(&f) && t == title, "{f} {t}");
+        let (f, t) = y_title_fit(title, 15, (20, 120), 45);
+        assert_eq!(f, 11);
+        assert!(t.ends_with('…') && t.chars().count() < title.chars().count(), "{t}");
+        for (top, bottom) in [(20, 420), (20, 260), (20, 120), (5, 30)] {
+            let (f, t) = y_title_fit(title, 15, (top, bottom), 45);
+            let mid = 0.5 * f64::from(top + bottom);
+            let half = 0.5 * 0.62 * f64::from(f) * t.chars().count() as f64;
+            assert!(mid - half >= 0.0 || t.chars().count() <= 2, "{top}..{bottom}: {f} px {t}");
+        }
+    }
     use serde_json::json;
 
     /// A chart as the page builds one (www/fig7.js, www/sweep.js): gaps as null, dashes, dots.

@@ -345,10 +345,15 @@ fn problems(svg: &str, width: f64, height: f64, names: &[String], x_log: bool) -
         }
     }
     for (text, b) in &m.texts {
-        // A text past the edge is cut off (the y-axis title, turned, is left to the font size).
+        // A text past the edge is cut off; the y-axis title, turned, runs along the height.
         let turned = b[3] - b[1] > b[2] - b[0] && text.chars().count() > 3;
         if !turned && (b[0] < -0.5 || b[2] > width + 0.5 || b[1] < -0.5 || b[3] > height + 0.5) {
             out.push(format!("\"{text}\" {b:?} is cut off at the edge of the {width}×{height} canvas"));
+        }
+        if turned && (b[1] < -0.5 || b[3] > height + 0.5) {
+            out.push(format!(
+                "the y-axis title \"{text}\" {b:?} runs past the top or bottom of the {width}×{height} canvas"
+            ));
         }
         // A tick label in e-notation ("-2e-16" for 0, "1e-9"): not for a lecture hall.
         if text.parse::<f64>().is_ok() && text.contains(['e', 'E']) {
