@@ -43,6 +43,7 @@ pub mod fuzz;
 pub mod grid;
 pub mod input;
 pub mod json;
+pub mod listening;
 pub mod mechanism;
 pub mod model;
 pub mod numerics;

@@ -13,7 +13,8 @@
 use crate::charts::{line, simulation as sim_charts, track as track_charts};
 use crate::json::WithTimings;
 use crate::params::Params;
-use crate::pipeline::simulate;
+use crate::listening::{self, ListeningSignals};
+use crate::pipeline::simulate_with_history;
 use crate::roughness::{ImportOptions, LengthUnit};
 use crate::track::log_grid;
 use crate::track::moving::{KernelPart, Lag0Tail, MovingIrfTable};
@@ -35,6 +36,47 @@ pub const BUSY: &str = "busy: another computation is running in this instance";
 
 fn to_js<T: serde::Serialize>(value: &T) -> Result<JsValue, JsError> {
     value.serialize(&serde_wasm_bindgen::Serializer::json_compatible()).map_err(|e| JsError::new(&e.to_string()))
+}
+
+/// `target[key] = value` on a JS object.
+fn set(target: &JsValue, key: &str, value: &JsValue) -> Result<(), JsError> {
+    js_sys::Reflect::set(target, &JsValue::from_str(key), value)
+        .map(|_| ())
+        .map_err(|_| JsError::new(&format!("could not set {key}")))
+}
+
+/// The listening signals (docs/theory.md §7.7) as `{sample_rate_hz, duration_s, band_lo_hz,
+/// band_hi_hz, played_nominal_hz, calibration_level_db, calibration_rms, signals: {time, freq,
+/// local, smooth}}`, each signal `{samples (Float32Array, √W), mean_square_w, lw_played_db,
+/// lw_report_db}`; or `{error}` saying why there are none.
+fn listening_to_js(signals: &Result<ListeningSignals, crate::Error>) -> Result<JsValue, JsError> {
+    let out: JsValue = js_sys::Object::new().into();
+    let l = match signals {
+        Ok(l) => l,
+        Err(e) => {
+            set(&out, "error", &JsValue::from_str(&e.to_string()))?;
+            return Ok(out);
+        }
+    };
+    let num = |k: &str, v: f64| set(&out, k, &JsValue::from_f64(v));
+    num("sample_rate_hz", l.sample_rate_hz)?;
+    num("duration_s", l.duration_s)?;
+    num("band_lo_hz", l.band_lo_hz)?;
+    num("band_hi_hz", l.band_hi_hz)?;
+    num("calibration_level_db", listening::CALIBRATION_LEVEL_DB)?;
+    num("calibration_rms", listening::CALIBRATION_RMS)?;
+    set(&out, "played_nominal_hz", &to_js(&l.played_nominal_hz)?)?;
+    let all: JsValue = js_sys::Object::new().into();
+    for (m, s) in l.signals.iter() {
+        let one: JsValue = js_sys::Object::new().into();
+        set(&one, "samples", &js_sys::Float32Array::from(&s.samples_sqrt_w[..]).into())?;
+        set(&one, "mean_square_w", &JsValue::from_f64(s.mean_square_w))?;
+        set(&one, "lw_played_db", &JsValue::from_f64(s.lw_played_db))?;
+        set(&one, "lw_report_db", &JsValue::from_f64(s.lw_report_db))?;
+        set(&all, m.key(), &one)?;
+    }
+    set(&out, "signals", &all)?;
+    Ok(out)
 }
 
 // ---- Argument checks ------------------------------------------------------------------------------
@@ -416,15 +458,20 @@ pub mod js {
         }
 
         /// Run the rolling simulation (see `pipeline::SimulationReport`, with `timings_s`);
-        /// `progress(stage, fraction)` (a function, or null).
+        /// `progress(stage, fraction)` (a function, or null). Beside the report's keys, `listening`:
+        /// the run's sound as signals to play (`listening_to_js`; not part of the report, the page
+        /// keeps it out of exports).
         pub fn simulate(&self, params: JsValue, progress: JsValue) -> Result<JsValue, JsValue> {
             let f = "simulate";
             let p = params_from_js(f, &params)?;
             let progress = arg_progress(f, &progress)?;
             let mut ws = self.cache()?;
-            let (report, timings) =
-                simulate(&p, &mut ws, &mut progress_fn(progress.as_ref())).map_err(|e| JsError::new(&e.to_string()))?;
-            Ok(to_js(&WithTimings { report: &report, timings_s: &timings })?)
+            let (report, timings, history) = simulate_with_history(&p, &mut ws, &mut progress_fn(progress.as_ref()))
+                .map_err(|e| JsError::new(&e.to_string()))?;
+            let out = to_js(&WithTimings { report: &report, timings_s: &timings })?;
+            let signals = listening::from_workspace(&p, &ws, &report, &history);
+            set(&out, "listening", &listening_to_js(&signals)?)?;
+            Ok(out)
         }
 
         /// What a run of `params` would rebuild here: `{kernel_tables, esd1}` (true/false).

@@ -26,8 +26,9 @@ import { writeUrl, readUrl } from "./url.js";
 import { exportRun, importRun } from "./io.js";
 import { buildComponentMenus, chosen, withPreset, showProvenance } from "./components.js";
 import { buildRoughnessFile, showSummary } from "./roughfile.js";
+import * as listen from "./listen.js";
 
-window.rollnoise = { state, wasm: W.current, get views() { return page.views; }, get scheduler() { return page.scheduler; }, get runner() { return page.runner; } };
+window.rollnoise = { state, wasm: W.current, listen, get views() { return page.views; }, get scheduler() { return page.scheduler; }, get runner() { return page.runner; } };
 
 // ---- Edits, presets, reset ----------------------------------------------------------------------
 /** After any edit: validate in place, mark changed fields and stale results, update the URL. */
@@ -188,6 +189,7 @@ async function main() {
   });
   setStatus("ready", "", 0);
   renderTables($("sound-tables"), null, null);
+  listen.renderListen();
   if (fromUrl.error) {
     $("notice").append(`The link's parameters were not used; the defaults are shown instead. ${fromUrl.error}`,
       el("button", { type: "button", className: "small", textContent: "Dismiss", onclick: () => $("notice").replaceChildren() }));

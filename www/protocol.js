@@ -25,6 +25,12 @@
 //   {type: "part", id, part, report, ms}            once per part, as soon as it is computed
 //       report: the wasm report object (TrackReport, WheelReport or SimulationReport; SI units);
 //       ms: its compute time in the worker (wall clock).
+//       listening: for "simulation" only (absent otherwise): the run's sound as signals to play
+//               (wasm simulate's `listening`, docs/theory.md §7.7: {sample_rate_hz, duration_s,
+//               band_lo_hz, band_hi_hz, played_nominal_hz, calibration_level_db, calibration_rms,
+//               signals: {time, freq, local, smooth: {samples: Float32Array (transferred),
+//               mean_square_w, lw_played_db, lw_report_db}}} or {error}). Kept beside the report,
+//               never in it, so exports do not carry the samples.
 //   then exactly one of
 //   {type: "done", id, timings}
 //       timings: {wasm_load_ms, track_ms, wheel_ms, simulation_ms, compute_ms}
@@ -74,7 +80,11 @@ export const TRACK_GRID = Object.freeze({ fmin_hz: 20, fmax_hz: 5000, points: 40
 export const init = (module) => ({ type: "init", module });
 export const run = (id, params, parts, grid = TRACK_GRID) => ({ type: "run", id, params, parts, grid });
 export const progress = (id, part, stage, fraction) => ({ type: "progress", id, part, stage, fraction });
-export const part = (id, name, report, ms) => ({ type: "part", id, part: name, report, ms });
+export const part = (id, name, report, ms, listening = null) =>
+  listening ? { type: "part", id, part: name, report, ms, listening } : { type: "part", id, part: name, report, ms };
+/** The transferable buffers of a simulation's `listening` signals (www/listen.js), for postMessage. */
+export const listeningBuffers = (listening) =>
+  Object.values(listening?.signals ?? {}).map((s) => s?.samples?.buffer).filter((b) => b instanceof ArrayBuffer);
 export const done = (id, timings) => ({ type: "done", id, timings });
 /**
  * The load positions `0 … n − 1` of a moving kernel cut into contiguous [start, end) shares for a

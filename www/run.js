@@ -16,6 +16,7 @@ import { overBudget, clearBudget, holdForBudget } from "./budget.js";
 import { writeUrl } from "./url.js";
 import { appliedPresets } from "./components.js";
 import { importOf, refill } from "./roughfile.js";
+import { renderListen } from "./listen.js";
 
 /**
  * The reports a run of `params` computes after the completed run `cur`: those whose inputs changed.
@@ -84,8 +85,9 @@ export async function run() {
   try {
     const { timings } = await page.runner.run(params, parts, {
       onProgress: (m) => setStatus("running", progressText(m), m.fraction),
-      onPart: (part, report) => {
+      onPart: (part, report, _ms, listening) => {
         state.pending[part] = report;
+        if (part === "simulation") state.pending.listening = listening;
         if (part === "track") renderHeadline({ ...state.current, track: report }, null, NaN);
         page.scheduler.schedule();
       },
@@ -169,6 +171,7 @@ export function showResults() {
   renderWarnings(state.current);
   F.showAutoValues(state.current?.simulation?.grid);
   renderTables($("sound-tables"), state.current, cmp.run, cmp.name);
+  renderListen();
   $("wheel-provenance").textContent = state.current?.wheel?.provenance ?? "";
   const { params } = readForm();
   markChanged(params);

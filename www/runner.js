@@ -88,7 +88,7 @@ export class ComputeWorker {
     const job = this.job;
     if (!job || m?.id !== job.id) return;
     if (m.type === "progress") job.handlers.onProgress?.(m);
-    else if (m.type === "part") job.handlers.onPart?.(m.part, m.report, m.ms);
+    else if (m.type === "part") job.handlers.onPart?.(m.part, m.report, m.ms, m.listening ?? null);
     else if (m.type === "done") this.#finish((j) => j.resolve({ timings: m.timings }));
     else if (m.type === "error") {
       if (m.fatal) this.#crash(trapMessage(m.message));

@@ -3,8 +3,9 @@
 // when the page's Worker was busy, the long main-thread tasks, and the page's long-lived objects.
 // No DOM and no wasm here.
 //
-// `current` is the last completed run {params, track, wheel, simulation, timings, presets,
-// roughness_import} (the last two: what io.js exports beside the reports), `previous` the
+// `current` is the last completed run {params, track, wheel, simulation, listening, timings, presets,
+// roughness_import} (the last two: what io.js exports beside the reports; `listening`, the run's
+// signals to play, is never exported), `previous` the
 // one before (drawn faintly), `pending` the parts of a run in progress (drawn as they arrive).
 
 export const state = {
@@ -67,6 +68,8 @@ export function completeRun(params, timings, runMs, { presets = [], roughness_im
     track: p.track ?? cur.track,
     wheel: p.wheel ?? cur.wheel,
     simulation: p.simulation,
+    // The run's signals to listen to (listen.js; not exported): null if the Worker sent none.
+    listening: p.listening ?? null,
     timings: { ...timings, run_ms: runMs, parts: p.parts },
     presets,
     roughness_import,
@@ -100,6 +103,7 @@ export function adoptRun(params, { track, wheel, simulation, timings, presets, r
   state.previous = state.current;
   state.current = {
     params, track, wheel, simulation,
+    listening: null, // a file holds no signals: re-run to listen
     timings: timings && typeof timings === "object" ? timings : {},
     presets: Array.isArray(presets) ? presets : [],
     roughness_import: roughness_import && typeof roughness_import === "object" ? roughness_import : null,

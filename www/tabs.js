@@ -1,6 +1,6 @@
 // The result tabs (story.js TABS, in the order of the paper's story) and the chart views placed in
 // them: each wasm chart that this wasm module offers, the Fig. 7 chart with its button, the sweep,
-// the sound tables and the wheel's provenance; keyboard navigation of the tab list and the selected
+// the Listen section (listen.js), the sound tables and the wheel's provenance; keyboard navigation of the tab list and the selected
 // tab in the URL's hash. The views go into page.views, in tab order.
 
 import { chartNames } from "./wasm.js";
@@ -12,6 +12,7 @@ import { state, page } from "./state.js";
 import { overBudget } from "./budget.js";
 import { checkForm, runFig7 } from "./run.js";
 import { comparisonOf } from "./compare.js";
+import { buildListen } from "./listen.js";
 
 /**
  * What a wasm chart of `kind` draws: the pending or current report, and as its reference (faint,
@@ -63,6 +64,7 @@ export function buildTabs() {
       }
     }
     if (tab.id === "force") grid.querySelector("#figure-fig7")?.append(fig7Controls());
+    if (tab.id === "sound") panel.append(buildListen());
     if (tab.tables) panel.append(el("div", { id: "sound-tables", className: "tables" }));
     if (tab.id === "wheel") panel.append(el("details", { className: "provenance" }, el("summary", {}, "Where the wheel modes come from"), el("p", { id: "wheel-provenance" })));
     if (tab.sweep) {

@@ -125,7 +125,10 @@ async function handleRun({ id, params, parts, grid }) {
     }
     const ms = performance.now() - t;
     timings[`${part}_ms`] = ms;
-    postMessage(msg.part(id, part, result, ms));
+    // The simulation's signals to listen to travel beside the report (transferred), not in it.
+    const listening = result?.listening ?? null;
+    if (listening) delete result.listening;
+    postMessage(msg.part(id, part, result, ms, listening), msg.listeningBuffers(listening));
     done += weight;
   }
   timings.compute_ms = performance.now() - t0;

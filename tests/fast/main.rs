@@ -21,6 +21,7 @@ mod cli_contract;
 mod cli_input;
 mod cost;
 mod export;
+mod listening;
 mod measured_profile;
 mod moving_irf;
 mod pipeline;

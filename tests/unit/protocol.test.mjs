@@ -53,6 +53,13 @@ test("worker → main messages", () => {
   assert.deepEqual(msg.progress(3, "track", "ESD1", 0.25), { type: "progress", id: 3, part: "track", stage: "ESD1", fraction: 0.25 });
   const report = { lwa_time_db: 101.5 };
   assert.deepEqual(msg.part(3, "simulation", report, 12.5), { type: "part", id: 3, part: "simulation", report, ms: 12.5 });
+  const samples = new Float32Array(8);
+  const listening = { sample_rate_hz: 17800, signals: { time: { samples }, freq: { samples: new Float32Array(8) } } };
+  assert.deepEqual(msg.part(3, "simulation", report, 12.5, listening), { type: "part", id: 3, part: "simulation", report, ms: 12.5, listening });
+  assert.deepEqual(msg.listeningBuffers(listening).length, 2);
+  assert.equal(msg.listeningBuffers(listening)[0], samples.buffer);
+  assert.deepEqual(msg.listeningBuffers({ error: "no bands" }), []);
+  assert.deepEqual(msg.listeningBuffers(null), []);
   assert.deepEqual(msg.done(3, { compute_ms: 40 }), { type: "done", id: 3, timings: { compute_ms: 40 } });
   assert.deepEqual(msg.error(3, null, "bad"), { type: "error", id: 3, part: null, message: "bad", fatal: false, detail: null });
   assert.deepEqual(msg.error(4, "simulation", new Error("unreachable"), true), { type: "error", id: 4, part: "simulation", message: "Error: unreachable", fatal: true, detail: null });

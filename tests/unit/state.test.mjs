@@ -65,6 +65,7 @@ test("a first run: every part computed, the timings kept", () => {
     track: report("track"),
     wheel: report("wheel"),
     simulation: report("simulation"),
+    listening: null,
     timings: { ...timings, run_ms: 1300, parts: ["track", "wheel", "simulation"] },
     presets: [],
     roughness_import: null,
@@ -91,7 +92,10 @@ test("a run of the simulation only reuses the track and wheel of the run before"
   beginRun(params, ["simulation"]);
   const sim = report("simulation2");
   state.pending.simulation = sim;
+  const listening = { sample_rate_hz: 17800, signals: {} };
+  state.pending.listening = listening;
   const parts = completeRun(params, { wasm_load_ms: 0, simulation_ms: 300, compute_ms: 300 }, 350);
+  assert.equal(state.current.listening, listening, "the run's signals kept beside its reports");
   assert.deepEqual(parts, ["simulation"]);
   assert.equal(state.previous, first);
   assert.equal(state.current.track, first.track, "the same report object, not recomputed");
@@ -125,7 +129,7 @@ test("an imported run becomes current; timings that are not an object become {}"
   const doc = { track: report("t"), wheel: report("w"), simulation: report("s"), timings: { run_ms: 5 }, extra: "ignored" };
   adoptRun({ a: 3 }, doc);
   assert.equal(state.previous, first);
-  assert.deepEqual(state.current, { params: { a: 3 }, track: doc.track, wheel: doc.wheel, simulation: doc.simulation, timings: { run_ms: 5 }, presets: [], roughness_import: null });
+  assert.deepEqual(state.current, { params: { a: 3 }, track: doc.track, wheel: doc.wheel, simulation: doc.simulation, listening: null, timings: { run_ms: 5 }, presets: [], roughness_import: null });
   const presets = [{ name: "60E1", category: "rail", keys: ["rail.mass_per_length_kg_m"], overridden: [] }];
   const roughness_import = { file: "rail.csv", format: "spectrum" };
   adoptRun({ a: 5 }, { ...doc, presets, roughness_import });

@@ -84,7 +84,9 @@ test("the export document of a run", () => {
   assert.equal(doc.version, 1);
   assert.equal(doc.exported, "2024-01-02T03:04:05.000Z");
   assert.equal(doc.simulation, RUN.simulation);
-  assert.match(exportDocument(RUN).exported, /^\d{4}-\d\d-\d\dT/, "now by default");
+  assert.match(exportDocument(RUN).exported, /^\d{4}-\d\d-\d\dT/, "now by default");  const withSignals = exportDocument({ ...RUN, listening: { sample_rate_hz: 17800, signals: { time: { samples: new Float32Array(4) } } } });
+  assert.equal("listening" in withSignals, false, "the signals to listen to are never exported");
+  assert.equal(JSON.stringify(withSignals).includes("samples"), false);
 });
 
 test("an exported run reads back whole", () => {
