@@ -59,9 +59,10 @@ test("every model plays through the page's graph at its computed level", async (
   const s = await page.evaluate(() => window.rollnoise.state.current.simulation);
   assert.ok(r.fs >= 3000 && r.fs <= 768000, `sample rate ${r.fs}`);
   assert.deepEqual([r.played[0], r.played.at(-1)], [50, 5000], "bands 50 Hz … 5 kHz played at 17.8 kHz");
-  const lwTime = bandSum(s, r, "lw_third_octave_time_db");
-  const lwFreq = bandSum(s, r, "lw_third_octave_freq_db");
-  const lwSmooth = bandSum(s, r, "lw_third_octave_smooth_db");
+  const l = { played_nominal_hz: r.played };
+  const lwTime = bandSum(s, l, "lw_third_octave_time_db");
+  const lwFreq = bandSum(s, l, "lw_third_octave_freq_db");
+  const lwSmooth = bandSum(s, l, "lw_third_octave_smooth_db");
   const heard = r.db.time - r.db.freq;
   const computed = lwTime - lwFreq;
   console.log(`rendered L: time ${r.db.time.toFixed(2)}, freq ${r.db.freq.toFixed(2)}, local ${r.db.local.toFixed(2)}, smooth ${r.db.smooth.toFixed(2)} dB; ` +
@@ -102,12 +103,16 @@ test("Play starts on a click, the source switches while playing, the meter reads
   await page.check("#listen-smooth");
   await page.waitForFunction(() => window.rollnoise.listen.player.playing === "smooth", null, { timeout: 5000 });
 
-  // A second run: the previous run's time domain becomes a source (A/B), and playing goes on.
+  // A pinned baseline, then a second run: the baseline's time domain becomes a source (A/B), and
+  // playing goes on; unpinned, it is the previous run's.
   assert.equal(await page.$("#listen-compare"), null, "no previous run yet");
+  await page.click("#pin-baseline");
+  assert.equal(await page.$("#listen-compare"), null, "the baseline is this run itself");
   await page.fill("#f-support-pad_stiffness_n_m", "200");
   await runs(page, () => page.click("#run"));
   await page.waitForSelector("#listen-compare");
-  assert.match(await page.textContent('label[for="listen-compare"]'), /time domain, previous run/);
+  assert.match(await page.textContent('label[for="listen-compare"]'), /time domain, baseline \(pinned\)/);
+  assert.equal(await page.evaluate(() => window.rollnoise.listen.player.playing), "smooth", "still playing, now the new run");
   await page.check("#listen-compare");
   await page.waitForFunction(() => window.rollnoise.listen.player.playing === "compare", null, { timeout: 5000 });
   const ab = await page.evaluate(() => {
@@ -115,9 +120,8 @@ test("Play starts on a click, the source switches while playing, the meter reads
     return [window.rollnoise.listen.player.source.listening === st.previous.listening, st.previous.listening !== st.current.listening];
   });
   assert.deepEqual(ab, [true, true]);
-  await page.click("#tab-sound");
-  await page.click("#pin-baseline");
-  assert.match(await page.textContent('label[for="listen-compare"]'), /baseline \(pinned\)/);
+  await page.click("#clear-baseline");
+  assert.match(await page.textContent('label[for="listen-compare"]'), /time domain, previous run/);
 
   await page.click("#listen-stop");
   assert.equal(await page.evaluate(() => window.rollnoise.listen.player.playing), null);
@@ -128,10 +132,10 @@ test("Play starts on a click, the source switches while playing, the meter reads
 test("the Listen section fits a phone and says what the signal is not", async () => {
   await page.setViewportSize({ width: 390, height: 844 });
   const box = await page.evaluate(() => {
-    const r = document.getElementById("listen").getBoundingClientRect();
-    return { right: r.right, scroll: document.documentElement.scrollWidth };
+    const all = [document.getElementById("listen"), ...document.querySelectorAll("#listen *")];
+    return { left: Math.min(...all.map((e) => e.getBoundingClientRect().left)), right: Math.max(...all.map((e) => e.getBoundingClientRect().right)) };
   });
-  assert.ok(box.right <= 390 && box.scroll <= 390, JSON.stringify(box));
+  assert.ok(box.left >= 0 && box.right <= 390, `every part of Listen within 390 px: ${JSON.stringify(box)}`);
   const what = await page.textContent(".listen-what");
   assert.match(what, /not a pass-by recording/);
   assert.match(await page.textContent("#listen-calibration"), /limiter/);
