@@ -116,10 +116,15 @@ fn check_history(what: &str, h: &History) -> Result<(), Error> {
         )));
     }
     if let Some(i) = h.force_n.iter().position(|x| !x.is_finite()) {
-        return Err(Error::Setup(format!("listening: the {what} force history holds a non-finite value at sample {i}")));
+        return Err(Error::Setup(format!(
+            "listening: the {what} force history holds a non-finite value at sample {i}"
+        )));
     }
     if !(h.time_step_s.is_finite() && h.time_step_s > 0.0) {
-        return Err(Error::Setup(format!("listening: the {what} history's time step {} s is not positive", h.time_step_s)));
+        return Err(Error::Setup(format!(
+            "listening: the {what} history's time step {} s is not positive",
+            h.time_step_s
+        )));
     }
     Ok(())
 }
@@ -361,7 +366,8 @@ mod tests {
         let s = synthesised(n, fs, 100.0, 2000.0, 7, &|f| 1e-3 / f);
         let ms = s.iter().map(|x| x * x).sum::<f64>() / n as f64;
         let df = fs / n as f64;
-        let want: f64 = (1..n / 2).map(|k| k as f64 * df).filter(|f| (100.0..2000.0).contains(f)).map(|f| 1e-3 / f * df).sum();
+        let want: f64 =
+            (1..n / 2).map(|k| k as f64 * df).filter(|f| (100.0..2000.0).contains(f)).map(|f| 1e-3 / f * df).sum();
         assert!((ms / want - 1.0).abs() < 1e-12, "{ms} vs {want}");
     }
 }

@@ -12,8 +12,8 @@
 
 use crate::charts::{line, simulation as sim_charts, track as track_charts};
 use crate::json::WithTimings;
-use crate::params::Params;
 use crate::listening::{self, ListeningSignals};
+use crate::params::Params;
 use crate::pipeline::simulate_with_history;
 use crate::roughness::{ImportOptions, LengthUnit};
 use crate::track::log_grid;

@@ -230,7 +230,10 @@ export function renderListen() {
   if (!cur?.simulation) status = "No run yet.";
   else if (!l) status = "This run was loaded from a file, which holds no sound: re-run to listen.";
   else if (l.error) status = `No sound for this run: ${l.error}.`;
-  else if (player.voice) status = `Playing: ${player.source.label}, ${fmt1(player.source.listening.signals[player.source.signal].lw_played_db)} dB re 1 pW computed.`;
+  else if (player.voice) {
+    const sig = player.source.listening.signals[player.source.signal];
+    status = `Playing: ${player.source.label}, ${fmt1(sig.lw_played_db)} dB re 1 pW (the report's levels summed over these bands: ${fmt1(sig.lw_report_db)} dB).`;
+  }
   else status = "Stopped. Nothing plays until you press Play.";
   $("listen-status").textContent = status;
   if (l?.signals) {
@@ -240,8 +243,9 @@ export function renderListen() {
     $("listen-calibration").textContent =
       `Bands ${bands[0]} Hz – ${bands.at(-1)} Hz (${l.band_lo_hz.toFixed(0)}–${l.band_hi_hz.toFixed(0)} Hz), ${l.sample_rate_hz.toFixed(0)} samples/s, ` +
       `a loop of ${l.duration_s.toFixed(2)} s. Calibration, the same for every source and run: ${l.calibration_level_db} dB re 1 pW plays at an RMS of ` +
-      `${l.calibration_rms} of full scale, so the level differences you hear are the computed ones (the figures in brackets: the power of each signal, ` +
-      `equal to the report's band levels summed over these bands). The level read-out is the played level through the same calibration. ` +
+      `${l.calibration_rms} of full scale, so the level differences you hear are the computed ones. The figures in brackets are each signal's power; ` +
+      `the time-domain ones are the periodogram of the whole record, which differs by chance from the report's Welch estimate (about 0.5 dB in a 0.2 s run, ` +
+      `less in longer runs). The level read-out is the played level through the same calibration. ` +
       `A limiter protects the speakers: it is exactly linear up to a peak of ${LIMIT_PEAK} of full scale (−6 dBFS) and acts only above it` +
       (limited.length ? `, which the peaks of ${limited.join(", ")} reach in this run: what you hear of them is limited.` : "; no source of this run reaches it.");
   } else $("listen-calibration").textContent = "";

@@ -96,8 +96,9 @@ fn the_signals_play_the_computed_sound_power() {
     let m = r.report.grid.grid.steps_per_bay;
     let rec = &r.rough.force_n;
     let n = rec.len() - m;
-    let matched: Vec<f64> =
-        (0..n).map(|j| if j >= m { rec[j] } else { (j as f64 * rec[j] + (m - j) as f64 * rec[n + j]) / m as f64 }).collect();
+    let matched: Vec<f64> = (0..n)
+        .map(|j| if j >= m { rec[j] } else { (j as f64 * rec[j] + (m - j) as f64 * rec[n + j]) / m as f64 })
+        .collect();
     assert_eq!(s.signals[Mechanism::Time].samples_sqrt_w.len(), n);
     let df = fs / n as f64;
 
@@ -121,7 +122,10 @@ fn the_signals_play_the_computed_sound_power() {
     // page's criterion for the heard level differences.
     let welch = report_power_w(&r, &s, Mechanism::Time);
     let diff_db = 10.0 * (got / welch).log10();
-    println!("time: signal {:.3} dB, report {:.3} dB, difference {diff_db:+.3} dB", time.lw_played_db, time.lw_report_db);
+    println!(
+        "time: signal {:.3} dB, report {:.3} dB, difference {diff_db:+.3} dB",
+        time.lw_played_db, time.lw_report_db
+    );
     assert!(diff_db.abs() < 1.0, "time-domain signal vs the report: {diff_db} dB");
     assert!((time.lw_report_db - 10.0 * (welch / 1e-12).log10()).abs() < 1e-6, "the band sum of the report");
 
@@ -129,7 +133,10 @@ fn the_signals_play_the_computed_sound_power() {
     let smooth = &s.signals[Mechanism::Smooth];
     let welch = report_power_w(&r, &s, Mechanism::Smooth);
     let diff_db = 10.0 * (smooth.mean_square_w / welch).log10();
-    println!("smooth: signal {:.3} dB, report {:.3} dB, difference {diff_db:+.3} dB", smooth.lw_played_db, smooth.lw_report_db);
+    println!(
+        "smooth: signal {:.3} dB, report {:.3} dB, difference {diff_db:+.3} dB",
+        smooth.lw_played_db, smooth.lw_report_db
+    );
     // The smooth rail's force is lines, which both estimates catch whole: 0.004 dB here.
     assert!(diff_db.abs() < 0.1, "smooth-rail signal vs the report: {diff_db} dB");
     assert!(smooth.lw_played_db < time.lw_played_db - 30.0, "the smooth rail is far quieter");
@@ -168,7 +175,12 @@ fn the_frequency_domain_signal_has_its_psd() {
         // And its level is the report's over the played bands: on 5 Hz bins against the report's
         // 8.7 Hz Welch cells the band integrals differ in their edges only (0.1 dB allowed).
         println!("{m:?}: signal {:.3} dB, report {:.3} dB", sig.lw_played_db, sig.lw_report_db);
-        assert!((sig.lw_played_db - sig.lw_report_db).abs() < 0.1, "{m:?}: {} vs {}", sig.lw_played_db, sig.lw_report_db);
+        assert!(
+            (sig.lw_played_db - sig.lw_report_db).abs() < 0.1,
+            "{m:?}: {} vs {}",
+            sig.lw_played_db,
+            sig.lw_report_db
+        );
     }
 }
 
@@ -179,7 +191,11 @@ fn the_signals_are_deterministic_and_loop_without_a_seam() {
     for m in Mechanism::ALL {
         let s = &a.signals[m].samples_sqrt_w;
         assert_eq!(s, &b.signals[m].samples_sqrt_w, "{m:?}: the same run gives the same samples");
-        assert_eq!(s.len(), r.rough.force_n.len() - r.report.grid.grid.steps_per_bay, "{m:?}: one period is the record less a bay");
+        assert_eq!(
+            s.len(),
+            r.rough.force_n.len() - r.report.grid.grid.steps_per_bay,
+            "{m:?}: one period is the record less a bay"
+        );
         // The step from the last sample to the first is like any other step of the signal (the
         // signal is periodic with the loop): within 4 × the RMS step.
         let (wrap, rms_step) = seam(s.iter().map(|&v| v as f64).collect());
