@@ -6,7 +6,9 @@
 
 import { test, before, after } from "node:test";
 import assert from "node:assert/strict";
-import { open, settled, runs } from "./helpers.mjs";
+import { readFileSync } from "node:fs";
+import { join } from "node:path";
+import { open, settled, runs, TARGET } from "./helpers.mjs";
 
 let b;
 let page;
@@ -84,14 +86,16 @@ test("Play starts on a click, the source switches while playing, the meter reads
   await page.waitForFunction(() => window.rollnoise.listen.player.playing === "time" && window.rollnoise.listen.player.context?.state === "running", null, { timeout: 10_000 });
   assert.match(await page.textContent("#listen-status"), /^Playing: time domain, rough rail/);
   assert.equal(await page.isEnabled("#listen-stop"), true);
-  // The meter follows the played level (dB re 1 pW through the calibration).
+  // The meter follows the played level (dB re 1 pW through the calibration): within 1.5 dB once
+  // its running mean (0.3 s) has settled on the live context's output (resampled to its rate).
   await page.waitForFunction(() => {
     const p = window.rollnoise.listen.player;
     const want = window.rollnoise.state.current.listening.signals.time.lw_played_db;
-    return Number.isFinite(p.levelDb) && Math.abs(p.levelDb - want) < 3;
+    return Number.isFinite(p.levelDb) && Math.abs(p.levelDb - want) < 1.5;
   }, null, { timeout: 10_000 });
   const text = await page.textContent("#listen-level");
   assert.match(text, /^\d+\.\d dB$/, text);
+  console.log(`meter: ${text} while the time domain plays (signal ${await page.evaluate(() => window.rollnoise.state.current.listening.signals.time.lw_played_db.toFixed(1))} dB)`);
   const meter = await page.evaluate(() => document.getElementById("listen-meter").value);
   assert.ok(meter > 90 && meter < 130, `meter ${meter}`);
 
@@ -139,10 +143,15 @@ test("the Listen section fits a phone and says what the signal is not", async ()
   const what = await page.textContent(".listen-what");
   assert.match(what, /not a pass-by recording/);
   assert.match(await page.textContent("#listen-calibration"), /limiter/);
-  // An exported run holds no samples.
-  const exported = await page.evaluate(async () => {
-    const { exportDocument } = await import("./www/io.js");
-    return JSON.stringify(exportDocument(window.rollnoise.state.current)).includes("samples");
-  });
-  assert.equal(exported, false);
+  // An exported run holds no samples; imported, it has nothing to play: the page says to re-run.
+  const [dl] = await Promise.all([page.waitForEvent("download"), page.click("#export")]);
+  const path = join(TARGET, "e2e-listen-run.json");
+  await dl.saveAs(path);
+  const text = readFileSync(path, "utf8");
+  assert.equal(text.includes("listening") || text.includes("samples"), false, "no signals in the export");
+  await page.setInputFiles("#import-file", path);
+  await page.waitForFunction(() => /Imported/.test(document.getElementById("stage").textContent));
+  assert.match(await page.textContent("#listen-status"), /loaded from a file, which holds no sound: re-run to listen/);
+  assert.equal(await page.$("#listen-time"), null, "no source of the imported run");
+  assert.deepEqual(b.problems, []);
 });
