@@ -244,7 +244,7 @@ export function renderListen() {
       `Bands ${bands[0]} Hz – ${bands.at(-1)} Hz (${l.band_lo_hz.toFixed(0)}–${l.band_hi_hz.toFixed(0)} Hz), ${l.sample_rate_hz.toFixed(0)} samples/s, ` +
       `a loop of ${l.duration_s.toFixed(2)} s. Calibration, the same for every source and run: ${l.calibration_level_db} dB re 1 pW plays at an RMS of ` +
       `${l.calibration_rms} of full scale, so the level differences you hear are the computed ones. The figures in brackets are each signal's power; ` +
-      `the time-domain ones are the periodogram of the whole record, which differs by chance from the report's Welch estimate (about 0.5 dB in a 0.2 s run, ` +
+      `the time-domain ones are the periodogram of the loop (the record less one bay), which differs by chance from the report's Welch estimate (about 0.5 dB in a 0.2 s run, ` +
       `less in longer runs). The level read-out is the played level through the same calibration. ` +
       `A limiter protects the speakers: it is exactly linear up to a peak of ${LIMIT_PEAK} of full scale (−6 dBFS) and acts only above it` +
       (limited.length ? `, which the peaks of ${limited.join(", ")} reach in this run: what you hear of them is limited.` : "; no source of this run reaches it.");

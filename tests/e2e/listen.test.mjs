@@ -93,9 +93,13 @@ test("Play starts on a click, the source switches while playing, the meter reads
     const want = window.rollnoise.state.current.listening.signals.time.lw_played_db;
     return Number.isFinite(p.levelDb) && Math.abs(p.levelDb - want) < 1.5;
   }, null, { timeout: 10_000 });
+  // Settled (3 s, 10 time constants after the start): the calibrated read-out is the signal's level.
+  await page.waitForTimeout(2000);
+  const settledDb = await page.evaluate(() => window.rollnoise.listen.player.levelDb - window.rollnoise.state.current.listening.signals.time.lw_played_db);
+  assert.ok(Math.abs(settledDb) < 1, `the settled meter reads ${settledDb} dB from the signal's level`);
   const text = await page.textContent("#listen-level");
   assert.match(text, /^\d+\.\d dB$/, text);
-  console.log(`meter: ${text} while the time domain plays (signal ${await page.evaluate(() => window.rollnoise.state.current.listening.signals.time.lw_played_db.toFixed(1))} dB)`);
+  console.log(`meter: ${text} while the time domain plays (signal ${await page.evaluate(() => window.rollnoise.state.current.listening.signals.time.lw_played_db.toFixed(1))} dB; settled ${settledDb.toFixed(2)} dB from it)`);
   const meter = await page.evaluate(() => document.getElementById("listen-meter").value);
   assert.ok(meter > 90 && meter < 130, `meter ${meter}`);
 
