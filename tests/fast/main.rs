@@ -22,6 +22,7 @@ mod cli_input;
 mod cost;
 mod deflection;
 mod export;
+mod listening;
 mod measured_profile;
 mod moving_irf;
 mod pipeline;
