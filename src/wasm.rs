@@ -358,6 +358,8 @@ pub mod js {
     #[derive(serde::Serialize)]
     struct Geometry {
         plot_px: [i32; 4],
+        /// Where the legend's box went (`[left, top, right, bottom]`, canvas pixels), or null.
+        legend_px: Option<[i32; 4]>,
         /// The size of the chart's text in CSS px (`LineChart::font_css_px`).
         font_css_px: f64,
         x_range: [f64; 2],
@@ -389,11 +391,12 @@ pub mod js {
         let font_css_px = chart.font_css_px(canvas.width() as f64 / ratio, canvas.height() as f64 / ratio);
         let backend = CanvasBackend::with_canvas_object(canvas).ok_or_else(|| JsError::new("no 2d canvas context"))?;
         let root = backend.into_drawing_area();
-        let plot_px = line::draw(&root, chart).map_err(|e| JsError::new(&e.to_string()))?;
+        let drawn = line::draw(&root, chart).map_err(|e| JsError::new(&e.to_string()))?;
         root.present().map_err(|e| JsError::new(&e.to_string()))?;
         let ((x0, x1), (y0, y1)) = chart.ranges().unwrap_or(((1.0, 10.0), (0.0, 1.0)));
         Ok(Geometry {
-            plot_px,
+            plot_px: drawn.plot_px,
+            legend_px: drawn.legend_px,
             font_css_px,
             x_range: [x0, x1],
             y_range: [y0, y1],

@@ -937,6 +937,7 @@ mod garbage {
                 JsValue::NULL,
                 JsValue::UNDEFINED,
                 JsValue::UNDEFINED,
+                JsValue::UNDEFINED,
             )
         });
         let params = js::defaults().unwrap();
@@ -987,7 +988,7 @@ mod garbage {
 
         let canvas = make_canvas(480, 300);
         let draw = |c: JsValue, kind: JsValue, name: JsValue, report: JsValue, reference: JsValue, ratio: JsValue| {
-            js::draw_chart_js(c, kind, name, report, reference, ratio, JsValue::UNDEFINED)
+            js::draw_chart_js(c, kind, name, report, reference, ratio, JsValue::UNDEFINED, JsValue::UNDEFINED)
         };
         let div: JsValue = web_sys::window().unwrap().document().unwrap().create_element("div").unwrap().into();
         refuses(
@@ -1019,6 +1020,23 @@ mod garbage {
             "drawChart: pixel_ratio must be a device pixel ratio",
             vec![f(f64::NAN), f(0.0), f(-1.0), f(f64::INFINITY), f(1e9), s("2"), JsValue::TRUE],
             |v| draw(canvas.clone().into(), s("wheel"), s("wheel_irf"), wheel.clone(), JsValue::NULL, v),
+        );
+        refuses(
+            "drawChart(text_px)",
+            "drawChart: text_px must be the page's text size from 6 to 48 CSS px",
+            vec![f(f64::NAN), f(0.0), f(-1.0), f(5.9), f(48.5), f(f64::INFINITY), s("15"), JsValue::TRUE],
+            |v| {
+                js::draw_chart_js(
+                    canvas.clone().into(),
+                    s("wheel"),
+                    s("wheel_irf"),
+                    wheel.clone(),
+                    JsValue::NULL,
+                    JsValue::UNDEFINED,
+                    JsValue::UNDEFINED,
+                    v,
+                )
+            },
         );
         for (w, h) in [(0, 0), (1, 1), (15, 400)] {
             let tiny = make_canvas(w, h);
@@ -1213,6 +1231,7 @@ mod garbage {
                             reference,
                             JsValue::UNDEFINED,
                             JsValue::UNDEFINED,
+                            JsValue::UNDEFINED,
                         )
                         .unwrap_err(),
                     );
@@ -1228,6 +1247,7 @@ mod garbage {
                     good.clone(),
                     JsValue::UNDEFINED,
                     JsValue::from_str("baseline"),
+                    JsValue::from_f64(15.0),
                 )
                 .expect("the real report draws");
             }

@@ -250,19 +250,28 @@ impl LineChart {
 /// The largest `pixel_ratio` a chart given as data may ask for (as `drawChart`'s argument).
 pub const MAX_PIXEL_RATIO: f64 = 16.0;
 
-/// Draw `chart` onto `area`; returns the plotting area (inside the axes) as `[left, top, right,
-/// bottom]` in backend pixels, so that a page can map the cursor back to data.
+/// Where a drawing put its parts, as `[left, top, right, bottom]` in backend pixels: the plotting
+/// area (inside the axes), so that a page can map the cursor back to data, and the legend's box, so
+/// that a test can check what it covers.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Drawn {
+    pub plot_px: [i32; 4],
+    /// None without a legend.
+    pub legend_px: Option<[i32; 4]>,
+}
+
+/// Draw `chart` onto `area`; returns where the plot and the legend went ([`Drawn`]).
 ///
 /// # Errors
 /// Backend errors.
 pub fn draw<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     chart: &LineChart,
-) -> Result<[i32; 4], DrawingAreaErrorKind<DB::ErrorType>> {
+) -> Result<Drawn, DrawingAreaErrorKind<DB::ErrorType>> {
     area.fill(&WHITE)?;
     let Some(((x0, x1), (y0, y1))) = chart.ranges() else {
         area.draw(&Text::new("no data", (20, 20), ("sans-serif", 16).into_font()))?;
-        return Ok([0, 0, 0, 0]);
+        return Ok(Drawn::default());
     };
     let (w, h) = area.dim_in_pixel();
     let ratio = chart.ratio();
@@ -824,7 +833,7 @@ fn plot<DB, X, F>(
     look: &Look,
     x_spec: F,
     (y0, y1): (f64, f64),
-) -> Result<[i32; 4], DrawingAreaErrorKind<DB::ErrorType>>
+) -> Result<Drawn, DrawingAreaErrorKind<DB::ErrorType>>
 where
     DB: DrawingBackend,
     X: Ranged<ValueType = f64>,
@@ -914,19 +923,27 @@ where
     let base = root.get_base_pixel();
     let plot = pixel_box(ctx.plotting_area());
     let rel = |(x, y): (i32, i32)| (x - base.0, y - base.1);
-    match placed {
-        Placed::Inside(x, y) => legend.draw(root, rel((x, y)), 1, look.ratio)?,
+    let (at, cols) = match placed {
+        Placed::Inside(x, y) => (Some((x, y)), 1),
         Placed::Below(cols) => {
             // Under the plot, centred on it where the box fits, else from the area's left edge.
             let (w, _) = legend.size(cols);
             let (ax, ay) = area.get_base_pixel();
             let left = ((plot[0] + plot[2]) / 2 - w / 2).min(ax + iw as i32 - w).max(ax);
-            legend.draw(root, rel((left, ay + ah as i32 + legend.pad)), cols, look.ratio)?
+            (Some((left, ay + ah as i32 + legend.pad)), cols)
         }
-        Placed::Right => legend.draw(root, rel((plot[2] + font as i32, plot[1])), 1, look.ratio)?,
-        Placed::None => {}
-    }
-    Ok(plot)
+        Placed::Right => (Some((plot[2] + font as i32, plot[1])), 1),
+        Placed::None => (None, 1),
+    };
+    let legend_px = match at {
+        Some((x, y)) => {
+            legend.draw(root, rel((x, y)), cols, look.ratio)?;
+            let (w, h) = legend.size(cols);
+            Some([x, y, x + w, y + h])
+        }
+        None => None,
+    };
+    Ok(Drawn { plot_px: plot, legend_px })
 }
 
 fn pixel_box<DB: DrawingBackend, C: plotters::coord::CoordTranslate>(a: &DrawingArea<DB, C>) -> [i32; 4] {
@@ -1166,7 +1183,9 @@ mod tests {
             };
             [n("x"), n("y"), n("x") + n("width"), n("y") + n("height")]
         });
-        (out, plot, legend)
+        // The box `draw` reports is the one it drew.
+        assert_eq!(plot.legend_px, legend, "the reported legend box");
+        (out, plot.plot_px, legend)
     }
 
     /// Two curves along the bottom of a log axis 20 … 5000 Hz, with a marker.
