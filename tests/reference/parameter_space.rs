@@ -210,3 +210,114 @@ fn coupled_step_is_stable_with_modes_above_the_nyquist_frequency() {
     let (lo, hi) = h.force_n.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &f| (a.min(f), b.max(f)));
     assert!(lo > 0.5 * p.wheel.preload_n && hi < 1.5 * p.wheel.preload_n, "force {lo} … {hi} N");
 }
+
+/// What the page shows of a finished run beyond the report, on random parameter sets: the signals to
+/// listen to (docs/theory.md §7.7) and the animation's deflection line (§1.12).
+///
+/// Listening: every run that finishes gives signals, each finite, with the mean square it states
+/// (the f32 samples to 1e-5), the frequency-domain signal at the level of the report's bands it plays
+/// (a synthesis with the report's PSD on the loop's bins: within 0.5 dB), and the heard difference of
+/// the time-domain and frequency-domain signals equal to the report's over the played bands within
+/// 1 dB, the page's promise (the time-domain loop is a periodogram of the whole record, the report's
+/// spectrum a Welch average of Hann segments; at the default they differ by 0.48 dB). That holds for
+/// the page's default record of 1 s (measured: within 0.54 dB over 22 runs with roughness in the played
+/// bands); with 0.3 s records the same sets reached 1.21 dB, the two estimators' chance difference on a
+/// short record (docs/theory.md §7.7). A run whose roughness does not reach the played bands must give
+/// a silent frequency-domain signal together with −∞ dB in its bands.
+///
+/// Deflection: the lines are finite, 1 under the wheel, and reciprocal, `G₀(ξ+d|ξ) = G₀(ξ|ξ+d)`,
+/// i.e. `S(d; ξ) C(ξ) = S(−d; ξ+d) C(ξ+d)` with `C` the point compliance (to 1e-6 of the largest
+/// compliance), and within the bound `|S(d; ξ)|² ≤ C(ξ+d)/C(ξ)` that the positive-definite static
+/// Green's function gives (Cauchy–Schwarz).
+#[test]
+fn random_sets_give_signals_to_listen_to_and_a_line_to_animate() {
+    use rollnoise::listening;
+    use rollnoise::pipeline::simulate_with_history;
+    use rollnoise::track::deflection::DeflectionTable;
+    let seeds: Vec<u64> = (300..340).collect();
+    const DURATION_S: f64 = 1.0;
+    let results = parallel(&seeds, |&s| {
+        let p = random_params(s, DURATION_S);
+        let mut out: Vec<String> = Vec::new();
+        if p.validate().is_err() || !rollnoise::cost::estimate_run(&p, rollnoise::cost::Budget::this_platform()).ok {
+            return (None, out);
+        }
+        // The deflection line, on a grid whose offsets land on the positions (Q = points per bay).
+        let q_count = 24;
+        let d = DeflectionTable::new(&p, q_count, q_count);
+        let c = &d.point_compliance_m_per_n;
+        let c_max = c.iter().cloned().fold(0.0, f64::max);
+        let centre = d.offsets_m.len() / 2;
+        for (q, row) in d.shape.iter().enumerate() {
+            if row.iter().any(|x| !x.is_finite()) || c[q].partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
+                out.push(format!("seed {s}: deflection line at ξ_{q} not finite or compliance {} ≤ 0", c[q]));
+                continue;
+            }
+            if row[centre] != 1.0 {
+                out.push(format!("seed {s}: S(0; ξ_{q}) = {}", row[centre]));
+            }
+            for (j, &sj) in row.iter().enumerate() {
+                let k = j as i64 - centre as i64; // d = k L / Q
+                let q2 = (q as i64 + k).rem_euclid(q_count as i64) as usize;
+                let back = d.shape[q2][(centre as i64 - k) as usize];
+                let gap = (sj * c[q] - back * c[q2]).abs() / c_max;
+                if gap > 1e-6 {
+                    out.push(format!("seed {s}: reciprocity off by {gap:.1e} at ξ_{q}, d = {k}L/{q_count}"));
+                }
+                if sj * sj > c[q2] / c[q] * (1.0 + 1e-6) {
+                    out.push(format!("seed {s}: |S|² = {} above C(ξ+d)/C(ξ) = {}", sj * sj, c[q2] / c[q]));
+                }
+            }
+        }
+        let mut ws = Workspace::new();
+        let Ok((report, _, history)) = simulate_with_history(&p, &mut ws, &mut |_, _| true) else {
+            return (None, out);
+        };
+        let signals = match listening::from_workspace(&p, &ws, &report, &history) {
+            Ok(l) => l,
+            Err(e) => {
+                out.push(format!("seed {s}: no signals: {e}"));
+                return (None, out);
+            }
+        };
+        for (m, sig) in signals.signals.iter() {
+            let ms = sig.samples_sqrt_w.iter().map(|&x| (x as f64) * (x as f64)).sum::<f64>()
+                / sig.samples_sqrt_w.len() as f64;
+            if sig.samples_sqrt_w.is_empty() || (ms / sig.mean_square_w - 1.0).abs() > 1e-5 {
+                out.push(format!("seed {s}: {}: samples' mean square {ms} against {}", m.key(), sig.mean_square_w));
+            }
+        }
+        let [t, f] = [Mechanism::Time, Mechanism::Freq].map(|m| &signals.signals[m]);
+        let freq_gap = f.lw_played_db - f.lw_report_db;
+        let heard_gap = (t.lw_played_db - f.lw_played_db) - (t.lw_report_db - f.lw_report_db);
+        let silent = [f.lw_played_db, f.lw_report_db].map(|l| l == f64::NEG_INFINITY);
+        if silent[0] != silent[1] {
+            out.push(format!(
+                "seed {s}: the frequency-domain signal plays {} dB, its bands hold {} dB",
+                f.lw_played_db, f.lw_report_db
+            ));
+        }
+        if silent[0] {
+            // The roughness table does not reach the played bands at this speed: nothing to compare.
+            return (None, out);
+        }
+        if !(freq_gap.abs() < 0.5) {
+            out.push(format!("seed {s}: the frequency-domain signal plays {freq_gap:+.2} dB off its bands ({} against {}; time {} against {})", f.lw_played_db, f.lw_report_db, t.lw_played_db, t.lw_report_db));
+        }
+        if !(heard_gap.abs() < 1.0) {
+            out.push(format!("seed {s}: the heard time − freq difference is {heard_gap:+.2} dB off the report's ({} km/h, record {} s)", p.speed_m_s * 3.6, report.recorded_steps as f64 * report.time_step_s));
+        }
+        (Some((freq_gap, heard_gap)), out)
+    });
+    let gaps: Vec<(f64, f64)> = results.iter().filter_map(|(g, _)| *g).collect();
+    let worst = |f: fn(&(f64, f64)) -> f64| gaps.iter().map(f).map(f64::abs).fold(0.0, f64::max);
+    eprintln!(
+        "listening on {} random runs: frequency-domain signal within {:.2} dB of its bands, heard difference within {:.2} dB",
+        gaps.len(),
+        worst(|g| g.0),
+        worst(|g| g.1)
+    );
+    let failures: Vec<&String> = results.iter().flat_map(|(_, o)| o).collect();
+    assert!(failures.is_empty(), "{} failures:\n{failures:#?}", failures.len());
+    assert!(gaps.len() >= 15, "too few runs to listen to: {}", gaps.len());
+}
