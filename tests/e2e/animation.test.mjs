@@ -2,7 +2,9 @@
 // Chromium: it plays at 30 frames/s or more with no main-thread task over 50 ms; the drawn rail's
 // lowest point stays under the wheel while the sleepers pass beneath it (the rail line moves with
 // the wheel); the rail under the wheel is the run's own computed displacement, rough or smooth; the
-// small view under the headline is drawn. Saves target/animation.png (docs/animation.png).
+// small view under the headline is drawn. Saves target/animation.png (docs/animation.png). The
+// stepping checks run again at 40 km/h on 0.8 m bays and at 400 km/h on soft-padded 0.5 m bays, where
+// the note must say the line is only quasi-static (v > 0.3 c_min, computed here from the parameters).
 
 import { test } from "node:test";
 import assert from "node:assert/strict";
@@ -50,6 +52,36 @@ const at = (e, key, t) => {
   return e[key][i] * (1 - (u - i)) + e[key][i + 1] * (u - i);
 };
 
+/**
+ * Step the animation once and check it (on a bay of `l` m): the wheel advances L/20, the sleepers
+ * pass under it by as much, the rail's lowest point stays under the wheel (the canvas's middle), and
+ * the rail under the wheel is the run's computed displacement at that time. Returns the excerpt and
+ * the state after the step.
+ */
+async function stepsWithTheWheel(page, l) {
+  // Step: the wheel advances L/20; the sleepers pass under it by as much; the line's lowest point
+  // stays under the wheel (the canvas's middle).
+  const excerpt = await page.evaluate(() => window.rollnoise.state.current.simulation.excerpt);
+  const before = await look(page);
+  const s0 = await page.evaluate(() => window.rollnoise.animation.state);
+  await page.click("#rolling-step");
+  const after = await look(page);
+  const s1 = await page.evaluate(() => window.rollnoise.animation.state);
+  assert.ok(Math.abs(s1.info.wheel_x_m - s0.info.wheel_x_m - l / 20) < 1e-9, `the wheel moved L/20: ${s0.info.wheel_x_m} → ${s1.info.wheel_x_m}`);
+  const pxPerM = s1.info.px_per_m;
+  const shift = (l / 20) * pxPerM;
+  const moved = after.edges.filter((x) => before.edges.some((x0) => Math.abs(x0 - shift - x) <= 1.5));
+  assert.ok(moved.length >= Math.min(after.edges.length, before.edges.length) - 1 && moved.length >= 3,
+    `the sleepers moved left by ${shift.toFixed(1)} px: ${before.edges} → ${after.edges}`);
+  for (const f of [before, after]) {
+    assert.ok(Math.abs(f.lowestColumn - f.width / 2) < 0.3 * l * pxPerM, `the rail's lowest point is under the wheel: column ${f.lowestColumn} of ${f.width}`);
+  }
+  // The rail under the wheel is the run's computed displacement at that time.
+  assert.ok(Math.abs(s1.info.rail_m - at(excerpt, "rail_displacement_m", s1.info.t_s)) < 1e-12, "rough rail: the excerpt's rail displacement");
+  assert.ok(Math.abs(s1.info.force_n - at(excerpt, "force_n", s1.info.t_s)) < 1e-6, "rough rail: the excerpt's force");
+  return { excerpt, s1 };
+}
+
 test("the rolling animation plays smoothly, the rail line moves with the wheel, from the run's own response", async () => {
   const b = await open({ width: 1280, height: 720 });
   try {
@@ -63,27 +95,7 @@ test("the rolling animation plays smoothly, the rail line moves with the wheel, 
     const mini = await ink(page, "rolling-mini");
     assert.ok(mini.visible && mini.count > 2000, `the small view under the headline is drawn: ${JSON.stringify(mini)}`);
 
-    // Step: the wheel advances L/20; the sleepers pass under it by as much; the line's lowest point
-    // stays under the wheel (the canvas's middle).
-    const excerpt = await page.evaluate(() => window.rollnoise.state.current.simulation.excerpt);
-    const before = await look(page);
-    const s0 = await page.evaluate(() => window.rollnoise.animation.state);
-    await page.click("#rolling-step");
-    const after = await look(page);
-    const s1 = await page.evaluate(() => window.rollnoise.animation.state);
-    const l = 0.6;
-    assert.ok(Math.abs(s1.info.wheel_x_m - s0.info.wheel_x_m - l / 20) < 1e-9, `the wheel moved L/20: ${s0.info.wheel_x_m} → ${s1.info.wheel_x_m}`);
-    const pxPerM = s1.info.px_per_m;
-    const shift = (l / 20) * pxPerM;
-    const moved = after.edges.filter((x) => before.edges.some((x0) => Math.abs(x0 - shift - x) <= 1.5));
-    assert.ok(moved.length >= Math.min(after.edges.length, before.edges.length) - 1 && moved.length >= 3,
-      `the sleepers moved left by ${shift.toFixed(1)} px: ${before.edges} → ${after.edges}`);
-    for (const f of [before, after]) {
-      assert.ok(Math.abs(f.lowestColumn - f.width / 2) < 0.3 * l * pxPerM, `the rail's lowest point is under the wheel: column ${f.lowestColumn} of ${f.width}`);
-    }
-    // The rail under the wheel is the run's computed displacement at that time.
-    assert.ok(Math.abs(s1.info.rail_m - at(excerpt, "rail_displacement_m", s1.info.t_s)) < 1e-12, "rough rail: the excerpt's rail displacement");
-    assert.ok(Math.abs(s1.info.force_n - at(excerpt, "force_n", s1.info.t_s)) < 1e-6, "rough rail: the excerpt's force");
+    const { excerpt, s1 } = await stepsWithTheWheel(page, 0.6);
     await page.selectOption("#rolling-which", "smooth");
     await page.click("#rolling-step");
     const s2 = await page.evaluate(() => window.rollnoise.animation.state);
@@ -115,3 +127,35 @@ test("the rolling animation plays smoothly, the rail line moves with the wheel, 
     await b.close();
   }
 });
+
+/** c_min = (4 s EI / m²)^¼ of docs/theory.md §1.12, from the run's parameters (written out here). */
+const criticalSpeed = (p) => {
+  const s = (p.support.pad_stiffness_n_m * p.support.ballast_stiffness_n_m) / (p.support.pad_stiffness_n_m + p.support.ballast_stiffness_n_m) / p.support.spacing_m;
+  const m = p.rail.mass_per_length_kg_m + p.support.sleeper_mass_kg / p.support.spacing_m;
+  return ((4 * s * p.rail.youngs_modulus_pa * p.rail.moment_of_inertia_m4) / (m * m)) ** 0.25;
+};
+
+// Off the default: slow on wide bays, and fast on close, soft-padded ones (where the note says the
+// line is only quasi-static).
+for (const [kmh, l, pad] of [[40, 0.8, 1e9], [400, 0.5, 1e8]]) {
+  test(`the rolling animation at ${kmh} km/h on ${l} m bays`, async () => {
+    const b = await open({ width: 1280, height: 720 });
+    try {
+      const { page } = b;
+      await page.goto(`${b.server.url}?speed_m_s=${kmh / 3.6}&support.spacing_m=${l}&support.pad_stiffness_n_m=${pad}&simulation.duration_s=0.2#rolling`);
+      const s = await settled(page);
+      assert.equal(s.status, "done", `${s.stage} ${s.error}`);
+      const p = await page.evaluate(() => window.rollnoise.state.current.params);
+      const bayMs = (l / (kmh / 3.6)) * 1e3;
+      const note = await page.textContent("#rolling-note");
+      assert.ok(note.includes(`${kmh} km/h: a bay every ${bayMs.toFixed(2)} ms`), note);
+      const c = criticalSpeed(p);
+      console.log(`${kmh} km/h on ${l} m: v/c_min = ${(kmh / 3.6 / c).toFixed(2)}`);
+      assert.equal(note.includes("only the quasi-static shape"), kmh / 3.6 > 0.3 * c, `${kmh / 3.6} m/s against c_min ${c} m/s: ${note}`);
+      await stepsWithTheWheel(page, l);
+      assert.deepEqual(b.problems, []);
+    } finally {
+      await b.close();
+    }
+  });
+}
