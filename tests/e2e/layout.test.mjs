@@ -8,7 +8,8 @@
 import { test } from "node:test";
 import assert from "node:assert/strict";
 import { join } from "node:path";
-import { open, settled, TARGET } from "./helpers.mjs";
+import { open, settled, runs, showTab, TARGET } from "./helpers.mjs";
+import { TABS } from "../../www/story.js";
 
 const box = (page, selector) =>
   page.evaluate((s) => {
@@ -47,6 +48,21 @@ test("on a phone the results come first, the form below, with links between them
     await page.waitForFunction(() => Math.abs(document.getElementById("headline").getBoundingClientRect().top) < 120, null, { timeout: 5000 });
     await page.evaluate(() => window.scrollTo(0, 0));
     await page.screenshot({ path: join(TARGET, "phone.png") });
+
+    // No tab makes the page scroll sideways (a wide table scrolls in its own box), also with the
+    // baseline's extra columns.
+    for (const baseline of [false, true]) {
+      if (baseline) {
+        await page.click("#pin-baseline");
+        await page.fill("#f-support-pad_stiffness_n_m", "200");
+        await runs(page, () => page.click("#run"));
+      }
+      for (const tab of TABS.map((t) => t.id)) {
+        await showTab(page, tab);
+        const width = await page.evaluate(() => document.documentElement.scrollWidth);
+        assert.ok(width <= 390, `${tab}${baseline ? " with a baseline" : ""}: the page is ${width} px wide`);
+      }
+    }
     assert.deepEqual(b.problems, []);
   } finally {
     await b.close();
