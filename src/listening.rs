@@ -283,7 +283,11 @@ pub fn build(
     };
     let (lo, hi) = (first.lower, last.upper);
     let played: Vec<f64> = bands.iter().map(|b| b.nominal).collect();
-    let transfer = |f: f64| radiation_transfer(params, esd, f);
+    // The four signals ask for R(f) on the same bins (the two of the loop, and the two synthesised,
+    // each pair at bitwise the same f): each value is computed once.
+    let known = std::cell::RefCell::new(std::collections::HashMap::<u64, f64>::new());
+    let transfer =
+        |f: f64| *known.borrow_mut().entry(f.to_bits()).or_insert_with(|| radiation_transfer(params, esd, f));
     let freqs = &report.frequency_hz;
     let signal = |m: Mechanism, seed: u64| -> Vec<f64> {
         match m {

@@ -19,10 +19,11 @@ use crate::json::{Level, Levels};
 use crate::mechanism::{Mechanism, PerMechanism};
 use crate::model::Model;
 use crate::params::Params;
-use crate::radiation::{baffled_rectangle_efficiencies, sleeper_sound_power_density, sound_power_density};
-use crate::simulation::{run, History};
+use crate::radiation::{sleeper_sound_power_density, sound_power_density};
+use crate::simulation::{run_with_kernel, History};
 use crate::spectrum::{
-    a_weighted_total_db, band_mean_squares, level_db, third_octave_bands, welch_psd, Quantity, ThirdOctaveBand,
+    a_weighted_total_db, band_mean_squares, level_db, third_octave_bands, welch_frequencies_hz, welch_psd, Quantity,
+    ThirdOctaveBand,
 };
 use crate::track::energy::Esd1Table;
 use crate::track::moving::MovingIrfTable;
@@ -376,7 +377,10 @@ pub fn simulate_with_history(
     timings.roughness = crate::wall_clock_s() - t;
 
     let t = crate::wall_clock_s();
-    let h = run(&model, table, &rough, run_in, recorded, &mut |x| progress("rolling", 0.9 * x))?;
+    let Some((table, kernel)) = workspace.rail_kernel(params) else {
+        return Err(Error::Setup("the workspace lost its kernel tables".into()));
+    };
+    let h = run_with_kernel(&model, table, kernel, &rough, run_in, recorded, &mut |x| progress("rolling", 0.9 * x))?;
     // The smooth-rail run depends on no roughness parameter: a roughness-only change reuses it.
     workspace.smooth_run(&model, params, &mut |x| progress("rolling, smooth rail", 0.9 + 0.1 * x))?;
     timings.time_stepping = crate::wall_clock_s() - t;
@@ -384,16 +388,23 @@ pub fn simulate_with_history(
     let t = crate::wall_clock_s();
     workspace.esd1(&model.track, progress)?;
     timings.esd1 = crate::wall_clock_s() - t;
+
+    let spectra_start = crate::wall_clock_s();
+    // What depends on the track or the radiation alone comes from the workspace (the same bits).
+    let freqs = welch_frequencies_hz(1.0 / h.time_step_s, welch_segment(params, recorded));
+    let derived = TrackDerived {
+        pinned_pinned_hz: workspace.pinned_pinned_hz(&model.track),
+        sleeper_radiation_efficiency: workspace.sleeper_radiation_efficiencies(&freqs, &params.radiation),
+    };
     let (Some(Tables { moving: table, stationary, esd1: esd }), Some(hs)) =
         (workspace.cached(params), workspace.smooth_history(params))
     else {
         return Err(Error::Setup("the workspace lost its tables".into()));
     };
 
-    let t = crate::wall_clock_s();
-    let mut report = assemble(&model, &h, hs, table, stationary, esd, run_in, recorded)?;
+    let mut report = assemble(&model, &h, hs, table, stationary, esd, derived, run_in, recorded)?;
     report.warnings = plausibility(params, &report, table)?;
-    timings.spectra = crate::wall_clock_s() - t;
+    timings.spectra = crate::wall_clock_s() - spectra_start;
     timings.total = crate::wall_clock_s() - t0;
     progress("done", 1.0);
     Ok((report, timings, h))
@@ -637,6 +648,22 @@ pub fn grid_warnings(params: &Params, table: &MovingIrfTable) -> Vec<Warning> {
 }
 
 #[allow(clippy::too_many_arguments)]
+/// Results of the track or of the radiation parameters alone that a run uses ([`Workspace`] keeps
+/// them across runs).
+struct TrackDerived {
+    /// [`crate::track::Track::locate_pinned_pinned_hz`].
+    pinned_pinned_hz: f64,
+    /// The sleepers' radiation efficiency on the Welch grid of the run.
+    sleeper_radiation_efficiency: Vec<f64>,
+}
+
+/// The Welch segment length (samples) of a run of `recorded` steps: the parameter's, at most half
+/// the record's next power of two, at least 64.
+fn welch_segment(params: &Params, recorded: usize) -> usize {
+    params.simulation.welch_segment.min(recorded.next_power_of_two() / 2).max(64)
+}
+
+#[allow(clippy::too_many_arguments)]
 fn assemble(
     model: &Model,
     h: &History,
@@ -644,6 +671,7 @@ fn assemble(
     table: &MovingIrfTable,
     stationary: &MovingIrfTable,
     esd: &Esd1Table,
+    derived: TrackDerived,
     run_in: usize,
     recorded: usize,
 ) -> Result<SimulationReport, Error> {
@@ -651,7 +679,7 @@ fn assemble(
     let noncausal = table.noncausal_energy_fraction;
     let err = |e: crate::spectrum::SpectrumError| Error::Setup(e.to_string());
     let fs = 1.0 / h.time_step_s;
-    let seg = params.simulation.welch_segment.min(recorded.next_power_of_two() / 2).max(64);
+    let seg = welch_segment(params, recorded);
     let pf = welch_psd(&h.force_n, fs, seg).map_err(err)?;
     let pfs = welch_psd(&hs.force_n, fs, seg).map_err(err)?;
     let pr = welch_psd(&h.rail_displacement_m, fs, seg).map_err(err)?;
@@ -671,8 +699,10 @@ fn assemble(
     let esd_grid: Vec<f64> = freqs.iter().map(|&f| esd.at(f)).collect();
     let sleeper_grid: Vec<f64> = freqs.iter().map(|&f| esd.sleeper_displacement_at(f)).collect();
     let rad = &params.radiation;
-    let sleeper_sigma =
-        baffled_rectangle_efficiencies(&freqs, rad.sleeper_length_m, rad.sleeper_width_m, rad.sound_speed_m_s);
+    let sleeper_sigma = derived.sleeper_radiation_efficiency;
+    if sleeper_sigma.len() != freqs.len() {
+        return Err(Error::Setup("the sleepers' radiation efficiency is not on the run's Welch grid".into()));
+    }
     let width = params.rail.foot_width_m;
     let power = |sff: &[f64]| -> Vec<f64> {
         freqs.iter().zip(sff).zip(&esd_grid).map(|((&f, &s), &e)| sound_power_density(rad, width, f, s, e)).collect()
@@ -775,7 +805,7 @@ fn assemble(
         time_step_s: h.time_step_s,
         recorded_steps: recorded,
         sleeper_passing_hz: params.speed_m_s / params.support.spacing_m,
-        pinned_pinned_hz: model.track.locate_pinned_pinned_hz(),
+        pinned_pinned_hz: derived.pinned_pinned_hz,
         grid: GridReport {
             grid: crate::grid::SimulationGrid::of_key(&table.key, params.simulation.irf_length_s.is_none()),
             irf_transform_step_hz: table.key.effective_frequency_step_hz(),

@@ -24,7 +24,7 @@
 
 use crate::error::Error;
 use crate::model::Model;
-use crate::track::moving::MovingIrfTable;
+use crate::track::moving::{MovingIrfKey, MovingIrfTable};
 use crate::wheel::{ElasticWheelStepper, RigidWheelStepper};
 
 /// Newton tolerance on the contact force (N): 1e-9 of the preload.
@@ -65,7 +65,11 @@ pub struct History {
 /// The rail kernel expanded to every step position in the bay and laid out for the loop:
 /// `rows[c]` holds, for the current position index c, the weights of lags M−1 … 1 in increasing
 /// time order of the force they multiply, so that the history is one contiguous dot product.
-struct RailKernel {
+/// It depends on its table alone: [`crate::workspace::Workspace`] keeps it beside the table.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RailKernel {
+    /// The key of the table it was expanded from.
+    key: MovingIrfKey,
     steps: usize,
     lags: usize,
     /// `rows[c][i] = w(M−1−i; ξ_{(c−(M−1−i)) mod S})` for i = 0 … M−2 (lag M−1 first).
@@ -75,7 +79,9 @@ struct RailKernel {
 }
 
 impl RailKernel {
-    fn new(table: &MovingIrfTable) -> RailKernel {
+    /// The kernel of `table` at every step position (docs/theory.md §2.4: trigonometric
+    /// interpolation between the tabulated load positions).
+    pub fn new(table: &MovingIrfTable) -> RailKernel {
         let steps = table.key.steps_per_bay;
         let q_count = table.key.positions_per_bay;
         let stride = steps / q_count;
@@ -98,7 +104,7 @@ impl RailKernel {
             })
             .collect();
         let lag0 = (0..steps).map(|p| w(p, 0)).collect();
-        RailKernel { steps, lags, rows, lag0 }
+        RailKernel { key: table.key.clone(), steps, lags, rows, lag0 }
     }
 }
 
@@ -134,11 +140,27 @@ fn trigonometric_interpolation(q_count: usize, stride: usize) -> Vec<Vec<f64>> {
 /// # Errors
 /// [`Error`] for cancellation, non-convergence, non-finite values, loss of contact throughout, or
 /// a table of another track or grid ([`Error::Setup`]).
-// The step number k indexes the roughness and also counts the run-in and the progress.
-#[allow(clippy::needless_range_loop)]
 pub fn run(
     model: &Model,
     table: &MovingIrfTable,
+    roughness_m: &[f64],
+    run_in_steps: usize,
+    recorded_steps: usize,
+    progress: &mut dyn FnMut(f64) -> bool,
+) -> Result<History, Error> {
+    run_with_kernel(model, table, &RailKernel::new(table), roughness_m, run_in_steps, recorded_steps, progress)
+}
+
+/// [`run`] with the table's [`RailKernel`] already expanded (the same result to the bit).
+///
+/// # Errors
+/// As [`run`]; [`Error::Setup`] if `kernel` is not of `table`.
+// The step number k indexes the roughness and also counts the run-in and the progress.
+#[allow(clippy::needless_range_loop)]
+pub fn run_with_kernel(
+    model: &Model,
+    table: &MovingIrfTable,
+    kernel: &RailKernel,
     roughness_m: &[f64],
     run_in_steps: usize,
     recorded_steps: usize,
@@ -157,8 +179,10 @@ pub fn run(
             "the rail kernel table was built for another track, speed or time grid than the model's".into(),
         ));
     }
+    if kernel.key != *key {
+        return Err(Error::Setup("the expanded rail kernel is of another table than the run's".into()));
+    }
     let dt = grid.time_step_s;
-    let kernel = RailKernel::new(table);
     let total = run_in_steps + recorded_steps;
     if roughness_m.len() < total {
         return Err(Error::Setup(format!(

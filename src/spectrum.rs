@@ -131,8 +131,19 @@ pub fn welch_psd(signal: &[f64], sample_rate_hz: f64, segment_len: usize) -> Res
     let norm = 1.0 / (sample_rate_hz * window_power * segments as f64);
     let psd: Vec<f64> =
         acc.iter().enumerate().map(|(k, a)| a * norm * if k == 0 || k == n / 2 { 1.0 } else { 2.0 }).collect();
-    let df = sample_rate_hz / n as f64;
-    Ok(Psd { frequencies_hz: (0..=n / 2).map(|k| k as f64 * df).collect(), psd, resolution_hz: df, segments })
+    Ok(Psd {
+        frequencies_hz: welch_frequencies_hz(sample_rate_hz, segment_len),
+        psd,
+        resolution_hz: sample_rate_hz / n as f64,
+        segments,
+    })
+}
+
+/// The frequencies (Hz) of [`welch_psd`] with segments of `segment_len` (even) samples at
+/// `sample_rate_hz`: `k f_s/n`, k = 0 … n/2.
+pub fn welch_frequencies_hz(sample_rate_hz: f64, segment_len: usize) -> Vec<f64> {
+    let df = sample_rate_hz / segment_len as f64;
+    (0..=segment_len / 2).map(|k| k as f64 * df).collect()
 }
 
 /// One-sided periodogram of the whole record with a rectangular window (record mean removed),

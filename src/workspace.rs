@@ -1,6 +1,8 @@
 //! The one cache of the expensive tables, owned by the caller (the pattern of RustFFT's planner): the
 //! moving and stationary rail kernels of a track and time grid, the bay-averaged ESD1 of a track,
-//! and the smooth-rail run (which no roughness parameter changes).
+//! the smooth-rail run (which no roughness parameter changes), and two small results that a
+//! roughness or wheel change would otherwise recompute ([`Workspace::pinned_pinned_hz`],
+//! [`Workspace::sleeper_radiation_efficiencies`]).
 //!
 //! A sequence of runs (the page's Worker, a sweep, a test) keeps one [`Workspace`] and passes it to
 //! [`crate::pipeline::simulate`] and [`crate::track::report::track_report`]; a run that changes only
@@ -13,7 +15,7 @@
 use crate::error::Error;
 use crate::model::Model;
 use crate::params::Params;
-use crate::simulation::History;
+use crate::simulation::{History, RailKernel};
 use crate::track::energy::Esd1Table;
 use crate::track::moving::{MovingIrfKey, MovingIrfTable};
 use crate::track::Track;
@@ -72,14 +74,24 @@ pub struct Workspace {
     stationary: Option<MovingIrfTable>,
     /// The key the cached kernel tables were requested with.
     requested: Option<(MovingIrfKey, bool)>,
+    /// The moving table expanded for the loop (it checks that it is of that table).
+    rail_kernel: Option<RailKernel>,
     esd1: Option<Esd1Table>,
     /// The smooth-rail run and the parameters it was run for, roughness left out ([`smooth_key`]).
     smooth: Option<(Params, History)>,
     /// A moving kernel built elsewhere ([`Workspace::offer_moving_table`]), taken by the next
     /// [`Workspace::kernel_tables`] whose build needs that key.
     offered: Option<MovingIrfTable>,
+    /// The located pinned–pinned frequency (Hz) of a track.
+    pinned_pinned: Option<(Track, f64)>,
+    /// The sleepers' radiation efficiencies on a frequency grid, with what they depend on.
+    sleeper_efficiency: Option<(SleeperEfficiencyKey, Vec<f64>)>,
     builds: Builds,
 }
+
+/// What [`crate::radiation::baffled_rectangle_efficiencies`] depends on: the frequencies (Hz), the
+/// sleeper's length and width (m) and the speed of sound (m/s).
+type SleeperEfficiencyKey = (Vec<f64>, f64, f64, f64);
 
 /// What the smooth-rail run depends on: every parameter but the roughness (its profile is zero, so
 /// the spectrum, offset, seed and contact filter do not enter it).
@@ -122,6 +134,7 @@ impl Workspace {
             self.moving = None;
             self.stationary = None;
             self.requested = None;
+            self.rail_kernel = None;
             let mut g = params.grid();
             let auto = g.irf_length_auto;
             let mut table = match self.offered.take() {
@@ -152,6 +165,7 @@ impl Workspace {
                 progress("causal stationary receptance", x)
             })?;
             self.builds.kernel_tables += 1;
+            self.rail_kernel = Some(RailKernel::new(&table));
             self.moving = Some(table);
             self.stationary = Some(stationary);
             self.requested = Some(wanted);
@@ -214,16 +228,24 @@ impl Workspace {
             return Ok(());
         }
         self.smooth = None;
-        let table = match (&self.moving, &self.requested) {
-            (Some(t), Some(r)) if *r == tables_key(params) => t,
-            _ => return Err(Error::Setup("the smooth-rail run needs the kernel tables of its parameters".into())),
+        let Some((table, kernel)) = self.rail_kernel(params) else {
+            return Err(Error::Setup("the smooth-rail run needs the kernel tables of its parameters".into()));
         };
         let (run_in, recorded) = model.step_counts();
         let zero = vec![0.0; run_in + recorded];
-        let h = crate::simulation::run(model, table, &zero, run_in, recorded, progress)?;
+        let h = crate::simulation::run_with_kernel(model, table, kernel, &zero, run_in, recorded, progress)?;
         self.builds.smooth_runs += 1;
         self.smooth = Some((key, h));
         Ok(())
+    }
+
+    /// The cached moving kernel table of `params` and its [`RailKernel`], if they are here
+    /// ([`Workspace::kernel_tables`]).
+    pub fn rail_kernel(&self, params: &Params) -> Option<(&MovingIrfTable, &RailKernel)> {
+        if self.requested.as_ref() != Some(&tables_key(params)) {
+            return None;
+        }
+        Some((self.moving.as_ref()?, self.rail_kernel.as_ref()?))
     }
 
     /// The cached smooth-rail run of `params`, if it is here ([`Workspace::smooth_run`]).
@@ -240,6 +262,38 @@ pub struct Tables<'a> {
 }
 
 impl Workspace {
+    /// [`Track::locate_pinned_pinned_hz`] of `track`, from the last call if it was of the same track
+    /// (the same computation on the same inputs: the same bits).
+    pub fn pinned_pinned_hz(&mut self, track: &Track) -> f64 {
+        match &self.pinned_pinned {
+            Some((t, f)) if t == track => *f,
+            _ => {
+                let f = track.locate_pinned_pinned_hz();
+                self.pinned_pinned = Some((track.clone(), f));
+                f
+            }
+        }
+    }
+
+    /// [`crate::radiation::baffled_rectangle_efficiencies`] of the sleepers of `radiation` on
+    /// `frequencies_hz`, from the last call if it was of the same inputs.
+    pub fn sleeper_radiation_efficiencies(
+        &mut self,
+        frequencies_hz: &[f64],
+        radiation: &crate::radiation::RadiationParams,
+    ) -> Vec<f64> {
+        let key =
+            (frequencies_hz.to_vec(), radiation.sleeper_length_m, radiation.sleeper_width_m, radiation.sound_speed_m_s);
+        if let Some((k, sigma)) = &self.sleeper_efficiency {
+            if *k == key {
+                return sigma.clone();
+            }
+        }
+        let sigma = crate::radiation::baffled_rectangle_efficiencies(&key.0, key.1, key.2, key.3);
+        self.sleeper_efficiency = Some((key, sigma.clone()));
+        sigma
+    }
+
     /// The cached tables of `params` (valid), if all are here ([`Workspace::kernel_tables`] and
     /// [`Workspace::esd1`] put them here).
     pub fn cached(&self, params: &Params) -> Option<Tables<'_>> {

@@ -1,6 +1,7 @@
 // Chart views on the main thread: a figure per chart (canvas sized by devicePixelRatio, caption,
-// hover read-out, CSV and PNG downloads) and a scheduler that draws at most one chart per animation
-// frame, only charts that are visible and whose data or size changed.
+// hover read-out, CSV and PNG downloads) and a scheduler that draws, per animation frame, the charts
+// that fit in a frame's budget (at least one), only charts that are visible and whose data or size
+// changed.
 //
 // Every chart is drawn by wasm (src/charts/line.rs). A view's `source()` returns what to draw:
 //   charts of a report (kind track | wheel | simulation): {report, reference} → wasm drawChart
@@ -260,7 +261,14 @@ export class ChartView {
   }
 }
 
-/** Draw dirty visible views, one per animation frame; `onDrawn(view, ms)` after each. */
+/**
+ * Main-thread time (ms) a frame may spend drawing charts: another dirty chart is drawn in the same
+ * frame while the frame's drawings took less than this (a chart takes 3–20 ms), so that a change
+ * that redraws three charts shows them together, and no frame comes near a long task (50 ms).
+ */
+export const FRAME_BUDGET_MS = 12;
+
+/** Draw dirty visible views, as many per animation frame as fit its budget; `onDrawn(view, ms)` after each. */
 export class Scheduler {
   constructor(views, { onDrawn, onError } = {}) {
     this.views = views;
@@ -284,15 +292,17 @@ export class Scheduler {
 
   #frame() {
     this.pending = false;
-    const view = this.views.find((v) => v.visible && v.dirty);
-    if (!view) return;
-    try {
-      const ms = view.draw();
-      this.onDrawn?.(view, ms);
-    } catch (e) {
-      // view.drawn is already set, so a failing chart is not retried until its data change.
-      this.onError?.(view, e);
+    const start = performance.now();
+    let view;
+    while (performance.now() - start < FRAME_BUDGET_MS && (view = this.views.find((v) => v.visible && v.dirty))) {
+      try {
+        const ms = view.draw();
+        this.onDrawn?.(view, ms);
+      } catch (e) {
+        // view.drawn is already set, so a failing chart is not retried until its data change.
+        this.onError?.(view, e);
+      }
     }
-    this.schedule();
+    if (this.views.some((v) => v.visible && v.dirty)) this.schedule();
   }
 }

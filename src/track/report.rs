@@ -139,7 +139,7 @@ pub fn track_report(
         return Err(Error::Cancelled);
     }
     let slice = track.receptance_slice(frequency_hz);
-    let pinned_pinned_hz = track.locate_pinned_pinned_hz();
+    let pinned_pinned_hz = workspace.pinned_pinned_hz(&track);
     let mut gammas = [vec![], vec![], vec![], vec![]];
     let mut tdr = Vec::with_capacity(frequency_hz.len());
     for &f in frequency_hz {

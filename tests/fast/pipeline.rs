@@ -287,6 +287,29 @@ fn a_roughness_change_reuses_the_smooth_rail_run_bit_for_bit() {
     q.wheel.preload_n = 70e3;
     simulate(&q, &mut workspace, &mut |_, _| true).unwrap();
     assert_eq!(workspace.builds().smooth_runs, 2);
+    // The sleepers' radiation efficiency and f_pp are kept too, and renewed when what they depend on
+    // changes: a run after a change of the sleeper's size is a fresh run's, to the bit.
+    q.radiation.sleeper_length_m *= 0.8;
+    let (after, _) = simulate(&q, &mut workspace, &mut |_, _| true).unwrap();
+    let (fresh, _) = simulate(&q, &mut Workspace::new(), &mut |_, _| true).unwrap();
+    assert_eq!(serde_json::to_string(&after).unwrap(), serde_json::to_string(&fresh).unwrap());
+    assert_ne!(after.sleeper_radiation_efficiency, reused.sleeper_radiation_efficiency);
+}
+
+/// The workspace's pinned–pinned frequency is the track's own, for each of two tracks in turn.
+#[test]
+fn the_workspace_keeps_the_pinned_pinned_frequency_of_its_track() {
+    let mut workspace = Workspace::new();
+    let a = Track::new(&Params::default());
+    let mut p = Params::default();
+    p.support.spacing_m = 0.7;
+    let b = Track::new(&p);
+    let (fa, fb) = (a.locate_pinned_pinned_hz(), b.locate_pinned_pinned_hz());
+    assert!((fa - fb).abs() > 50.0, "{fa} {fb}");
+    for _ in 0..2 {
+        assert_eq!(workspace.pinned_pinned_hz(&a), fa);
+        assert_eq!(workspace.pinned_pinned_hz(&b), fb);
+    }
 }
 
 /// Which page reports a change makes stale, from the cache keys: roughness and wheel changes keep the
