@@ -18,7 +18,7 @@
 //               roughness or wheel parameters is cheap even when "simulation" is asked for again.
 //       grid:   {fmin_hz, fmax_hz, points} of the track report (TRACK_GRID).
 //
-// worker → main, for one run, in this order:
+// worker → main, for one run, in this order (except that "track" comes last when a helper computed it):
 //   {type: "progress", id, part, stage, fraction}   zero or more times
 //       part: the part being computed; stage: the wasm's stage text ("moving impulse response", …);
 //       fraction: 0 … 1 of the whole run (the parts weighted by PART_WEIGHTS).
@@ -59,6 +59,14 @@
 //   helper → compute (port) {type: "kernel-part-done", rid, part, message}
 //       part: the Float64Array for wasm Workspace.offerMovingKernel (transferred), or null with
 //             message saying why (the compute Worker then builds that part itself).
+//   compute → helper (port) {type: "track-report", rid, key, parts, tail, params, grid}
+//       After a kernel built in parts, for a run that asks for both "track" and "simulation": the
+//       kernel (parts and tail, transferred) and the track part's arguments. The helper puts the
+//       kernel together on its own instance (bit-identical) and computes the track report while the
+//       compute Worker computes "wheel" and "simulation"; the compute Worker then sends "track" last.
+//   helper → compute (port) {type: "track-report-done", rid, report, ms, message}
+//       report: the TrackReport, or null with message saying why (the compute Worker then computes
+//               it itself, as it does if the helper has not answered in time).
 //   A compute Worker with helpers builds a new moving kernel in parts before the run's first
 //   track or simulation part; its `done` timings then carry kernel_workers (Workers that built it)
 //   and kernel_parts_ms. The result is bit-identical to one Worker's.
@@ -103,6 +111,8 @@ export function kernelShares(n, helpers) {
 
 export const kernelPart = (rid, key, start, end) => ({ type: "kernel-part", rid, key, start, end });
 export const kernelPartDone = (rid, part, message = null) => ({ type: "kernel-part-done", rid, part, message });
+export const trackReport = (rid, key, parts, tail, params, grid) => ({ type: "track-report", rid, key, parts, tail, params, grid });
+export const trackReportDone = (rid, report, ms, message = null) => ({ type: "track-report-done", rid, report, ms, message });
 export const error = (id, part, message, fatal = false, detail = null) => ({ type: "error", id, part, message: String(message), fatal, detail });
 
 /** The message of a thrown value (wasm throws JS Errors; be lenient about anything else). */

@@ -88,7 +88,8 @@ export async function run() {
       onPart: (part, report, _ms, listening) => {
         state.pending[part] = report;
         if (part === "simulation") state.pending.listening = listening;
-        if (part === "track") renderHeadline({ ...state.current, track: report }, null, NaN);
+        // The track part may come after the simulation (when a helper Worker computed it).
+        if (part === "track") renderHeadline({ ...state.current, track: report, simulation: state.pending.simulation ?? state.current?.simulation }, null, NaN);
         page.scheduler.schedule();
       },
     });

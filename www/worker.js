@@ -40,13 +40,29 @@ const COMPUTE = {
   simulation: (params, _grid, progress) => workspace.simulate(params, progress),
 };
 
-/** Ask a helper for the kernel part `start … end − 1` of `key`; resolves with a Float64Array or null. */
-function askHelper(helper, key, start, end) {
+/** Send `message(rid)` to a helper; resolves with its reply (protocol.js), or null if it had none. */
+function askHelper(helper, message, transfer = []) {
   const rid = nextRid++;
   return new Promise((resolve) => {
     helper.pending.set(rid, resolve);
-    helper.port.postMessage(msg.kernelPart(rid, key, start, end));
+    helper.port.postMessage(message(rid), transfer);
   });
+}
+
+/** Wait for `reply` at most `ms`; resolves with the reply or "late". */
+async function within(reply, ms) {
+  let timer;
+  const timeout = new Promise((resolve) => (timer = setTimeout(() => resolve("late"), ms)));
+  try {
+    return await Promise.race([reply, timeout]);
+  } finally {
+    clearTimeout(timer);
+  }
+}
+
+/** Stop asking `helper` (it did not answer in time: it stopped, or is stuck). */
+function dropHelper(helper) {
+  if (helpers.includes(helper)) helpers.splice(helpers.indexOf(helper), 1);
 }
 
 /**
@@ -54,16 +70,16 @@ function askHelper(helper, key, start, end) {
  * positions split over the helpers and this Worker, which also computes the lag-0 tail
  * (src/track/moving.rs build_part, from_parts; the table put together is bit-identical to one built
  * here whole). A helper that has not answered when this Worker's share and a grace period are over
- * is not waited for (its part is computed here) and not asked again. Returns the number of Workers
- * that built the kernel (0: not built in parts).
+ * is not waited for (its part is computed here) and not asked again. Returns null if the kernel was
+ * not built in parts, else {workers (that built it), key, parts, tail, helper (one that answered)}.
  */
 async function buildKernelInParts(params, report) {
-  if (!helpers.length) return 0;
+  if (!helpers.length) return null;
   const request = workspace.kernelRequest(params);
-  if (!request) return 0;
+  if (!request) return null;
   const ranges = msg.kernelShares(request.positions, helpers.length);
   const working = helpers.slice(0, ranges.length - 1);
-  const asked = ranges.slice(1).map(([a, b], i) => askHelper(working[i], request.key, a, b));
+  const asked = ranges.slice(1).map(([a, b], i) => askHelper(working[i], (rid) => msg.kernelPart(rid, request.key, a, b)));
   const t = performance.now();
   const stage = "moving impulse response (in parts)";
   report(stage, 0);
@@ -72,17 +88,27 @@ async function buildKernelInParts(params, report) {
   if (ranges[0][1] > ranges[0][0]) parts.push(movingKernelPart(request.key, ranges[0][0], ranges[0][1], (_s, f) => report(stage, 0.6 * f)));
   report(stage, 0.6);
   const grace = Math.max(2000, 3 * (performance.now() - t));
+  let answered = null;
   for (const [i, reply] of asked.entries()) {
-    let timer;
-    const timeout = new Promise((resolve) => (timer = setTimeout(() => resolve("late"), grace)));
-    const part = await Promise.race([reply, timeout]);
-    clearTimeout(timer);
-    // A helper that did not answer in time is not asked again (it stopped, or is stuck).
-    if (part === "late" && helpers.includes(working[i])) helpers.splice(helpers.indexOf(working[i]), 1);
+    const got = await within(reply, grace);
+    if (got === "late") dropHelper(working[i]);
+    const part = got?.part;
+    if (part instanceof Float64Array) answered ??= working[i];
     parts.push(part instanceof Float64Array ? part : movingKernelPart(request.key, ranges[i + 1][0], ranges[i + 1][1], null));
   }
   workspace.offerMovingKernel(request.key, parts, tail);
-  return ranges.length;
+  return { workers: ranges.length, key: request.key, parts, tail, helper: answered };
+}
+
+/**
+ * Ask `kernel.helper` for the track report of `params` on the kernel just built in parts (sent to
+ * it, transferred: this Worker holds its own copy), so that it is computed while this Worker
+ * computes the wheel and the simulation. Resolves with the helper's reply (protocol.js
+ * `track-report-done`), or null.
+ */
+function trackOnHelper(kernel, params, grid) {
+  const transfer = [...kernel.parts.map((p) => p.buffer), kernel.tail.buffer];
+  return askHelper(kernel.helper, (rid) => msg.trackReport(rid, kernel.key, kernel.parts, kernel.tail, params, grid), transfer);
 }
 
 async function handleRun({ id, params, parts, grid }) {
@@ -91,45 +117,66 @@ async function handleRun({ id, params, parts, grid }) {
   const timings = { wasm_load_ms: loadMs };
   loadMs = 0;
   validate(params); // throws with the field name, unit and range
-  const todo = msg.PARTS.filter((p) => parts.includes(p));
+  let todo = msg.PARTS.filter((p) => parts.includes(p));
   const total = todo.reduce((s, p) => s + msg.PART_WEIGHTS[p], 0) || 1;
   let done = 0;
   const t0 = performance.now();
   const kernelPart = todo.find((p) => p === "track" || p === "simulation");
+  let kernel = null;
   if (kernelPart) {
     const weight = msg.PART_WEIGHTS[kernelPart];
     const t = performance.now();
     try {
-      timings.kernel_workers = await buildKernelInParts(params, (stage, fraction) =>
+      kernel = await buildKernelInParts(params, (stage, fraction) =>
         postMessage(msg.progress(id, kernelPart, stage, (weight * Math.min(1, Math.max(0, fraction))) / total)),
       );
     } catch (e) {
       // A trap leaves this instance unusable; anything else only means the kernel is not built in
       // parts: the run builds it whole (and reports whatever is wrong with the run itself).
       if (fatal(e)) throw Object.assign(new Error(msg.messageOf(e)), { part: kernelPart, fatal: true, detail: null });
-      timings.kernel_workers = 0;
     }
-    if (timings.kernel_workers) timings.kernel_parts_ms = performance.now() - t;
+    timings.kernel_workers = kernel?.workers ?? 0;
+    if (kernel) timings.kernel_parts_ms = performance.now() - t;
   }
-  for (const part of todo) {
+  // A new track with a simulation to run as well: a helper that built a part of the kernel
+  // computes the track report from it meanwhile (the same bits as here: the same table, the same
+  // code). If it fails, or has not answered in time, the report is computed here.
+  let trackAsked = null;
+  if (kernel?.helper && todo.includes("track") && todo.includes("simulation")) {
+    trackAsked = { reply: trackOnHelper(kernel, params, grid), helper: kernel.helper, t: performance.now() };
+    todo = todo.filter((p) => p !== "track");
+  }
+  const compute = (part, result) => {
     const weight = msg.PART_WEIGHTS[part];
     const report = (stage, fraction) =>
       postMessage(msg.progress(id, part, stage, (done + weight * Math.min(1, Math.max(0, fraction))) / total));
-    report(part === "wheel" ? "wheel" : "starting", 0);
     const t = performance.now();
-    let result;
-    try {
-      result = COMPUTE[part](params, grid, report);
-    } catch (e) {
-      throw Object.assign(new Error(msg.messageOf(e)), { part, fatal: fatal(e), detail: e?.detail ?? null });
+    if (!result) {
+      report(part === "wheel" ? "wheel" : "starting", 0);
+      try {
+        result = COMPUTE[part](params, grid, report);
+      } catch (e) {
+        throw Object.assign(new Error(msg.messageOf(e)), { part, fatal: fatal(e), detail: e?.detail ?? null });
+      }
+      timings[`${part}_ms`] = performance.now() - t;
     }
-    const ms = performance.now() - t;
-    timings[`${part}_ms`] = ms;
     // The simulation's signals to listen to travel beside the report (transferred), not in it.
     const listening = result?.listening ?? null;
     if (listening) delete result.listening;
-    postMessage(msg.part(id, part, result, ms, listening), msg.listeningBuffers(listening));
+    postMessage(msg.part(id, part, result, timings[`${part}_ms`], listening), msg.listeningBuffers(listening));
     done += weight;
+  };
+  for (const part of todo) compute(part, null);
+  if (trackAsked) {
+    postMessage(msg.progress(id, "track", "track report (on a helper Worker)", done / total));
+    const got = await within(trackAsked.reply, Math.max(2000, 3 * (performance.now() - trackAsked.t)));
+    if (got === "late") dropHelper(trackAsked.helper);
+    const onHelper = got?.report ?? null;
+    if (onHelper) {
+      timings.track_ms = got.ms;
+      timings.track_on_helper = true;
+    }
+    compute("track", onHelper);
   }
   timings.compute_ms = performance.now() - t0;
   postMessage(msg.done(id, timings));
@@ -149,23 +196,32 @@ self.onmessage = (event) => {
     m.port.onmessage = (e) => {
       const resolve = helper.pending.get(e.data?.rid);
       helper.pending.delete(e.data?.rid);
-      resolve?.(e.data?.part instanceof Float64Array ? e.data.part : null);
+      resolve?.(e.data ?? null);
     };
     helpers.push(helper);
     return;
   }
   if (m?.type === "serve") {
-    // This Worker is a helper: build the kernel parts asked on the port, one after another.
+    // This Worker is a helper: build the kernel parts and the track reports asked on the port, one
+    // after another.
     let serving = Promise.resolve();
     m.port.onmessage = (e) => {
       const ask = e.data;
       serving = serving.then(async () => {
         try {
           await (ready ?? load(WASM_URL));
-          const part = movingKernelPart(ask.key, ask.start, ask.end, null);
-          m.port.postMessage(msg.kernelPartDone(ask.rid, part), [part.buffer]);
+          if (ask?.type === "track-report") {
+            const t = performance.now();
+            workspace.offerMovingKernel(ask.key, ask.parts, ask.tail);
+            const report = COMPUTE.track(ask.params, ask.grid, () => true);
+            m.port.postMessage(msg.trackReportDone(ask.rid, report, performance.now() - t));
+          } else {
+            const part = movingKernelPart(ask.key, ask.start, ask.end, null);
+            m.port.postMessage(msg.kernelPartDone(ask.rid, part), [part.buffer]);
+          }
         } catch (err) {
-          m.port.postMessage(msg.kernelPartDone(ask.rid, null, msg.messageOf(err)));
+          if (ask?.type === "track-report") m.port.postMessage(msg.trackReportDone(ask.rid, null, 0, msg.messageOf(err)));
+          else m.port.postMessage(msg.kernelPartDone(ask.rid, null, msg.messageOf(err)));
         }
       });
     };

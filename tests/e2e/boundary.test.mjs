@@ -198,11 +198,18 @@ test("a kernel helper that stopped does not hold a run up: its share is built by
     await page.click("#run");
   });
   assert.equal(await current("s.current.timings.kernel_workers"), 1 + (await page.evaluate(() => window.rollnoise.runner.helpers.length)));
+  assert.equal(await current("s.current.timings.track_on_helper ?? false"), false, "no helper left to compute the track report");
   const lwa = await current("s.current.simulation.lwa_time_db");
-  // A clean page with live helpers: the same result, to the bit.
+  // The track report without its timings, as JSON: every number to the last bit.
+  const trackJson = "JSON.stringify({ ...s.current.track, timings_s: null })";
+  const track = await current(trackJson);
+  // A clean page with live helpers: the same result, to the bit, and the track report, which a
+  // helper computed while the compute Worker ran the simulation, too.
   await page.goto(`${b.server.url}?${SHORT}&support.pad_stiffness_n_m=700000000`);
   await settled(page);
   assert.equal(await current("s.current.simulation.lwa_time_db"), lwa);
+  assert.equal(await current("s.current.timings.track_on_helper ?? false"), true, "a helper computed the track report");
+  assert.ok((await current(trackJson)) === track, "the helper's track report is the compute Worker's, to the bit");
   assert.deepEqual(b.problems, [], "no console errors");
 });
 
