@@ -17,7 +17,7 @@ use crate::params::Params;
 use crate::pipeline::simulate_with_history;
 use crate::roughness::{ImportOptions, LengthUnit};
 use crate::track::log_grid;
-use crate::track::moving::{KernelPart, Lag0Tail, MovingIrfTable};
+use crate::track::moving::{KernelPart, Lag0Tail, MovingIrfTable, StationaryPart};
 use crate::track::report::track_report;
 use plotters::prelude::*;
 use plotters_canvas::CanvasBackend;
@@ -532,6 +532,40 @@ pub mod js {
             Ok(())
         }
 
+        /// After `offerMovingKernel`: the stationary kernel a run of `params` would build next, as
+        /// `{key, frequencies}` (build it in parts over the frequencies `0 … frequencies − 1` with
+        /// `stationaryKernelPart` and offer it with `offerStationaryKernel`), or null (none to build
+        /// in parts: the run builds it itself).
+        #[wasm_bindgen(js_name = stationaryRequest)]
+        pub fn stationary_request(&self, params: JsValue) -> Result<JsValue, JsValue> {
+            let p = params_from_js("stationaryRequest", &params)?;
+            let ws = self.cache()?;
+            Ok(match ws.stationary_key_to_build(&p) {
+                None => JsValue::NULL,
+                Some(key) => {
+                    let frequencies = key.transform_points();
+                    to_js(&serde_json::json!({ "key": key, "frequencies": frequencies }))?
+                }
+            })
+        }
+
+        /// Put together the stationary kernel of `key` (from `stationaryRequest`) from `parts`, an
+        /// array of the `stationaryKernelPart` results that cover its frequencies once each, and hold
+        /// it for the next run that needs it. The table is bit-identical to one built here whole.
+        #[wasm_bindgen(js_name = offerStationaryKernel)]
+        pub fn offer_stationary_kernel(&self, key: JsValue, parts: js_sys::Array) -> Result<(), JsError> {
+            let f = "offerStationaryKernel";
+            let key = key_from_js(f, &key)?;
+            let parts = parts
+                .iter()
+                .map(|p| {
+                    let flat = float64s(f, "parts", p, "Float64Arrays from stationaryKernelPart")?;
+                    StationaryPart::from_flat(&flat).map_err(|e| JsError::new(&format!("{f}: {e}")))
+                })
+                .collect::<Result<Vec<_>, _>>()?;
+            self.cache()?.offer_stationary_table(&key, parts).map_err(|e| JsError::new(&format!("{f}: {e}")))
+        }
+
         /// How many tables this workspace has built: `{kernel_tables, esd1_tables}`.
         pub fn builds(&self) -> Result<JsValue, JsError> {
             let ws = self.cache()?;
@@ -563,6 +597,26 @@ pub mod js {
         let progress = arg_progress(f, &progress)?;
         let mut report = progress_fn(progress.as_ref());
         let part = MovingIrfTable::build_part(&key, start..end, &mut |x| report("moving impulse response (part)", x))
+            .map_err(|e| JsError::new(&format!("{f}: {e}")))?;
+        Ok(js_sys::Float64Array::from(&part.to_flat()[..]))
+    }
+
+    /// The part of the stationary kernel of `key` (from `Workspace.stationaryRequest`) for the
+    /// frequencies `start … end − 1` of its grid, as a Float64Array for
+    /// `Workspace.offerStationaryKernel` (on another Worker).
+    #[wasm_bindgen(js_name = stationaryKernelPart)]
+    pub fn stationary_kernel_part(key: JsValue, start: JsValue, end: JsValue) -> Result<js_sys::Float64Array, JsError> {
+        let f = "stationaryKernelPart";
+        let key = key_from_js(f, &key)?;
+        let n = key.transform_points();
+        let count = |name: &str, v: &JsValue| -> Result<usize, JsError> {
+            v.as_f64()
+                .filter(|x| x.fract() == 0.0 && *x >= 0.0 && *x <= n as f64)
+                .map(|x| x as usize)
+                .ok_or_else(|| JsError::new(&format!("{f}: {name} must be a whole number 0 … {n}")))
+        };
+        let (start, end) = (count("start", &start)?, count("end", &end)?);
+        let part = MovingIrfTable::build_stationary_part(&key, start..end, &mut |_| true)
             .map_err(|e| JsError::new(&format!("{f}: {e}")))?;
         Ok(js_sys::Float64Array::from(&part.to_flat()[..]))
     }
@@ -910,5 +964,5 @@ pub fn import_roughness(
 
 pub use js::{
     check_report, cost_estimate, defaults, deflection_table_js, line_chart_csv, moving_kernel_part, moving_kernel_tail,
-    parts_to_recompute, validate, wheel_report_js, Workspace,
+    parts_to_recompute, stationary_kernel_part, validate, wheel_report_js, Workspace,
 };

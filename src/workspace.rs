@@ -17,7 +17,7 @@ use crate::model::Model;
 use crate::params::Params;
 use crate::simulation::{History, RailKernel};
 use crate::track::energy::Esd1Table;
-use crate::track::moving::{MovingIrfKey, MovingIrfTable};
+use crate::track::moving::{MovingIrfKey, MovingIrfTable, StationaryPart};
 use crate::track::Track;
 use serde::{Deserialize, Serialize};
 
@@ -48,6 +48,19 @@ pub const ESD1_MAX_FREQUENCY_HZ: f64 = 6_000.0;
 fn tables_key(params: &Params) -> (MovingIrfKey, bool) {
     let grid = params.grid();
     (MovingIrfKey::for_grid(params, &grid), grid.irf_length_auto)
+}
+
+/// The key of the stationary kernel (v = 0) that belongs to the moving kernel of `moving` on an IRF
+/// of `irf_length_s`: the same track, positions and frequency step, the time step divided by the
+/// oversampling that brings the sampling rate to at least [`FD_MIN_SAMPLING_RATE_HZ`].
+fn stationary_key(moving: &MovingIrfKey, irf_length_s: f64) -> MovingIrfKey {
+    let mut skey = moving.clone();
+    let over = (FD_MIN_SAMPLING_RATE_HZ * skey.time_step_s).ceil().max(1.0) as usize;
+    skey.speed_m_s = 0.0;
+    skey.steps_per_bay *= over;
+    skey.time_step_s /= over as f64;
+    skey.lags = (irf_length_s / skey.time_step_s).ceil() as usize;
+    skey
 }
 
 /// How many tables a workspace has built (for reports and tests of the cache).
@@ -82,6 +95,8 @@ pub struct Workspace {
     /// A moving kernel built elsewhere ([`Workspace::offer_moving_table`]), taken by the next
     /// [`Workspace::kernel_tables`] whose build needs that key.
     offered: Option<MovingIrfTable>,
+    /// Likewise its stationary kernel ([`Workspace::offer_stationary_table`]).
+    offered_stationary: Option<MovingIrfTable>,
     /// The located pinned–pinned frequency (Hz) of a track.
     pinned_pinned: Option<(Track, f64)>,
     /// The sleepers' radiation efficiencies on a frequency grid, with what they depend on.
@@ -153,17 +168,15 @@ impl Workspace {
                 table = MovingIrfTable::build(&longer, &mut |x| progress("moving impulse response (longer)", x))?;
                 self.builds.kernel_tables += 1;
             }
-            let mut skey = table.key.clone();
-            let over = (FD_MIN_SAMPLING_RATE_HZ * skey.time_step_s).ceil().max(1.0) as usize;
-            skey.speed_m_s = 0.0;
-            skey.steps_per_bay *= over;
-            skey.time_step_s /= over as f64;
-            skey.lags = (g.irf_length_s / skey.time_step_s).ceil() as usize;
+            let skey = stationary_key(&table.key, g.irf_length_s);
             // Not oversampled (over = 1, e.g. Table 1 at 300 km/h), it is on the moving kernel's time
             // grid and takes that kernel's lag-0 tail instead of computing it again.
-            let stationary = MovingIrfTable::build_reusing_tail(&skey, Some(&table.lag0_tail), &mut |x| {
-                progress("causal stationary receptance", x)
-            })?;
+            let stationary = match self.offered_stationary.take() {
+                Some(t) if t.key == skey => t,
+                _ => MovingIrfTable::build_reusing_tail(&skey, Some(&table.lag0_tail), &mut |x| {
+                    progress("causal stationary receptance", x)
+                })?,
+            };
             self.builds.kernel_tables += 1;
             self.rail_kernel = Some(RailKernel::new(&table));
             self.moving = Some(table);
@@ -182,6 +195,31 @@ impl Workspace {
         let wanted = tables_key(params);
         let affordable = crate::cost::estimate_grid(params, &params.grid(), crate::cost::Budget::this_platform()).ok;
         (affordable && (self.requested.as_ref() != Some(&wanted) || self.moving.is_none())).then_some(wanted.0)
+    }
+
+    /// The key of the stationary kernel that a run of `params` (valid) would build next here, if its
+    /// moving kernel is the one offered ([`Workspace::offer_moving_table`]) and needs no longer IRF,
+    /// or `None`. The page builds it in parts on several Workers
+    /// ([`MovingIrfTable::build_stationary_part`]) and offers it
+    /// ([`Workspace::offer_stationary_table`]), which takes the moving kernel's lag-0 tail where it
+    /// fits, as a build here would.
+    pub fn stationary_key_to_build(&self, params: &Params) -> Option<MovingIrfKey> {
+        let (wanted, auto) = tables_key(params);
+        let table = self.offered.as_ref().filter(|t| t.key == wanted)?;
+        let longer = auto && table.tail_fraction(DECAY_CHECK_CONTACT_COMPLIANCE_M_PER_N) > MAX_TAIL_FRACTION;
+        (!longer).then(|| stationary_key(&wanted, params.grid().irf_length_s))
+    }
+
+    /// Hold the stationary kernel of `key` ([`Workspace::stationary_key_to_build`]) put together from
+    /// `parts` built elsewhere, with the offered moving kernel's lag-0 tail where it fits (else the
+    /// tail is computed here), for the next [`Workspace::kernel_tables`] that needs it.
+    ///
+    /// # Errors
+    /// [`Error::Setup`] if the parts do not make the table of `key`.
+    pub fn offer_stationary_table(&mut self, key: &MovingIrfKey, parts: Vec<StationaryPart>) -> Result<(), Error> {
+        let tail = self.offered.as_ref().map(|t| &t.lag0_tail);
+        self.offered_stationary = Some(MovingIrfTable::from_stationary_parts(key, parts, tail)?);
+        Ok(())
     }
 
     /// Hold `table`, built elsewhere for [`Workspace::moving_key_to_build`], for the next

@@ -598,11 +598,13 @@ fn workspace_reuses_its_tables_and_says_what_is_stale() {
 }
 
 /// The page's kernel helpers: the moving kernel built in parts (`movingKernelPart` on other Workers,
-/// `movingKernelTail`, put together by `offerMovingKernel`) gives the simulation a Workspace that
-/// built it whole gives, to the last bit; parts that do not cover the positions are refused.
+/// `movingKernelTail`, put together by `offerMovingKernel`) and then its stationary kernel
+/// (`stationaryRequest`, `stationaryKernelPart`, `offerStationaryKernel`) give the simulation a
+/// Workspace that built them whole gives, to the last bit; parts that do not cover the positions or
+/// the frequencies are refused.
 #[wasm_bindgen_test]
 fn a_kernel_built_in_parts_gives_the_same_simulation() {
-    use rollnoise::wasm::{moving_kernel_part, moving_kernel_tail};
+    use rollnoise::wasm::{moving_kernel_part, moving_kernel_tail, stationary_kernel_part};
     let p = short_params();
     let without_timings = |report: JsValue| {
         js_sys::Reflect::delete_property(&report.clone().into(), &JsValue::from_str("timings_s")).unwrap();
@@ -625,8 +627,21 @@ fn a_kernel_built_in_parts_gives_the_same_simulation() {
     assert!(refused.contains("positions"), "{refused}");
     let tail = moving_kernel_tail(key.clone()).map_err(error_message).unwrap();
     ws.offer_moving_kernel(key, parts, tail.into()).map_err(error_message).unwrap();
+    // Its stationary kernel likewise, in parts over its frequencies.
+    let srequest = ws.stationary_request(p.clone()).map_err(error_message).unwrap();
+    let (skey, n) = (get(&srequest, "key"), number(&srequest, "frequencies"));
+    let half_n = (n / 2.0).floor();
+    let sparts = js_sys::Array::new();
+    for (a, b) in [(half_n, n), (0.0, half_n)] {
+        sparts.push(&stationary_kernel_part(skey.clone(), a.into(), b.into()).map_err(error_message).unwrap());
+    }
+    let half = js_sys::Array::of1(&sparts.get(0));
+    let refused = ws.offer_stationary_kernel(skey.clone(), half).map_err(error_message).unwrap_err();
+    assert!(refused.contains("frequencies"), "{refused}");
+    ws.offer_stationary_kernel(skey, sparts).map_err(error_message).unwrap();
     let got = without_timings(ws.simulate(p.clone(), JsValue::NULL).map_err(error_message).unwrap());
     assert_eq!(got, want);
+    assert!(ws.stationary_request(p.clone()).unwrap().is_null(), "nothing offered any more");
     assert!(ws.kernel_request(p).unwrap().is_null(), "the kernel is cached after the run");
 }
 
@@ -748,7 +763,14 @@ mod garbage {
         refuses("movingKernelPart(end)", "movingKernelPart: end", counts, |v| {
             js::moving_kernel_part(good.clone(), f(0.0), v, JsValue::NULL).map(JsValue::from)
         });
+        refuses("stationaryKernelPart(key)", "stationaryKernelPart: key", with(junk(), vec![s("key"), f(3.0)]), |k| {
+            js::stationary_kernel_part(k, f(0.0), f(1.0)).map(JsValue::from)
+        });
+        let m = message(js::stationary_kernel_part(good.clone(), f(0.0), f(1.0)).unwrap_err());
+        assert!(m.contains("stationary kernel part"), "a moving key: {m}");
         let not_parts = js_sys::Array::of2(&f(1.0), &js_sys::Float64Array::new_with_length(7));
+        let m = message(ws.offer_stationary_kernel(good.clone(), not_parts.clone()).unwrap_err());
+        assert!(m.starts_with("offerStationaryKernel: "), "{m}");
         let m = message(ws.offer_moving_kernel(good.clone(), not_parts, JsValue::NULL).unwrap_err());
         assert!(m.starts_with("offerMovingKernel: "), "{m}");
         let part = js::moving_kernel_part(good.clone(), f(0.0), f(1.0), JsValue::NULL).map_err(message).unwrap();

@@ -59,11 +59,17 @@
 //   helper → compute (port) {type: "kernel-part-done", rid, part, message}
 //       part: the Float64Array for wasm Workspace.offerMovingKernel (transferred), or null with
 //             message saying why (the compute Worker then builds that part itself).
-//   compute → helper (port) {type: "track-report", rid, key, parts, tail, params, grid}
+//   compute → helper (port) {type: "stationary-part", rid, key, start, end}
+//       key: the `key` of wasm Workspace.stationaryRequest(params) (asked once the moving kernel is
+//            offered); start, end: the frequencies start … end − 1 of its grid to build (wasm
+//            stationaryKernelPart). The reply is a "kernel-part-done" as above, its part for wasm
+//            Workspace.offerStationaryKernel.
+//   compute → helper (port) {type: "track-report", rid, key, parts, tail, stationary, params, grid}
 //       After a kernel built in parts, for a run that asks for both "track" and "simulation": the
-//       kernel (parts and tail, transferred) and the track part's arguments. The helper puts the
-//       kernel together on its own instance (bit-identical) and computes the track report while the
-//       compute Worker computes "wheel" and "simulation"; the compute Worker then sends "track" last.
+//       kernel (parts and tail, transferred), its stationary kernel ({key, parts} or null) and the
+//       track part's arguments. The helper puts the kernels together on its own instance
+//       (bit-identical) and computes the track report while the compute Worker computes "wheel"
+//       and "simulation"; the compute Worker then sends "track" last.
 //   helper → compute (port) {type: "track-report-done", rid, report, ms, message}
 //       report: the TrackReport, or null with message saying why (the compute Worker then computes
 //               it itself, as it does if the helper has not answered in time).
@@ -111,7 +117,13 @@ export function kernelShares(n, helpers) {
 
 export const kernelPart = (rid, key, start, end) => ({ type: "kernel-part", rid, key, start, end });
 export const kernelPartDone = (rid, part, message = null) => ({ type: "kernel-part-done", rid, part, message });
-export const trackReport = (rid, key, parts, tail, params, grid) => ({ type: "track-report", rid, key, parts, tail, params, grid });
+export const trackReport = (rid, key, parts, tail, stationary, params, grid) => ({ type: "track-report", rid, key, parts, tail, stationary, params, grid });
+export const stationaryPart = (rid, key, start, end) => ({ type: "stationary-part", rid, key, start, end });
+/** `0 … n − 1` cut into `k` contiguous [start, end) shares of nearly equal length, none empty. */
+export function evenShares(n, k) {
+  const m = Math.max(1, Math.min(k, n));
+  return Array.from({ length: m }, (_, i) => [Math.floor((i * n) / m), Math.floor(((i + 1) * n) / m)]);
+}
 export const trackReportDone = (rid, report, ms, message = null) => ({ type: "track-report-done", rid, report, ms, message });
 export const error = (id, part, message, fatal = false, detail = null) => ({ type: "error", id, part, message: String(message), fatal, detail });
 

@@ -2,7 +2,7 @@
 // Started by runner.js as `new Worker(new URL("./worker.js", import.meta.url), {type: "module"})`.
 // It computes only; drawing needs `window` (plotters-canvas) and happens on the main thread.
 
-import init, { Workspace, movingKernelPart, movingKernelTail, validate, wheelReport } from "./pkg/rollnoise.js";
+import init, { Workspace, movingKernelPart, movingKernelTail, stationaryKernelPart, validate, wheelReport } from "./pkg/rollnoise.js";
 import * as msg from "./protocol.js";
 
 let ready = null; // Promise of the loaded wasm
@@ -70,8 +70,10 @@ function dropHelper(helper) {
  * positions split over the helpers and this Worker, which also computes the lag-0 tail
  * (src/track/moving.rs build_part, from_parts; the table put together is bit-identical to one built
  * here whole). A helper that has not answered when this Worker's share and a grace period are over
- * is not waited for (its part is computed here) and not asked again. Returns null if the kernel was
- * not built in parts, else {workers (that built it), key, parts, tail, helper (one that answered)}.
+ * is not waited for (its part is computed here) and not asked again. Then the stationary kernel
+ * likewise, in parts over its frequencies. Returns null if the kernel was not built in parts, else
+ * {workers (that built it), key, parts, tail, helper (one that answered), stationary ({key, parts}
+ * or null)}.
  */
 async function buildKernelInParts(params, report) {
   if (!helpers.length) return null;
@@ -88,16 +90,44 @@ async function buildKernelInParts(params, report) {
   if (ranges[0][1] > ranges[0][0]) parts.push(movingKernelPart(request.key, ranges[0][0], ranges[0][1], (_s, f) => report(stage, 0.6 * f)));
   report(stage, 0.6);
   const grace = Math.max(2000, 3 * (performance.now() - t));
+  const moving = await collectParts(asked, working, grace, (i) => movingKernelPart(request.key, ranges[i + 1][0], ranges[i + 1][1], null));
+  parts.push(...moving.parts);
+  workspace.offerMovingKernel(request.key, parts, tail);
+  const kernel = { workers: ranges.length, key: request.key, parts, tail, helper: moving.answered, stationary: null };
+  // Then its stationary kernel, split over its frequencies among the helpers still here
+  // (src/track/moving.rs build_stationary_part; bit-identical to one built whole).
+  const srequest = workspace.stationaryRequest(params);
+  const sworking = working.filter((h) => helpers.includes(h));
+  if (srequest && sworking.length) {
+    const sranges = msg.evenShares(srequest.frequencies, sworking.length + 1);
+    const sasked = sranges.slice(1).map(([a, b], i) => askHelper(sworking[i], (rid) => msg.stationaryPart(rid, srequest.key, a, b)));
+    report("causal stationary receptance (in parts)", 0.9);
+    const sparts = [stationaryKernelPart(srequest.key, sranges[0][0], sranges[0][1])];
+    const stationary = await collectParts(sasked, sworking, grace, (i) => stationaryKernelPart(srequest.key, sranges[i + 1][0], sranges[i + 1][1]));
+    sparts.push(...stationary.parts);
+    workspace.offerStationaryKernel(srequest.key, sparts);
+    kernel.stationary = { key: srequest.key, parts: sparts };
+  }
+  return kernel;
+}
+
+/**
+ * The parts that the helpers `working` were asked for (`asked`, one reply each), waiting at most
+ * `grace` ms for each: a helper that failed builds nothing, one that is late is not asked again;
+ * either way `buildHere(i)` builds its part here. Returns {parts, answered (the first helper that
+ * answered)}.
+ */
+async function collectParts(asked, working, grace, buildHere) {
+  const parts = [];
   let answered = null;
   for (const [i, reply] of asked.entries()) {
     const got = await within(reply, grace);
     if (got === "late") dropHelper(working[i]);
     const part = got?.part;
     if (part instanceof Float64Array) answered ??= working[i];
-    parts.push(part instanceof Float64Array ? part : movingKernelPart(request.key, ranges[i + 1][0], ranges[i + 1][1], null));
+    parts.push(part instanceof Float64Array ? part : buildHere(i));
   }
-  workspace.offerMovingKernel(request.key, parts, tail);
-  return { workers: ranges.length, key: request.key, parts, tail, helper: answered };
+  return { parts, answered };
 }
 
 /**
@@ -107,8 +137,12 @@ async function buildKernelInParts(params, report) {
  * `track-report-done`), or null.
  */
 function trackOnHelper(kernel, params, grid) {
-  const transfer = [...kernel.parts.map((p) => p.buffer), kernel.tail.buffer];
-  return askHelper(kernel.helper, (rid) => msg.trackReport(rid, kernel.key, kernel.parts, kernel.tail, params, grid), transfer);
+  const transfer = [...kernel.parts, kernel.tail, ...(kernel.stationary?.parts ?? [])].map((p) => p.buffer);
+  return askHelper(
+    kernel.helper,
+    (rid) => msg.trackReport(rid, kernel.key, kernel.parts, kernel.tail, kernel.stationary, params, grid),
+    transfer,
+  );
 }
 
 async function handleRun({ id, params, parts, grid }) {
@@ -213,10 +247,14 @@ self.onmessage = (event) => {
           if (ask?.type === "track-report") {
             const t = performance.now();
             workspace.offerMovingKernel(ask.key, ask.parts, ask.tail);
+            if (ask.stationary) workspace.offerStationaryKernel(ask.stationary.key, ask.stationary.parts);
             const report = COMPUTE.track(ask.params, ask.grid, () => true);
             m.port.postMessage(msg.trackReportDone(ask.rid, report, performance.now() - t));
           } else {
-            const part = movingKernelPart(ask.key, ask.start, ask.end, null);
+            const part =
+              ask?.type === "stationary-part"
+                ? stationaryKernelPart(ask.key, ask.start, ask.end)
+                : movingKernelPart(ask.key, ask.start, ask.end, null);
             m.port.postMessage(msg.kernelPartDone(ask.rid, part), [part.buffer]);
           }
         } catch (err) {

@@ -273,33 +273,82 @@ impl MovingIrfTable {
         tail: Lag0Tail,
         progress: &mut dyn FnMut(f64) -> bool,
     ) -> Result<MovingIrfTable, Error> {
-        let l = key.track.spacing_m();
+        let ranges = crate::parallel::split(key.transform_points(), crate::parallel::threads());
+        let per_frequency: Vec<(Vec<C>, usize)> =
+            crate::parallel::run_parts(&ranges, &|range, progress| stationary_greens(key, range, progress), progress)?
+                .into_iter()
+                .flatten()
+                .collect();
+        progress(1.0);
+        Ok(Self::assemble_stationary(key, &per_frequency, tail))
+    }
+
+    /// The part of the stationary table of `key` (v = 0) for the frequencies `start … end − 1` of its
+    /// grid (`0 … key.transform_points()`), to be put together with the others by
+    /// [`Self::from_stationary_parts`] (the page's Workers each build one). The table so assembled
+    /// is bit-identical to [`Self::build`]'s.
+    ///
+    /// # Errors
+    /// As [`Self::build`]; [`Error::Setup`] for v > 0 or frequencies outside the grid.
+    pub fn build_stationary_part(
+        key: &MovingIrfKey,
+        frequencies: std::ops::Range<usize>,
+        progress: &mut dyn FnMut(f64) -> bool,
+    ) -> Result<StationaryPart, Error> {
+        check_key(key)?;
+        if key.speed_m_s != 0.0 || frequencies.is_empty() || frequencies.end > key.transform_points() {
+            return Err(Error::Setup(format!(
+                "stationary kernel part: frequencies {frequencies:?} of 0..{} at {} m/s",
+                key.transform_points(),
+                key.speed_m_s
+            )));
+        }
+        let greens = stationary_greens(key, frequencies.clone(), progress)?;
+        Ok(StationaryPart { frequencies, greens })
+    }
+
+    /// The stationary table of `key` from parts that cover its frequencies each once, in any order,
+    /// with the lag-0 tail taken from `tail` if it fits, else computed here.
+    ///
+    /// # Errors
+    /// [`Error::Setup`] if the parts do not cover the frequencies exactly once or do not fit the key.
+    pub fn from_stationary_parts(
+        key: &MovingIrfKey,
+        mut parts: Vec<StationaryPart>,
+        tail: Option<&Lag0Tail>,
+    ) -> Result<MovingIrfTable, Error> {
+        check_key(key)?;
+        parts.sort_by_key(|p| p.frequencies.start);
+        let mut next = 0;
+        for p in &parts {
+            let fits =
+                p.greens.len() == p.frequencies.len() && p.greens.iter().all(|(g, _)| g.len() == key.positions_per_bay);
+            if p.frequencies.start != next || !fits {
+                return Err(Error::Setup(format!(
+                    "stationary kernel parts do not fit together: frequencies {:?} after {next}, {} positions wanted",
+                    p.frequencies, key.positions_per_bay
+                )));
+            }
+            next = p.frequencies.end;
+        }
+        if next != key.transform_points() || key.speed_m_s != 0.0 {
+            return Err(Error::Setup(format!(
+                "stationary kernel parts cover {next} of {} frequencies",
+                key.transform_points()
+            )));
+        }
+        let per_frequency: Vec<(Vec<C>, usize)> = parts.into_iter().flat_map(|p| p.greens).collect();
+        Ok(Self::assemble_stationary(key, &per_frequency, Lag0Tail::given_or_computed(tail, key)))
+    }
+
+    /// The stationary table from `G(ξ_q|ξ_q; f_i)` (and the θ samples used) at every frequency of
+    /// its grid, in order, and its lag-0 tail.
+    fn assemble_stationary(key: &MovingIrfKey, per_frequency: &[(Vec<C>, usize)], tail: Lag0Tail) -> MovingIrfTable {
         let dt = key.time_step_s;
         let n = key.transform_points();
         let df = key.effective_frequency_step_hz();
         let q_count = key.positions_per_bay;
         let lags = key.lags.min(n / 2);
-        // G(ξ_q|ξ_q; f_i) per frequency and position, and the θ samples used.
-        let greens = |range: std::ops::Range<usize>, progress: &mut dyn FnMut(f64) -> bool| {
-            let mut out = Vec::with_capacity(range.len());
-            for i in range.clone() {
-                if (i - range.start).is_multiple_of(64) && !progress((i - range.start) as f64 / range.len() as f64) {
-                    return Err(Error::Cancelled);
-                }
-                let table = key.track.at((i as f64 * df).max(0.02 * df)).floquet(0);
-                let g: Vec<C> = (0..q_count)
-                    .map(|q| {
-                        let x = q as f64 * l / q_count as f64;
-                        table.green(x, x)
-                    })
-                    .collect();
-                out.push((g, table.samples()));
-            }
-            Ok(out)
-        };
-        let ranges = crate::parallel::split(n, crate::parallel::threads());
-        let per_frequency: Vec<(Vec<C>, usize)> =
-            crate::parallel::run_parts(&ranges, &greens, progress)?.into_iter().flatten().collect();
         let mut spectra = vec![vec![C::new(0.0, 0.0); n]; q_count];
         let mut lag0 = vec![0.0f64; q_count];
         let mut max_samples = 0;
@@ -329,8 +378,7 @@ impl MovingIrfTable {
             }
             weights.push(w);
         }
-        progress(1.0);
-        Ok(MovingIrfTable {
+        MovingIrfTable {
             key: key.clone(),
             weights,
             noncausal_energy_fraction: frac,
@@ -338,7 +386,7 @@ impl MovingIrfTable {
             lag0_tail: tail,
             tail_cache: Default::default(),
             mean_weights: Default::default(),
-        })
+        }
     }
 
     /// Receptance of the causal kernel at load position `ξ_q` with the hold removed:
@@ -531,6 +579,81 @@ impl KernelPart {
         at += n;
         let acc = (0..n).map(|i| v[at + i * lags..at + (i + 1) * lags].to_vec()).collect();
         Ok(KernelPart { positions: start..end, part: PositionsPart { acc, lag0, negative, max_samples } })
+    }
+}
+
+/// `G(ξ_q|ξ_q; f_i)` of a stationary table of `key` (v = 0) at the frequencies `i ∈ range` of its
+/// grid for every tabulated position, with the θ samples each used.
+fn stationary_greens(
+    key: &MovingIrfKey,
+    range: std::ops::Range<usize>,
+    progress: &mut dyn FnMut(f64) -> bool,
+) -> Result<Vec<(Vec<C>, usize)>, Error> {
+    let l = key.track.spacing_m();
+    let df = key.effective_frequency_step_hz();
+    let q_count = key.positions_per_bay;
+    let mut out = Vec::with_capacity(range.len());
+    for i in range.clone() {
+        if (i - range.start).is_multiple_of(64) && !progress((i - range.start) as f64 / range.len() as f64) {
+            return Err(Error::Cancelled);
+        }
+        let table = key.track.at((i as f64 * df).max(0.02 * df)).floquet(0);
+        let g: Vec<C> = (0..q_count)
+            .map(|q| {
+                let x = q as f64 * l / q_count as f64;
+                table.green(x, x)
+            })
+            .collect();
+        out.push((g, table.samples()));
+    }
+    Ok(out)
+}
+
+/// What the frequencies `frequencies` of a stationary table's grid contribute to it: the point
+/// receptance at every tabulated position and the θ samples used ([`MovingIrfTable::build_stationary_part`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct StationaryPart {
+    pub frequencies: std::ops::Range<usize>,
+    greens: Vec<(Vec<C>, usize)>,
+}
+
+impl StationaryPart {
+    /// `[start, end, positions, (samples, (re, im) per position) per frequency…]`.
+    pub fn to_flat(&self) -> Vec<f64> {
+        let q = self.greens.first().map_or(0, |(g, _)| g.len());
+        let mut out = Vec::with_capacity(3 + self.greens.len() * (1 + 2 * q));
+        out.extend([self.frequencies.start as f64, self.frequencies.end as f64, q as f64]);
+        for (g, samples) in &self.greens {
+            out.push(*samples as f64);
+            for c in g {
+                out.extend([c.re, c.im]);
+            }
+        }
+        out
+    }
+
+    /// The inverse of [`Self::to_flat`].
+    ///
+    /// # Errors
+    /// [`Error::Setup`] if the numbers are not the flat form of a part.
+    pub fn from_flat(v: &[f64]) -> Result<StationaryPart, Error> {
+        let bad = || Error::Setup(format!("not a stationary kernel part ({} numbers)", v.len()));
+        let count = |x: f64| if x >= 0.0 && x.fract() == 0.0 && x < 1e9 { Some(x as usize) } else { None };
+        let header: Vec<usize> =
+            v.get(..3).ok_or_else(bad)?.iter().map(|&x| count(x)).collect::<Option<_>>().ok_or_else(bad)?;
+        let (start, end, q) = (header[0], header[1], header[2]);
+        let n = end.checked_sub(start).ok_or_else(bad)?;
+        if v.len() != 3 + n * (1 + 2 * q) {
+            return Err(bad());
+        }
+        let greens = v[3..]
+            .chunks_exact(1 + 2 * q)
+            .map(|row| {
+                let samples = count(row[0]).ok_or_else(bad)?;
+                Ok((row[1..].chunks_exact(2).map(|c| C::new(c[0], c[1])).collect(), samples))
+            })
+            .collect::<Result<_, Error>>()?;
+        Ok(StationaryPart { frequencies: start..end, greens })
     }
 }
 

@@ -244,3 +244,81 @@ fn a_kernel_built_in_parts_is_the_kernel_built_whole() {
     use rollnoise::mechanism::Mechanism;
     assert_ne!(changed.mechanisms[Mechanism::Time].lwa_db.0, want.mechanisms[Mechanism::Time].lwa_db.0);
 }
+
+/// The page builds the stationary kernel in parts too, split over its frequencies: parts of any
+/// split, each through its flat form, put together in any order, give the table `build` gives, bit
+/// for bit (with the moving kernel's lag-0 tail or its own); a Workspace offered both kernels asks
+/// for the stationary one's key only once the moving one is there, uses it, and runs to the same
+/// report as one that built its own; parts that do not cover the frequencies once are refused.
+#[test]
+fn a_stationary_kernel_built_in_parts_is_the_kernel_built_whole() {
+    use rollnoise::track::moving::StationaryPart;
+    use rollnoise::workspace::Workspace;
+    let p = Params::default();
+    let mut key = short_key(&p);
+    key.speed_m_s = 0.0;
+    let n = key.transform_points();
+    let whole = build(&key);
+    for cuts in [vec![0, n], vec![0, 1, n], vec![0, 100, n / 2, n]] {
+        let mut parts: Vec<StationaryPart> = cuts
+            .windows(2)
+            .map(|c| {
+                let part = MovingIrfTable::build_stationary_part(&key, c[0]..c[1], &mut |_| true).unwrap();
+                StationaryPart::from_flat(&part.to_flat()).unwrap()
+            })
+            .collect();
+        parts.reverse();
+        let assembled = MovingIrfTable::from_stationary_parts(&key, parts, None).unwrap();
+        assert_eq!(assembled.weights, whole.weights, "cuts {cuts:?}");
+        assert_eq!(assembled.noncausal_energy_fraction, whole.noncausal_energy_fraction);
+        assert_eq!(assembled.max_floquet_samples, whole.max_floquet_samples);
+    }
+    let half = MovingIrfTable::build_stationary_part(&key, 0..n / 2, &mut |_| true).unwrap();
+    assert!(MovingIrfTable::from_stationary_parts(&key, vec![half.clone()], None).is_err(), "half the frequencies");
+    assert!(
+        MovingIrfTable::from_stationary_parts(&key, vec![half.clone(), half.clone()], None).is_err(),
+        "twice the same half"
+    );
+    assert!(StationaryPart::from_flat(&half.to_flat()[1..]).is_err(), "a truncated part");
+    assert!(MovingIrfTable::build_stationary_part(&key, n / 2..n + 1, &mut |_| true).is_err(), "beyond the grid");
+    let moving = short_key(&p);
+    assert!(MovingIrfTable::build_stationary_part(&moving, 0..10, &mut |_| true).is_err(), "a moving key");
+
+    // The workspace: no stationary key before the moving kernel is offered; then the key of the
+    // table its run builds, and the run with both kernels offered is the run of an empty workspace.
+    let mut q = Params::default();
+    q.simulation.duration_s = 0.1;
+    let mut own = Workspace::new();
+    let (want, _) = rollnoise::pipeline::simulate(&q, &mut own, &mut |_, _| true).unwrap();
+    let mut offered = Workspace::new();
+    assert_eq!(offered.stationary_key_to_build(&q), None, "no moving kernel offered yet");
+    let needed = offered.moving_key_to_build(&q).unwrap();
+    offered.offer_moving_table(build(&needed));
+    let skey = offered.stationary_key_to_build(&q).expect("the moving kernel is offered");
+    let sn = skey.transform_points();
+    let parts =
+        [0..7, 7..sn].into_iter().map(|r| MovingIrfTable::build_stationary_part(&skey, r, &mut |_| true).unwrap());
+    offered.offer_stationary_table(&skey, parts.collect()).unwrap();
+    let (got, _) = rollnoise::pipeline::simulate(&q, &mut offered, &mut |_, _| true).unwrap();
+    assert_eq!(serde_json::to_string(&got).unwrap(), serde_json::to_string(&want).unwrap());
+    let (own_moving, own_stationary) = own.kernel_tables(&q, &mut |_, _| true).unwrap();
+    let (got_moving, got_stationary) = offered.kernel_tables(&q, &mut |_, _| true).unwrap();
+    assert_eq!(got_stationary.key, skey, "the offered key is the one a run builds");
+    assert_eq!(got_stationary.weights, own_stationary.weights);
+    assert_eq!(got_moving.weights, own_moving.weights);
+
+    // It is the offered stationary table that the run uses: greens of another track (softer pads)
+    // offered under this key change the frequency-domain result; the time domain stays.
+    let mut soft = q.clone();
+    soft.support.pad_stiffness_n_m /= 4.0;
+    let mut soft_key = skey.clone();
+    soft_key.track = rollnoise::track::Track::new(&soft);
+    let foreign = MovingIrfTable::build_stationary_part(&soft_key, 0..sn, &mut |_| true).unwrap();
+    let mut other = Workspace::new();
+    other.offer_moving_table(build(&needed));
+    other.offer_stationary_table(&skey, vec![foreign]).unwrap();
+    let (changed, _) = rollnoise::pipeline::simulate(&q, &mut other, &mut |_, _| true).unwrap();
+    use rollnoise::mechanism::Mechanism;
+    assert_ne!(changed.mechanisms[Mechanism::Freq].lwa_db.0, want.mechanisms[Mechanism::Freq].lwa_db.0);
+    assert_eq!(changed.mechanisms[Mechanism::Time].lwa_db.0, want.mechanisms[Mechanism::Time].lwa_db.0);
+}

@@ -32,6 +32,30 @@ test("kernel shares cover the load positions once, in order, the compute Worker'
   assert.deepEqual(msg.kernelShares(32, 0), [[0, 32]]);
 });
 
+test("even shares cover 0 … n − 1 once, in order, none empty, lengths within one", () => {
+  for (const [n, k] of [[1778, 2], [1778, 4], [5, 3], [2, 3], [1, 1], [7, 1]]) {
+    const shares = msg.evenShares(n, k);
+    assert.equal(shares.length, Math.min(k, n), `${n}/${k}: one share per Worker, at most n`);
+    assert.equal(shares[0][0], 0);
+    assert.equal(shares.at(-1)[1], n);
+    for (let i = 1; i < shares.length; i++) assert.equal(shares[i][0], shares[i - 1][1], `${n}/${k}: contiguous`);
+    const sizes = shares.map(([a, b]) => b - a);
+    assert.ok(Math.min(...sizes) >= 1 && Math.max(...sizes) - Math.min(...sizes) <= 1, `${n}/${k}: ${JSON.stringify(shares)}`);
+  }
+  assert.deepEqual(msg.evenShares(1778, 2), [[0, 889], [889, 1778]], "Table 1's stationary kernel on two Workers");
+});
+
+test("stationary-part and track-report messages", () => {
+  assert.deepEqual(msg.stationaryPart(5, { k: 0 }, 0, 889), { type: "stationary-part", rid: 5, key: { k: 0 }, start: 0, end: 889 });
+  const parts = [new Float64Array(1)];
+  const tail = new Float64Array(1);
+  const stationary = { key: { k: 0 }, parts };
+  assert.deepEqual(msg.trackReport(6, { k: 1 }, parts, tail, stationary, { p: 1 }, msg.TRACK_GRID), {
+    type: "track-report", rid: 6, key: { k: 1 }, parts, tail, stationary, params: { p: 1 }, grid: msg.TRACK_GRID,
+  });
+  assert.deepEqual(msg.trackReportDone(6, null, 0, "no"), { type: "track-report-done", rid: 6, report: null, ms: 0, message: "no" });
+});
+
 test("kernel-part messages", () => {
   assert.deepEqual(msg.kernelPart(3, { k: 1 }, 0, 8), { type: "kernel-part", rid: 3, key: { k: 1 }, start: 0, end: 8 });
   const part = new Float64Array(2);
