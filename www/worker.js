@@ -108,6 +108,8 @@ async function buildKernelInParts(params, report) {
     workspace.offerStationaryKernel(srequest.key, sparts);
     kernel.stationary = { key: srequest.key, parts: sparts };
   }
+  // The helper for the track report: one that answered and is still asked.
+  if (!helpers.includes(kernel.helper)) kernel.helper = null;
   return kernel;
 }
 
