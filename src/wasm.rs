@@ -335,6 +335,30 @@ fn key_from_js(func: &str, v: &JsValue) -> Result<crate::track::moving::MovingIr
         .map_err(|e| JsError::new(&format!("{func}: key is not a kernel key from kernelRequest: {e}")))
 }
 
+/// Argument `name` of `func` as a whole number `0 … max`.
+fn whole_number(func: &str, name: &str, v: &JsValue, max: usize) -> Result<usize, JsError> {
+    v.as_f64()
+        .filter(|x| x.fract() == 0.0 && *x >= 0.0 && *x <= max as f64)
+        .map(|x| x as usize)
+        .ok_or_else(|| JsError::new(&format!("{func}: {name} must be a whole number 0 … {max}")))
+}
+
+/// The kernel parts in `func`'s argument `parts`, an array of `expected`, each read by `from_flat`.
+fn parts_from_js<T>(
+    func: &str,
+    parts: &js_sys::Array,
+    expected: &str,
+    from_flat: fn(&[f64]) -> Result<T, crate::Error>,
+) -> Result<Vec<T>, JsError> {
+    parts
+        .iter()
+        .map(|p| {
+            let flat = float64s(func, "parts", p, expected)?;
+            from_flat(&flat).map_err(|e| JsError::new(&format!("{func}: {e}")))
+        })
+        .collect()
+}
+
 // ---- The exports ---------------------------------------------------------------------------------
 
 /// The functions JS sees (their JS names are camelCase), every argument a `JsValue` checked here.
@@ -519,13 +543,7 @@ pub mod js {
                     JsError::new("offerMovingKernel: tail is not of this key (one weight per position)")
                 })?)
             };
-            let parts = parts
-                .iter()
-                .map(|p| {
-                    let flat = float64s(f, "parts", p, "Float64Arrays from movingKernelPart")?;
-                    KernelPart::from_flat(&flat).map_err(|e| JsError::new(&format!("{f}: {e}")))
-                })
-                .collect::<Result<Vec<_>, _>>()?;
+            let parts = parts_from_js(f, &parts, "Float64Arrays from movingKernelPart", KernelPart::from_flat)?;
             let table = MovingIrfTable::from_parts(&key, parts, tail.as_ref())
                 .map_err(|e| JsError::new(&format!("offerMovingKernel: {e}")))?;
             self.cache()?.offer_moving_table(table);
@@ -556,13 +574,7 @@ pub mod js {
         pub fn offer_stationary_kernel(&self, key: JsValue, parts: js_sys::Array) -> Result<(), JsError> {
             let f = "offerStationaryKernel";
             let key = key_from_js(f, &key)?;
-            let parts = parts
-                .iter()
-                .map(|p| {
-                    let flat = float64s(f, "parts", p, "Float64Arrays from stationaryKernelPart")?;
-                    StationaryPart::from_flat(&flat).map_err(|e| JsError::new(&format!("{f}: {e}")))
-                })
-                .collect::<Result<Vec<_>, _>>()?;
+            let parts = parts_from_js(f, &parts, "Float64Arrays from stationaryKernelPart", StationaryPart::from_flat)?;
             self.cache()?.offer_stationary_table(&key, parts).map_err(|e| JsError::new(&format!("{f}: {e}")))
         }
 
@@ -585,15 +597,8 @@ pub mod js {
     ) -> Result<js_sys::Float64Array, JsError> {
         let f = "movingKernelPart";
         let key = key_from_js(f, &key)?;
-        let count = |name: &str, v: &JsValue| -> Result<usize, JsError> {
-            v.as_f64()
-                .filter(|x| x.fract() == 0.0 && *x >= 0.0 && *x <= key.positions_per_bay as f64)
-                .map(|x| x as usize)
-                .ok_or_else(|| {
-                    JsError::new(&format!("{f}: {name} must be a whole number 0 … {}", key.positions_per_bay))
-                })
-        };
-        let (start, end) = (count("start", &start)?, count("end", &end)?);
+        let n = key.positions_per_bay;
+        let (start, end) = (whole_number(f, "start", &start, n)?, whole_number(f, "end", &end, n)?);
         let progress = arg_progress(f, &progress)?;
         let mut report = progress_fn(progress.as_ref());
         let part = MovingIrfTable::build_part(&key, start..end, &mut |x| report("moving impulse response (part)", x))
@@ -609,13 +614,7 @@ pub mod js {
         let f = "stationaryKernelPart";
         let key = key_from_js(f, &key)?;
         let n = key.transform_points();
-        let count = |name: &str, v: &JsValue| -> Result<usize, JsError> {
-            v.as_f64()
-                .filter(|x| x.fract() == 0.0 && *x >= 0.0 && *x <= n as f64)
-                .map(|x| x as usize)
-                .ok_or_else(|| JsError::new(&format!("{f}: {name} must be a whole number 0 … {n}")))
-        };
-        let (start, end) = (count("start", &start)?, count("end", &end)?);
+        let (start, end) = (whole_number(f, "start", &start, n)?, whole_number(f, "end", &end, n)?);
         let part = MovingIrfTable::build_stationary_part(&key, start..end, &mut |_| true)
             .map_err(|e| JsError::new(&format!("{f}: {e}")))?;
         Ok(js_sys::Float64Array::from(&part.to_flat()[..]))

@@ -209,19 +209,18 @@ impl MovingIrfTable {
     ) -> Result<MovingIrfTable, Error> {
         check_key(key)?;
         parts.sort_by_key(|p| p.positions.start);
-        let mut next = 0;
-        for p in &parts {
+        let next = contiguous_cover(parts.iter().map(|p| {
             let fits = p.part.acc.len() == p.positions.len()
                 && p.part.lag0.len() == p.positions.len()
                 && p.part.acc.iter().all(|row| row.len() == key.lags);
-            if p.positions.start != next || !fits {
-                return Err(Error::Setup(format!(
-                    "kernel parts do not fit together: positions {:?} after {next}, {} lags wanted",
-                    p.positions, key.lags
-                )));
-            }
-            next = p.positions.end;
-        }
+            (p.positions.clone(), fits)
+        }))
+        .map_err(|(positions, next)| {
+            Error::Setup(format!(
+                "kernel parts do not fit together: positions {positions:?} after {next}, {} lags wanted",
+                key.lags
+            ))
+        })?;
         if next != key.positions_per_bay || key.speed_m_s == 0.0 {
             return Err(Error::Setup(format!("kernel parts cover {next} of {} positions", key.positions_per_bay)));
         }
@@ -319,18 +318,17 @@ impl MovingIrfTable {
     ) -> Result<MovingIrfTable, Error> {
         check_key(key)?;
         parts.sort_by_key(|p| p.frequencies.start);
-        let mut next = 0;
-        for p in &parts {
+        let next = contiguous_cover(parts.iter().map(|p| {
             let fits =
                 p.greens.len() == p.frequencies.len() && p.greens.iter().all(|(g, _)| g.len() == key.positions_per_bay);
-            if p.frequencies.start != next || !fits {
-                return Err(Error::Setup(format!(
-                    "stationary kernel parts do not fit together: frequencies {:?} after {next}, {} positions wanted",
-                    p.frequencies, key.positions_per_bay
-                )));
-            }
-            next = p.frequencies.end;
-        }
+            (p.frequencies.clone(), fits)
+        }))
+        .map_err(|(frequencies, next)| {
+            Error::Setup(format!(
+                "stationary kernel parts do not fit together: frequencies {frequencies:?} after {next}, {} positions wanted",
+                key.positions_per_bay
+            ))
+        })?;
         if next != key.transform_points() || key.speed_m_s != 0.0 {
             return Err(Error::Setup(format!(
                 "stationary kernel parts cover {next} of {} frequencies",
@@ -560,10 +558,7 @@ impl KernelPart {
     /// [`Error::Setup`] if the numbers are not the flat form of a part.
     pub fn from_flat(v: &[f64]) -> Result<KernelPart, Error> {
         let bad = || Error::Setup(format!("not a kernel part ({} numbers)", v.len()));
-        let count = |x: f64| if x >= 0.0 && x.fract() == 0.0 && x < 1e9 { Some(x as usize) } else { None };
-        let header: Vec<usize> =
-            v.get(..5).ok_or_else(bad)?.iter().map(|&x| count(x)).collect::<Option<_>>().ok_or_else(bad)?;
-        let (start, end, lags, max_samples, neg) = (header[0], header[1], header[2], header[3], header[4]);
+        let [start, end, lags, max_samples, neg] = flat_header(v).ok_or_else(bad)?;
         let n = end.checked_sub(start).ok_or_else(bad)?;
         if v.len() != 5 + neg * (lags + 1) + n + n * lags || neg > 2 {
             return Err(bad());
@@ -571,7 +566,7 @@ impl KernelPart {
         let mut at = 5;
         let mut negative = Vec::with_capacity(neg);
         for _ in 0..neg {
-            let slot = count(v[at]).filter(|&s| s < 2).ok_or_else(bad)?;
+            let slot = flat_count(v[at]).filter(|&s| s < 2).ok_or_else(bad)?;
             negative.push((slot, v[at + 1..at + 1 + lags].to_vec()));
             at += 1 + lags;
         }
@@ -580,6 +575,36 @@ impl KernelPart {
         let acc = (0..n).map(|i| v[at + i * lags..at + (i + 1) * lags].to_vec()).collect();
         Ok(KernelPart { positions: start..end, part: PositionsPart { acc, lag0, negative, max_samples } })
     }
+}
+
+/// A count in a part's flat form: a whole number ≥ 0 below 10⁹, else `None`.
+fn flat_count(x: f64) -> Option<usize> {
+    (x >= 0.0 && x.fract() == 0.0 && x < 1e9).then_some(x as usize)
+}
+
+/// The first `N` numbers of a part's flat form as counts, or `None`.
+fn flat_header<const N: usize>(v: &[f64]) -> Option<[usize; N]> {
+    let head = v.get(..N)?;
+    let mut out = [0; N];
+    for (o, &x) in out.iter_mut().zip(head) {
+        *o = flat_count(x)?;
+    }
+    Some(out)
+}
+
+/// Whether parts, sorted by the start of their ranges, follow each other from 0 and each fits:
+/// the end they reach, or the first range out of place and where it should have started.
+fn contiguous_cover(
+    parts: impl Iterator<Item = (std::ops::Range<usize>, bool)>,
+) -> Result<usize, (std::ops::Range<usize>, usize)> {
+    let mut next = 0;
+    for (range, fits) in parts {
+        if range.start != next || !fits {
+            return Err((range, next));
+        }
+        next = range.end;
+    }
+    Ok(next)
 }
 
 /// `G(ξ_q|ξ_q; f_i)` of a stationary table of `key` (v = 0) at the frequencies `i ∈ range` of its
@@ -638,10 +663,7 @@ impl StationaryPart {
     /// [`Error::Setup`] if the numbers are not the flat form of a part.
     pub fn from_flat(v: &[f64]) -> Result<StationaryPart, Error> {
         let bad = || Error::Setup(format!("not a stationary kernel part ({} numbers)", v.len()));
-        let count = |x: f64| if x >= 0.0 && x.fract() == 0.0 && x < 1e9 { Some(x as usize) } else { None };
-        let header: Vec<usize> =
-            v.get(..3).ok_or_else(bad)?.iter().map(|&x| count(x)).collect::<Option<_>>().ok_or_else(bad)?;
-        let (start, end, q) = (header[0], header[1], header[2]);
+        let [start, end, q] = flat_header(v).ok_or_else(bad)?;
         let n = end.checked_sub(start).ok_or_else(bad)?;
         if v.len() != 3 + n * (1 + 2 * q) {
             return Err(bad());
@@ -649,7 +671,7 @@ impl StationaryPart {
         let greens = v[3..]
             .chunks_exact(1 + 2 * q)
             .map(|row| {
-                let samples = count(row[0]).ok_or_else(bad)?;
+                let samples = flat_count(row[0]).ok_or_else(bad)?;
                 Ok((row[1..].chunks_exact(2).map(|c| C::new(c[0], c[1])).collect(), samples))
             })
             .collect::<Result<_, Error>>()?;
