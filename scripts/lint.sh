@@ -14,6 +14,8 @@ fi
 if cargo clippy --version >/dev/null 2>&1; then
   echo "lint: cargo clippy --all-targets --test reference -- -D warnings"
   cargo clippy --all-targets --test reference -- -D warnings
+  echo "lint: cargo clippy -p rollnoise-fft -- -D warnings"
+  cargo clippy -p rollnoise-fft -- -D warnings
 else
   echo "lint: SKIPPED cargo clippy: clippy is not installed in this toolchain" >&2
 fi

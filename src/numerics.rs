@@ -1,7 +1,7 @@
 //! Numerical building blocks shared by the physics modules: the one Gauss–Legendre quadrature and
 //! the one FFT planner (plans are made once per size and thread, as RustFFT's planner intends).
 
-use rustfft::{Fft, FftPlanner};
+use rollnoise_fft::Fft;
 use std::sync::Arc;
 
 /// Nodes and weights of the n-point Gauss–Legendre rule on [−1, 1] (Newton iteration on P_n).
@@ -77,19 +77,15 @@ pub fn expm1(z: num_complex::Complex64) -> num_complex::Complex64 {
     num_complex::Complex64::new(x.exp_m1() * y.cos() - 2.0 * half * half, x.exp() * y.sin())
 }
 
-thread_local! {
-    /// One FFT planner per thread, so that the plan for each size is made once.
-    static PLANNER: std::cell::RefCell<FftPlanner<f64>> = std::cell::RefCell::new(FftPlanner::new());
-}
-
-/// The forward FFT of size n (`X_k = Σ x_j e^{−2πijk/n}`, unnormalised).
+/// The forward FFT of size n (`X_k = Σ x_j e^{−2πijk/n}`, unnormalised), from the one planner per
+/// thread (`rollnoise_fft`), so that the plan for each size is made once.
 pub fn fft_forward(n: usize) -> Arc<dyn Fft<f64>> {
-    PLANNER.with(|p| p.borrow_mut().plan_fft_forward(n))
+    rollnoise_fft::forward(n)
 }
 
 /// The inverse FFT of size n (`x_j = Σ X_k e^{+2πijk/n}`, unnormalised).
 pub fn fft_inverse(n: usize) -> Arc<dyn Fft<f64>> {
-    PLANNER.with(|p| p.borrow_mut().plan_fft_inverse(n))
+    rollnoise_fft::inverse(n)
 }
 
 #[cfg(test)]
@@ -142,16 +138,30 @@ mod tests {
         }
     }
 
+    /// The transforms are the unnormalised DFT pair of the doc comments: against a brute-force DFT
+    /// of a size with prime factors 3 and 7 (not only the radix-2 path), to 1e-12 of the sum of the
+    /// input's magnitudes; a wrong sign convention or a normalisation breaks it by O(1).
     #[test]
-    fn fft_round_trip() {
+    fn fft_is_the_unnormalised_dft_pair() {
         use num_complex::Complex64;
-        let n = 48;
-        let mut v: Vec<Complex64> = (0..n).map(|i| Complex64::new((i as f64).sin(), 0.5 * i as f64)).collect();
-        let orig = v.clone();
-        fft_forward(n).process(&mut v);
-        fft_inverse(n).process(&mut v);
-        for (a, b) in v.iter().zip(&orig) {
-            assert!((a / n as f64 - b).norm() < 1e-12);
+        let n = 3 * 7 * 8;
+        let x: Vec<Complex64> = (0..n).map(|j| Complex64::new((j as f64 * 0.37).sin(), (j * j % 11) as f64)).collect();
+        let scale: f64 = x.iter().map(|v| v.norm()).sum();
+        let mut y = x.clone();
+        fft_forward(n).process(&mut y);
+        for (k, yk) in y.iter().enumerate() {
+            let dft: Complex64 = x
+                .iter()
+                .enumerate()
+                .map(|(j, xj)| {
+                    xj * Complex64::from_polar(1.0, -2.0 * std::f64::consts::PI * (j * k % n) as f64 / n as f64)
+                })
+                .sum();
+            assert!((yk - dft).norm() < 1e-12 * scale, "bin {k}: {yk} against {dft}");
+        }
+        fft_inverse(n).process(&mut y);
+        for (a, b) in x.iter().zip(&y) {
+            assert!((a * n as f64 - b).norm() < 1e-12 * scale, "{a} × n against {b}");
         }
     }
 }

@@ -10,7 +10,6 @@ use rollnoise::contact::*;
 use rollnoise::roughness::*;
 use rollnoise::spectrum;
 use rollnoise::wheel::*;
-use rustfft::FftPlanner;
 use std::f64::consts::PI;
 
 const E: f64 = 210e9;
@@ -366,7 +365,7 @@ fn fft_of_rotating_irf_matches_rotating_receptance() {
     let dtau = 1.0 / fs;
     let mut buf: Vec<Complex64> =
         (0..n).map(|j| Complex64::new(rotating_elastic_irf(&modes, j as f64 * dtau, omega) * dtau, 0.0)).collect();
-    FftPlanner::<f64>::new().plan_fft_forward(n).process(&mut buf);
+    rollnoise::numerics::fft_forward(n).process(&mut buf);
     // Taylor coefficients at τ = 0: h' (= Σ 1/m), h'', h'''.
     let (mut d1, mut d2, mut d3) = (0.0, 0.0, 0.0);
     for m in &modes {
