@@ -855,9 +855,62 @@ fn add_free_beam(free_acc: &mut [f64], free: &[C], weight: f64, ph_re: &[f64], p
 /// The positive lags of one position at one frequency, one bay segment at a time: within a segment
 /// the receiver bay (hence W) is fixed and the receiver steps run contiguously;
 /// `acc[m] += Re Σ_p W'_p P_p(start + m)`, `W'_p = turn · W_p(bay)`.
+///
+/// On x86-64 processors with AVX (nearly all since 2011) the same loop is compiled a second time with
+/// AVX enabled, four lags per instruction instead of two, chosen at run time. It is the same
+/// arithmetic in the same order for each lag (AVX, not FMA: no fused multiply–add), so the kernel is
+/// the same to the bit either way (`tests/fast/moving_irf.rs`).
 #[inline(never)]
 #[allow(clippy::too_many_arguments)]
 fn add_lags(
+    acc_q: &mut [f64],
+    w: &[[C; 4]],
+    lo: i64,
+    start: usize,
+    steps: usize,
+    turn: C,
+    pj_re: &[Vec<f64>],
+    pj_im: &[Vec<f64>],
+) {
+    #[cfg(target_arch = "x86_64")]
+    if lag_loop_uses_avx() {
+        // SAFETY: the processor has AVX (checked just above).
+        return unsafe { add_lags_avx(acc_q, w, lo, start, steps, turn, pj_re, pj_im) };
+    }
+    add_lags_body(acc_q, w, lo, start, steps, turn, pj_re, pj_im);
+}
+
+/// Whether the lag loop runs its AVX version: the processor has AVX, and `ROLLNOISE_LAG_LOOP` is not
+/// `portable` (which the bit-identity test uses to run the other version).
+#[cfg(target_arch = "x86_64")]
+fn lag_loop_uses_avx() -> bool {
+    static USE_AVX: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
+    *USE_AVX.get_or_init(|| {
+        std::arch::is_x86_feature_detected!("avx") && std::env::var("ROLLNOISE_LAG_LOOP").as_deref() != Ok("portable")
+    })
+}
+
+/// [`add_lags`] compiled with AVX.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+#[allow(clippy::too_many_arguments)]
+fn add_lags_avx(
+    acc_q: &mut [f64],
+    w: &[[C; 4]],
+    lo: i64,
+    start: usize,
+    steps: usize,
+    turn: C,
+    pj_re: &[Vec<f64>],
+    pj_im: &[Vec<f64>],
+) {
+    add_lags_body(acc_q, w, lo, start, steps, turn, pj_re, pj_im);
+}
+
+/// The body of [`add_lags`], inlined into each version.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn add_lags_body(
     acc_q: &mut [f64],
     w: &[[C; 4]],
     lo: i64,

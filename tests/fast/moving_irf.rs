@@ -322,3 +322,41 @@ fn a_stationary_kernel_built_in_parts_is_the_kernel_built_whole() {
     assert_ne!(changed.mechanisms[Mechanism::Freq].lwa_db.0, want.mechanisms[Mechanism::Freq].lwa_db.0);
     assert_eq!(changed.mechanisms[Mechanism::Time].lwa_db.0, want.mechanisms[Mechanism::Time].lwa_db.0);
 }
+
+/// The lag loop's AVX version (chosen at run time on x86-64 processors that have it) and its
+/// portable version give the same kernel to the bit: the whole `simulate` output, off the default
+/// (soft pads on 0.65 m bays at 100 km/h, where the receiver bays' segments have other lengths), is
+/// the same but for its timings with `ROLLNOISE_LAG_LOOP=portable`. On a processor without AVX both
+/// runs take the portable loop and the check says nothing; the test says so.
+#[test]
+fn the_lag_loops_avx_and_portable_versions_give_the_same_bits() {
+    let run = |portable: bool| {
+        let mut cmd = std::process::Command::new(env!("CARGO_BIN_EXE_rollnoise"));
+        cmd.args([
+            "simulate",
+            "--set",
+            "support.pad_stiffness_n_m=1.2e8",
+            "--set",
+            "support.spacing_m=0.65",
+            "--set",
+            "speed_m_s=27.8",
+            "--duration-s",
+            "0.2",
+        ]);
+        if portable {
+            cmd.env("ROLLNOISE_LAG_LOOP", "portable");
+        }
+        let out = cmd.output().expect("runs rollnoise");
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        let mut v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON");
+        v.as_object_mut().expect("an object").retain(|k, _| !k.contains("timing"));
+        v.to_string() // every number printed to its last bit (serde_json's `float_roundtrip`)
+    };
+    #[cfg(target_arch = "x86_64")]
+    if !std::arch::is_x86_feature_detected!("avx") {
+        eprintln!("no AVX on this processor: both runs take the portable lag loop");
+    }
+    let (avx, portable) = (run(false), run(true));
+    assert!(avx.len() > 100_000, "a whole report: {} bytes", avx.len());
+    assert!(avx == portable, "the AVX and the portable lag loop differ");
+}
