@@ -301,11 +301,11 @@ fn report_from_js(func: &str, name: &str, kind: &str, v: &JsValue) -> Result<ser
 
 const KINDS: &str = "\"track\", \"simulation\" or \"wheel\"";
 
-/// Most points of a `trackReceptance` / `trackReport` grid (the cost model's limit): 20000 take
+/// Most points of a `trackReport` grid (the cost model's limit): 20000 take
 /// ~10 s natively and about twice that in the browser (the page uses 400).
 pub const MAX_GRID_POINTS: usize = crate::cost::MAX_TRACK_POINTS;
 
-/// The frequency grid of `trackReceptance` and `trackReport`, as the command line's: 1 Hz ≤ fmin <
+/// The frequency grid of `trackReport`, as the command line's: 1 Hz ≤ fmin <
 /// fmax ≤ 100 kHz, 2 … [`MAX_GRID_POINTS`] points. (Far smaller fmin, e.g. 1e-300 Hz, did not
 /// finish in minutes.)
 fn grid_from_js(func: &str, fmin_hz: &JsValue, fmax_hz: &JsValue, points: &JsValue) -> Result<Vec<f64>, JsError> {

@@ -9,7 +9,6 @@ use crate::json::Levels;
 use crate::mechanism::Mechanism;
 use crate::pipeline::{FieldValue, MechanismField, SimulationReport};
 use crate::track::report::TrackReport;
-use crate::track::ReceptanceSlice;
 use serde::de::DeserializeOwned;
 
 use crate::wheel::WheelReport;
@@ -234,18 +233,5 @@ pub fn wheel(r: &WheelReport) -> Result<(), String> {
     c.along("irf_time_s", t, "irf_rotating_m_per_n_s", &r.irf_rotating_m_per_n_s);
     c.finite_all("mode_hz", &r.mode_hz);
     c.finite("rotation_hz", r.rotation_hz);
-    c.finish()
-}
-
-/// A receptance slice (`trackReceptance`'s result) fit to draw.
-///
-/// # Errors
-/// What is wrong, naming the key.
-pub fn receptance(r: &ReceptanceSlice) -> Result<(), String> {
-    let mut c = Checker::new("receptance");
-    let f = &r.frequency_hz;
-    c.axis("frequency_hz", f, 2, Some(0.0));
-    c.along("frequency_hz", f, "receptance_midspan_m_per_n", &r.receptance_midspan_m_per_n);
-    c.along("frequency_hz", f, "receptance_sleeper_m_per_n", &r.receptance_sleeper_m_per_n);
     c.finish()
 }
