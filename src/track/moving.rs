@@ -778,7 +778,8 @@ fn accumulate_positions(
                 // Positive lags, one bay segment at a time: within a segment the receiver bay
                 // (hence W) is fixed and the receiver steps run contiguously.
                 let turn = weight * C::new(ph_re[start], -ph_im[start]);
-                add_lags(&mut acc[q - qs.start], &w, lo, start, steps, turn, &pj_re, &pj_im);
+                let inputs = LagInputs { w: &w, lo, start, steps, turn, pj_re: &pj_re, pj_im: &pj_im };
+                add_lags(&mut acc[q - qs.start], inputs);
                 if let Some(slot) = probe_slot {
                     for (k, a) in acc_neg[slot].iter_mut().enumerate() {
                         let jj = start as i64 - (k as i64 + 1);
@@ -852,6 +853,21 @@ fn add_free_beam(free_acc: &mut [f64], free: &[C], weight: f64, ph_re: &[f64], p
     }
 }
 
+/// What the lag loop reads for one position at one frequency: the source-folded transforms `w` of
+/// the receiver bays `lo …`, the position's first receiver step `start` (of `steps` per bay), the
+/// factor `turn` (weight · `e^{−iω start Δt}`) and the phased receiver waves `P_p(j)` (`pj_re`,
+/// `pj_im`, per wave).
+#[derive(Clone, Copy)]
+struct LagInputs<'a> {
+    w: &'a [[C; 4]],
+    lo: i64,
+    start: usize,
+    steps: usize,
+    turn: C,
+    pj_re: &'a [Vec<f64>],
+    pj_im: &'a [Vec<f64>],
+}
+
 /// The positive lags of one position at one frequency, one bay segment at a time: within a segment
 /// the receiver bay (hence W) is fixed and the receiver steps run contiguously;
 /// `acc[m] += Re Σ_p W'_p P_p(start + m)`, `W'_p = turn · W_p(bay)`.
@@ -861,23 +877,13 @@ fn add_free_beam(free_acc: &mut [f64], free: &[C], weight: f64, ph_re: &[f64], p
 /// arithmetic in the same order for each lag (AVX, not FMA: no fused multiply–add), so the kernel is
 /// the same to the bit either way (`tests/fast/moving_irf.rs`).
 #[inline(never)]
-#[allow(clippy::too_many_arguments)]
-fn add_lags(
-    acc_q: &mut [f64],
-    w: &[[C; 4]],
-    lo: i64,
-    start: usize,
-    steps: usize,
-    turn: C,
-    pj_re: &[Vec<f64>],
-    pj_im: &[Vec<f64>],
-) {
+fn add_lags(acc_q: &mut [f64], x: LagInputs) {
     #[cfg(target_arch = "x86_64")]
     if lag_loop_uses_avx() {
         // SAFETY: the processor has AVX (checked just above).
-        return unsafe { add_lags_avx(acc_q, w, lo, start, steps, turn, pj_re, pj_im) };
+        return unsafe { add_lags_avx(acc_q, x) };
     }
-    add_lags_body(acc_q, w, lo, start, steps, turn, pj_re, pj_im);
+    add_lags_body(acc_q, x);
 }
 
 /// Whether the lag loop runs its AVX version: the processor has AVX, and `ROLLNOISE_LAG_LOOP` is not
@@ -893,33 +899,14 @@ fn lag_loop_uses_avx() -> bool {
 /// [`add_lags`] compiled with AVX.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx")]
-#[allow(clippy::too_many_arguments)]
-fn add_lags_avx(
-    acc_q: &mut [f64],
-    w: &[[C; 4]],
-    lo: i64,
-    start: usize,
-    steps: usize,
-    turn: C,
-    pj_re: &[Vec<f64>],
-    pj_im: &[Vec<f64>],
-) {
-    add_lags_body(acc_q, w, lo, start, steps, turn, pj_re, pj_im);
+fn add_lags_avx(acc_q: &mut [f64], x: LagInputs) {
+    add_lags_body(acc_q, x);
 }
 
 /// The body of [`add_lags`], inlined into each version.
 #[inline(always)]
-#[allow(clippy::too_many_arguments)]
-fn add_lags_body(
-    acc_q: &mut [f64],
-    w: &[[C; 4]],
-    lo: i64,
-    start: usize,
-    steps: usize,
-    turn: C,
-    pj_re: &[Vec<f64>],
-    pj_im: &[Vec<f64>],
-) {
+fn add_lags_body(acc_q: &mut [f64], x: LagInputs) {
+    let LagInputs { w, lo, start, steps, turn, pj_re, pj_im } = x;
     let lags = acc_q.len();
     let mut m = 0usize;
     while m < lags {
