@@ -1,7 +1,9 @@
 // The page's benchmark (part of `npm run bench`): the what-if times a user waits for, in headless
 // Chromium on this machine, each the median (and minimum) of REPEAT runs, printed as a table:
 //
-//   first run       page load → every visible chart drawn (a fresh Worker: no cached track)
+//   first run       page load → every visible chart drawn (a fresh Worker: no cached track), and
+//                   the same run from its start (the page starts it when it has loaded, as a
+//                   click on Run would) to its last chart drawn
 //   non-track what-if   roughness offset changed, Run → all charts updated (track reused)
 //   pad change      pad stiffness changed, Run → all charts updated (the track is rebuilt)
 //   live slider     the roughness-offset slider dragged for 3 s at one move per frame:
@@ -51,6 +53,7 @@ async function whatIf(id, value) {
 }
 
 const first = [];
+const firstRun = [];
 const worker = { kernel: [], track: [], simulation: [] };
 let kernelWorkers = 0;
 for (let i = 0; i < REPEAT; i++) {
@@ -58,6 +61,13 @@ for (let i = 0; i < REPEAT; i++) {
   await page.goto(`${b.server.url}?bench=${i}`);
   await settled(page);
   first.push(Date.now() - t0);
+  firstRun.push(
+    await page.evaluate(() => {
+      const r = window.rollnoise;
+      const start = r.jobLog.find((j) => j.name === "run").start;
+      return Math.max(...r.state.drawLog.map((d) => d.at)) - start;
+    }),
+  );
   worker.kernel.push(await state("s.timings.kernel_parts_ms"));
   kernelWorkers = await state("s.timings.kernel_workers");
   worker.track.push(await state("s.timings.track_ms"));
@@ -118,6 +128,7 @@ const sweepMs = (await page.evaluate(() => performance.now())) - tSweep;
 const lines = [
   `rollnoise page benchmark: headless Chromium, ${REPEAT} repetitions (medians)`,
   row("first run: load → all charts", first),
+  row("first run: its start → all charts", firstRun),
   row(`  of which the moving kernel in parts (${kernelWorkers} Workers)`, worker.kernel),
   row("  of which the Worker's track report", worker.track),
   row("  of which the Worker's simulation", worker.simulation),

@@ -17,7 +17,7 @@ use crate::params::Params;
 use crate::pipeline::simulate_with_history;
 use crate::roughness::{ImportOptions, LengthUnit};
 use crate::track::log_grid;
-use crate::track::moving::{KernelPart, Lag0Tail, MovingIrfTable, StationaryPart};
+use crate::track::moving::{KernelPart, KernelUnits, MovingIrfTable, StationaryPart};
 use crate::track::report::track_report;
 use plotters::prelude::*;
 use plotters_canvas::CanvasBackend;
@@ -514,37 +514,32 @@ pub mod js {
         }
 
         /// The moving kernel a run of `params` would build first here, for building it in parts
-        /// on several Workers: `{key, positions}` (`key` an opaque object to pass back, `positions`
-        /// the load positions to split), or null if the kernel tables are cached (or the run is
-        /// above the browser's cost budget, which its run then refuses).
+        /// on several Workers: `{key, units, positions}` (`key` an opaque object to pass back,
+        /// `units` the number of units of work to split, `positions` its load positions), or null
+        /// if the kernel tables are cached (or the run is above the browser's cost budget, which
+        /// its run then refuses).
         #[wasm_bindgen(js_name = kernelRequest)]
         pub fn kernel_request(&self, params: JsValue) -> Result<JsValue, JsValue> {
             let p = params_from_js("kernelRequest", &params)?;
             let ws = self.cache()?;
             Ok(match ws.moving_key_to_build(&p) {
                 None => JsValue::NULL,
-                Some(key) => to_js(&serde_json::json!({ "key": key, "positions": key.positions_per_bay }))?,
+                Some(key) => {
+                    let units = KernelUnits::of(&key).count();
+                    to_js(&serde_json::json!({ "key": key, "units": units, "positions": key.positions_per_bay }))?
+                }
             })
         }
 
         /// Put together the moving kernel of `key` (from `kernelRequest`) from `parts`, an array of
-        /// the `movingKernelPart` results that cover its positions once each, and hold it for the
-        /// next run that needs it. The table is bit-identical to one built here whole.
-        /// `tail` is the `movingKernelTail(key)` result, or null to compute it here.
+        /// the `movingKernelPart` results that cover its units of work once each, and hold it for
+        /// the next run that needs it. The table is bit-identical to one built here whole.
         #[wasm_bindgen(js_name = offerMovingKernel)]
-        pub fn offer_moving_kernel(&self, key: JsValue, parts: js_sys::Array, tail: JsValue) -> Result<(), JsError> {
+        pub fn offer_moving_kernel(&self, key: JsValue, parts: js_sys::Array) -> Result<(), JsError> {
             let key = key_from_js("offerMovingKernel", &key)?;
             let f = "offerMovingKernel";
-            let tail = if tail.is_null() || tail.is_undefined() {
-                None
-            } else {
-                let weights = float64s(f, "tail", tail, "null or the Float64Array of movingKernelTail")?;
-                Some(Lag0Tail::from_weights(&key, weights).ok_or_else(|| {
-                    JsError::new("offerMovingKernel: tail is not of this key (one weight per position)")
-                })?)
-            };
             let parts = parts_from_js(f, &parts, "Float64Arrays from movingKernelPart", KernelPart::from_flat)?;
-            let table = MovingIrfTable::from_parts(&key, parts, tail.as_ref())
+            let table = MovingIrfTable::from_parts(&key, parts)
                 .map_err(|e| JsError::new(&format!("offerMovingKernel: {e}")))?;
             self.cache()?.offer_moving_table(table);
             Ok(())
@@ -585,9 +580,10 @@ pub mod js {
         }
     }
 
-    /// The part of the moving kernel of `key` (from `Workspace.kernelRequest`) for the load positions
-    /// `start … end − 1`, as a Float64Array for `Workspace.offerMovingKernel` (on another Worker);
-    /// `progress(stage, fraction)` (a function, or null).
+    /// The part of the moving kernel of `key` (from `Workspace.kernelRequest`) made of its units of
+    /// work `start … end − 1` (frequency blocks, then blocks of the lag-0 tail), as a Float64Array
+    /// for `Workspace.offerMovingKernel` (on another Worker); `progress(stage, fraction)` (a
+    /// function, or null).
     #[wasm_bindgen(js_name = movingKernelPart)]
     pub fn moving_kernel_part(
         key: JsValue,
@@ -597,7 +593,7 @@ pub mod js {
     ) -> Result<js_sys::Float64Array, JsError> {
         let f = "movingKernelPart";
         let key = key_from_js(f, &key)?;
-        let n = key.positions_per_bay;
+        let n = KernelUnits::of(&key).count();
         let (start, end) = (whole_number(f, "start", &start, n)?, whole_number(f, "end", &end, n)?);
         let progress = arg_progress(f, &progress)?;
         let mut report = progress_fn(progress.as_ref());
@@ -618,14 +614,6 @@ pub mod js {
         let part = MovingIrfTable::build_stationary_part(&key, start..end, &mut |_| true)
             .map_err(|e| JsError::new(&format!("{f}: {e}")))?;
         Ok(js_sys::Float64Array::from(&part.to_flat()[..]))
-    }
-
-    /// The lag-0 tail of the moving kernel of `key` (one weight per load position, m/N), for
-    /// `Workspace.offerMovingKernel`: computed on one Worker while others build the positions.
-    #[wasm_bindgen(js_name = movingKernelTail)]
-    pub fn moving_kernel_tail(key: JsValue) -> Result<js_sys::Float64Array, JsError> {
-        let key = key_from_js("movingKernelTail", &key)?;
-        Ok(js_sys::Float64Array::from(&Lag0Tail::for_key(&key).weights[..]))
     }
 
     /// Which reports a change of parameters from `old` to `new` makes stale: `{track, wheel,
@@ -962,6 +950,6 @@ pub fn import_roughness(
 }
 
 pub use js::{
-    check_report, cost_estimate, defaults, deflection_table_js, line_chart_csv, moving_kernel_part, moving_kernel_tail,
-    parts_to_recompute, stationary_kernel_part, validate, wheel_report_js, Workspace,
+    check_report, cost_estimate, defaults, deflection_table_js, line_chart_csv, moving_kernel_part, parts_to_recompute,
+    stationary_kernel_part, validate, wheel_report_js, Workspace,
 };

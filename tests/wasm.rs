@@ -2,7 +2,7 @@
 //!
 //! Covers the exports the page uses (`defaults`, `validate`, `chartNames`, the `Workspace` object's
 //! `trackReport`, `simulate`, `stale`, `builds`, `kernelRequest` and `offerMovingKernel`,
-//! `movingKernelPart`, `movingKernelTail`, `partsToRecompute`, `wheelReport`, `drawChart`,
+//! `movingKernelPart`, `partsToRecompute`, `wheelReport`, `drawChart`,
 //! `chartCsv`, `chartSeries`, `drawLineChart`, `lineChartCsv`, `sweepRange`, `importRoughness`). The checks are on shapes, finiteness, drawing and error messages, not on exact
 //! numbers (those are the native tests' job). Simulations are short (`simulation.duration_s` = 0.05).
 //!
@@ -598,13 +598,13 @@ fn workspace_reuses_its_tables_and_says_what_is_stale() {
 }
 
 /// The page's kernel helpers: the moving kernel built in parts (`movingKernelPart` on other Workers,
-/// `movingKernelTail`, put together by `offerMovingKernel`) and then its stationary kernel
-/// (`stationaryRequest`, `stationaryKernelPart`, `offerStationaryKernel`) give the simulation a
-/// Workspace that built them whole gives, to the last bit; parts that do not cover the positions or
-/// the frequencies are refused.
+/// each a range of its units of work, put together by `offerMovingKernel`) and then its stationary
+/// kernel (`stationaryRequest`, `stationaryKernelPart`, `offerStationaryKernel`) give the
+/// simulation a Workspace that built them whole gives, to the last bit; parts that do not cover the
+/// units or the frequencies are refused.
 #[wasm_bindgen_test]
 fn a_kernel_built_in_parts_gives_the_same_simulation() {
-    use rollnoise::wasm::{moving_kernel_part, moving_kernel_tail, stationary_kernel_part};
+    use rollnoise::wasm::{moving_kernel_part, stationary_kernel_part};
     let p = short_params();
     let without_timings = |report: JsValue| {
         js_sys::Reflect::delete_property(&report.clone().into(), &JsValue::from_str("timings_s")).unwrap();
@@ -615,18 +615,18 @@ fn a_kernel_built_in_parts_gives_the_same_simulation() {
 
     let ws = Workspace::new();
     let request = ws.kernel_request(p.clone()).map_err(error_message).unwrap();
-    let (key, positions) = (get(&request, "key"), number(&request, "positions"));
-    let cut = (positions / 3.0).round();
+    let (key, units) = (get(&request, "key"), number(&request, "units"));
+    assert!(units >= 2.0, "{units} units");
+    let cut = (units / 3.0).round();
     let parts = js_sys::Array::new();
-    for (a, b) in [(cut, positions), (0.0, cut)] {
+    for (a, b) in [(cut, units), (0.0, cut)] {
         let part = moving_kernel_part(key.clone(), a.into(), b.into(), JsValue::NULL).map_err(error_message).unwrap();
         parts.push(&part);
     }
     let half = js_sys::Array::of1(&parts.get(0));
-    let refused = ws.offer_moving_kernel(key.clone(), half, JsValue::NULL).map_err(error_message).unwrap_err();
-    assert!(refused.contains("positions"), "{refused}");
-    let tail = moving_kernel_tail(key.clone()).map_err(error_message).unwrap();
-    ws.offer_moving_kernel(key, parts, tail.into()).map_err(error_message).unwrap();
+    let refused = ws.offer_moving_kernel(key.clone(), half).map_err(error_message).unwrap_err();
+    assert!(refused.contains("units"), "{refused}");
+    ws.offer_moving_kernel(key, parts).map_err(error_message).unwrap();
     // Its stationary kernel likewise, in parts over its frequencies.
     let srequest = ws.stationary_request(p.clone()).map_err(error_message).unwrap();
     let (skey, n) = (get(&srequest, "key"), number(&srequest, "frequencies"));
@@ -742,19 +742,16 @@ mod garbage {
         base
     }
 
-    /// The kernel-part exports refuse what is not a key from kernelRequest, positions outside the
-    /// key's, and parts or tails that are not theirs.
+    /// The kernel-part exports refuse what is not a key from kernelRequest, units outside the
+    /// key's, and parts that are not theirs.
     #[wasm_bindgen_test]
     fn kernel_parts_are_type_checked() {
         let ws = js::Workspace::new();
         let request = ws.kernel_request(short_params()).map_err(message).unwrap();
         let good = key(&request, "key");
         let keys = with(junk(), vec![s("key"), f(3.0), js_sys::JSON::parse(r#"{"speed_m_s": 1}"#).unwrap()]);
-        refuses("movingKernelPart(key)", "movingKernelPart: key", keys.clone(), |k| {
+        refuses("movingKernelPart(key)", "movingKernelPart: key", keys, |k| {
             js::moving_kernel_part(k, f(0.0), f(1.0), JsValue::NULL).map(JsValue::from)
-        });
-        refuses("movingKernelTail(key)", "movingKernelTail: key", keys, |k| {
-            js::moving_kernel_tail(k).map(JsValue::from)
         });
         let counts = with(junk(), vec![f(-1.0), f(0.5), f(1e9), f(f64::NAN), s("1")]);
         refuses("movingKernelPart(start)", "movingKernelPart: start", counts.clone(), |v| {
@@ -771,12 +768,16 @@ mod garbage {
         let not_parts = js_sys::Array::of2(&f(1.0), &js_sys::Float64Array::new_with_length(7));
         let m = message(ws.offer_stationary_kernel(good.clone(), not_parts.clone()).unwrap_err());
         assert!(m.starts_with("offerStationaryKernel: "), "{m}");
-        let m = message(ws.offer_moving_kernel(good.clone(), not_parts, JsValue::NULL).unwrap_err());
+        let m = message(ws.offer_moving_kernel(good.clone(), not_parts).unwrap_err());
         assert!(m.starts_with("offerMovingKernel: "), "{m}");
-        let part = js::moving_kernel_part(good.clone(), f(0.0), f(1.0), JsValue::NULL).map_err(message).unwrap();
-        let short_tail = js_sys::Float64Array::new_with_length(3);
-        let m = message(ws.offer_moving_kernel(good, js_sys::Array::of1(&part), short_tail.into()).unwrap_err());
-        assert!(m.starts_with("offerMovingKernel: tail"), "{m}");
+        // A part that is not of this key (another length of the kernel) does not fit.
+        let other = copy(&good);
+        put(&other, "lags", f(key(&good, "lags").as_f64().unwrap() + 1.0));
+        let units = key(&request, "units").as_f64().unwrap();
+        let mine = js::moving_kernel_part(good.clone(), f(0.0), f(1.0), JsValue::NULL).map_err(message).unwrap();
+        let theirs = js::moving_kernel_part(other, f(1.0), f(units), JsValue::NULL).map_err(message).unwrap();
+        let m = message(ws.offer_moving_kernel(good, js_sys::Array::of2(&mine, &theirs)).unwrap_err());
+        assert!(m.starts_with("offerMovingKernel: kernel parts do not fit"), "{m}");
     }
 
     #[wasm_bindgen_test]

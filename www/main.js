@@ -17,7 +17,7 @@ import { Scheduler } from "./charts.js";
 import { Runner } from "./runner.js";
 import { renderTables } from "./results.js";
 import { messageOf } from "./protocol.js";
-import { state, page, watchLongTasks, pinBaseline } from "./state.js";
+import { state, page, jobLog, watchLongTasks, pinBaseline } from "./state.js";
 import { setStatus, setError } from "./status.js";
 import { overBudget, clearBudget } from "./budget.js";
 import { readForm, checkForm, markChanged, updateStale, run, runLive, cancel, showResults } from "./run.js";
@@ -28,7 +28,7 @@ import { buildComponentMenus, chosen, withPreset, showProvenance } from "./compo
 import { buildRoughnessFile, showSummary } from "./roughfile.js";
 import * as listen from "./listen.js";
 
-window.rollnoise = { state, wasm: W.current, listen, get views() { return page.views; }, get scheduler() { return page.scheduler; }, get runner() { return page.runner; }, get animation() { return page.animation; } };
+window.rollnoise = { state, wasm: W.current, listen, get views() { return page.views; }, get scheduler() { return page.scheduler; }, get runner() { return page.runner; }, jobLog, get animation() { return page.animation; } };
 
 // ---- Edits, presets, reset ----------------------------------------------------------------------
 /** After any edit: validate in place, mark changed fields and stale results, update the URL. */
@@ -143,8 +143,12 @@ async function main() {
   page.roughnessFile = buildRoughnessFile({ readParams: readForm, onImported: applyImport });
   setStatus("loading", "loading wasm …", null);
   const t = performance.now();
+  const compiling = compileWasm(new URL("./pkg/rollnoise_bg.wasm", import.meta.url));
+  // The Workers start now and load their scripts while the wasm compiles; they get the module
+  // when it is ready (runner.js).
+  page.runner = new Runner(compiling.catch(() => null));
   try {
-    page.module = await compileWasm(new URL("./pkg/rollnoise_bg.wasm", import.meta.url));
+    page.module = await compiling;
     await W.load(page.module);
   } catch (e) {
     setError(`Could not load the wasm module (www/pkg, built by scripts/build-wasm.sh): ${messageOf(e)}`);
@@ -152,13 +156,12 @@ async function main() {
     return;
   }
   state.timings.main_wasm_load_ms = performance.now() - t;
-  page.runner = new Runner(page.module);
   state.defaults = W.defaults();
   warmUp();
   buildTabs();
   page.scheduler = new Scheduler(page.views, {
     onDrawn: (view, ms) => {
-      state.drawLog.push({ chart: view.id, ms });
+      state.drawLog.push({ chart: view.id, ms, at: performance.now() });
       state.timings.draw_ms = (state.timings.draw_ms ?? 0) + ms;
     },
     onError: (view, e) => {

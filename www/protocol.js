@@ -54,8 +54,9 @@
 //   main → compute worker   {type: "helper", port}   a MessagePort to one helper Worker
 //   main → helper worker    {type: "serve", port}    the other end: serve kernel parts on it
 //   compute → helper (port) {type: "kernel-part", rid, key, start, end}
-//       key: the `key` of wasm Workspace.kernelRequest(params); start, end: the load positions
-//            start … end − 1 of the moving kernel to build (wasm movingKernelPart).
+//       key: the `key` of wasm Workspace.kernelRequest(params); start, end: the units of work
+//            start … end − 1 of the moving kernel to build (frequency blocks, then blocks of its
+//            lag-0 tail: wasm movingKernelPart).
 //   helper → compute (port) {type: "kernel-part-done", rid, part, message}
 //       part: the Float64Array for wasm Workspace.offerMovingKernel (transferred), or null with
 //             message saying why (the compute Worker then builds that part itself).
@@ -64,9 +65,9 @@
 //            offered); start, end: the frequencies start … end − 1 of its grid to build (wasm
 //            stationaryKernelPart). The reply is a "kernel-part-done" as above, its part for wasm
 //            Workspace.offerStationaryKernel.
-//   compute → helper (port) {type: "track-report", rid, key, parts, tail, stationary, params, grid}
+//   compute → helper (port) {type: "track-report", rid, key, parts, stationary, params, grid}
 //       After a kernel built in parts, for a run that asks for both "track" and "simulation": the
-//       kernel (parts and tail, transferred), its stationary kernel ({key, parts} or null) and the
+//       kernel (its parts, transferred), its stationary kernel ({key, parts} or null) and the
 //       track part's arguments. The helper puts the kernels together on its own instance
 //       (bit-identical) and computes the track report while the compute Worker computes "wheel"
 //       and "simulation"; the compute Worker then sends "track" last.
@@ -100,24 +101,9 @@ export const part = (id, name, report, ms, listening = null) =>
 export const listeningBuffers = (listening) =>
   Object.values(listening?.signals ?? {}).map((s) => s?.samples?.buffer).filter((b) => b instanceof ArrayBuffer);
 export const done = (id, timings) => ({ type: "done", id, timings });
-/**
- * The load positions `0 … n − 1` of a moving kernel cut into contiguous [start, end) shares for a
- * compute Worker and `helpers` helper Workers: the first, the compute Worker's, smaller by the lag-0
- * tail it also computes (worth about n/3 positions); no empty share for a helper.
- */
-export function kernelShares(n, helpers) {
-  const h = Math.max(0, Math.min(helpers, n));
-  const tail = n / 3;
-  const own = Math.max(0, Math.min(n, Math.round((n + tail) / (h + 1) - tail)));
-  const rest = n - own;
-  const out = [[0, own]];
-  for (let i = 0; i < h; i++) out.push([own + Math.floor((i * rest) / h), own + Math.floor(((i + 1) * rest) / h)]);
-  return out.filter(([a, b], i) => i === 0 || b > a);
-}
-
 export const kernelPart = (rid, key, start, end) => ({ type: "kernel-part", rid, key, start, end });
 export const kernelPartDone = (rid, part, message = null) => ({ type: "kernel-part-done", rid, part, message });
-export const trackReport = (rid, key, parts, tail, stationary, params, grid) => ({ type: "track-report", rid, key, parts, tail, stationary, params, grid });
+export const trackReport = (rid, key, parts, stationary, params, grid) => ({ type: "track-report", rid, key, parts, stationary, params, grid });
 export const stationaryPart = (rid, key, start, end) => ({ type: "stationary-part", rid, key, start, end });
 /** `0 … n − 1` cut into `k` contiguous [start, end) shares of nearly equal length, none empty. */
 export function evenShares(n, k) {

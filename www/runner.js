@@ -1,7 +1,7 @@
 // Compute Workers on the main-thread side: start them, send runs (protocol.js), turn replies into
 // callbacks and a Promise, and stop a run at once by terminating its Worker.
 //
-//   const w = new ComputeWorker(wasmModule);
+//   const w = new ComputeWorker(wasmModule);  // or a Promise of it
 //   const {timings} = await w.run(params, ["track", "simulation"], {onProgress, onPart});
 //   w.terminate();   // the pending run rejects with a RunError of kind "cancelled"
 //
@@ -28,6 +28,17 @@ export class RunError extends Error {
 
 let nextId = 1;
 
+/**
+ * Give worker `w` ({worker, dead}) the compiled wasm `module`, or, if `module` is a Promise of it,
+ * once it is compiled: a Worker started before the page's wasm is compiled loads its scripts
+ * meanwhile. (A run posted after the module is sent finds it there; without one the Worker fetches
+ * and compiles the wasm itself.)
+ */
+function sendModule(w, module) {
+  if (module instanceof Promise) module.then((m) => sendModule(w, m), () => {});
+  else if (module && !w.dead) w.worker.postMessage(msg.init(module));
+}
+
 /** What a person is told when a Worker's wasm instance trapped (its message: "unreachable", …). */
 export function trapMessage(detail) {
   if (/^busy:/.test(detail)) return `its WebAssembly instance was left unusable by an earlier failure (${detail})`;
@@ -47,7 +58,7 @@ export class ComputeWorker {
       this.#crash(`the compute worker stopped: ${event.message || "its script failed to load, or it ran out of memory"}`);
     });
     this.worker.addEventListener("messageerror", () => this.#crash("a message from the compute worker could not be read (out of memory?)"));
-    if (module) this.worker.postMessage(msg.init(module));
+    sendModule(this, module);
   }
 
   get busy() {
@@ -112,7 +123,7 @@ class HelperWorker {
       event.preventDefault();
       this.dead = true; // the compute Workers build its parts themselves after their grace period
     });
-    if (module) this.worker.postMessage(msg.init(module));
+    sendModule(this, module);
   }
 
   /** Connect compute Worker `w` to this helper by a MessageChannel. */

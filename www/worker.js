@@ -2,7 +2,7 @@
 // Started by runner.js as `new Worker(new URL("./worker.js", import.meta.url), {type: "module"})`.
 // It computes only; drawing needs `window` (plotters-canvas) and happens on the main thread.
 
-import init, { Workspace, movingKernelPart, movingKernelTail, stationaryKernelPart, validate, wheelReport } from "./pkg/rollnoise.js";
+import init, { Workspace, movingKernelPart, stationaryKernelPart, validate, wheelReport } from "./pkg/rollnoise.js";
 import * as msg from "./protocol.js";
 
 let ready = null; // Promise of the loaded wasm
@@ -66,34 +66,32 @@ function dropHelper(helper) {
 }
 
 /**
- * If this Worker has helpers and the run needs a new moving kernel, build it in parts: the load
- * positions split over the helpers and this Worker, which also computes the lag-0 tail
- * (src/track/moving.rs build_part, from_parts; the table put together is bit-identical to one built
- * here whole). A helper that has not answered when this Worker's share and a grace period are over
- * is not waited for (its part is computed here) and not asked again. Then the stationary kernel
- * likewise, in parts over its frequencies. Returns null if the kernel was not built in parts, else
- * {workers (that built it), key, parts, tail, helper (one that answered), stationary ({key, parts}
- * or null)}.
+ * If this Worker has helpers and the run needs a new moving kernel, build it in parts: its units of
+ * work (frequency blocks, then blocks of its lag-0 tail) split evenly over the helpers and this
+ * Worker (src/track/moving.rs KernelUnits, build_part, from_parts; the table put together is
+ * bit-identical to one built here whole). A helper that has not answered when this Worker's share
+ * and a grace period are over is not waited for (its part is computed here) and not asked again.
+ * Then the stationary kernel likewise, in parts over its frequencies. Returns null if the kernel
+ * was not built in parts, else {workers (that built it), key, parts, helper (one that answered),
+ * stationary ({key, parts} or null)}.
  */
 async function buildKernelInParts(params, report) {
   if (!helpers.length) return null;
   const request = workspace.kernelRequest(params);
   if (!request) return null;
-  const ranges = msg.kernelShares(request.positions, helpers.length);
+  const ranges = msg.evenShares(request.units, helpers.length + 1);
   const working = helpers.slice(0, ranges.length - 1);
   const asked = ranges.slice(1).map(([a, b], i) => askHelper(working[i], (rid) => msg.kernelPart(rid, request.key, a, b)));
   const t = performance.now();
   const stage = "moving impulse response (in parts)";
   report(stage, 0);
-  const tail = movingKernelTail(request.key);
-  const parts = [];
-  if (ranges[0][1] > ranges[0][0]) parts.push(movingKernelPart(request.key, ranges[0][0], ranges[0][1], (_s, f) => report(stage, 0.6 * f)));
-  report(stage, 0.6);
+  const parts = [movingKernelPart(request.key, ranges[0][0], ranges[0][1], (_s, f) => report(stage, 0.8 * f))];
+  report(stage, 0.8);
   const grace = Math.max(2000, 3 * (performance.now() - t));
   const moving = await collectParts(asked, working, grace, (i) => movingKernelPart(request.key, ranges[i + 1][0], ranges[i + 1][1], null));
   parts.push(...moving.parts);
-  workspace.offerMovingKernel(request.key, parts, tail);
-  const kernel = { workers: ranges.length, key: request.key, parts, tail, helper: moving.answered, stationary: null };
+  workspace.offerMovingKernel(request.key, parts);
+  const kernel = { workers: ranges.length, key: request.key, parts, helper: moving.answered, stationary: null };
   // Then its stationary kernel, split over its frequencies among the helpers still here
   // (src/track/moving.rs build_stationary_part; bit-identical to one built whole).
   const srequest = workspace.stationaryRequest(params);
@@ -139,12 +137,8 @@ async function collectParts(asked, working, grace, buildHere) {
  * `track-report-done`), or null.
  */
 function trackOnHelper(kernel, params, grid) {
-  const transfer = [...kernel.parts, kernel.tail, ...(kernel.stationary?.parts ?? [])].map((p) => p.buffer);
-  return askHelper(
-    kernel.helper,
-    (rid) => msg.trackReport(rid, kernel.key, kernel.parts, kernel.tail, kernel.stationary, params, grid),
-    transfer,
-  );
+  const transfer = [...kernel.parts, ...(kernel.stationary?.parts ?? [])].map((p) => p.buffer);
+  return askHelper(kernel.helper, (rid) => msg.trackReport(rid, kernel.key, kernel.parts, kernel.stationary, params, grid), transfer);
 }
 
 async function handleRun({ id, params, parts, grid }) {
@@ -248,7 +242,7 @@ self.onmessage = (event) => {
           await (ready ?? load(WASM_URL));
           if (ask?.type === "track-report") {
             const t = performance.now();
-            workspace.offerMovingKernel(ask.key, ask.parts, ask.tail);
+            workspace.offerMovingKernel(ask.key, ask.parts);
             if (ask.stationary) workspace.offerStationaryKernel(ask.stationary.key, ask.stationary.parts);
             const report = COMPUTE.track(ask.params, ask.grid, () => true);
             m.port.postMessage(msg.trackReportDone(ask.rid, report, performance.now() - t));

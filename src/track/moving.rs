@@ -150,9 +150,9 @@ impl MovingIrfTable {
 
     /// [`Self::build`], taking the lag-0 tail from `tail` if it was computed for the same track, time
     /// step, positions and frequency step ([`Lag0Tail::fits`]); the result is bit-identical to a
-    /// build without it. The load positions are split over [`crate::parallel::threads`] threads and
-    /// the tail computed beside them (each position's sums are independent of the others', so the
-    /// table is the same for any number of threads).
+    /// build without it. Its units of work ([`KernelUnits`]: frequency blocks, and the tail's blocks
+    /// unless the tail is taken) are split over [`crate::parallel::threads`] threads; the block
+    /// sums are added in a fixed order, so the table is the same for any number of threads.
     ///
     /// # Errors
     /// As [`Self::build`].
@@ -162,92 +162,95 @@ impl MovingIrfTable {
         progress: &mut dyn FnMut(f64) -> bool,
     ) -> Result<MovingIrfTable, Error> {
         check_key(key)?;
-        let tail_of = || Lag0Tail::given_or_computed(tail, key);
         if key.speed_m_s == 0.0 {
-            return Self::build_stationary(key, tail_of(), progress);
+            return Self::build_stationary(key, Lag0Tail::given_or_computed(tail, key), progress);
         }
-        let q_count = key.positions_per_bay;
-        let ranges = crate::parallel::split(q_count, crate::parallel::threads());
-        let (tail, parts) = crate::parallel::join(tail_of, || {
-            crate::parallel::run_parts(&ranges, &|qs, p| accumulate_positions(key, qs, p), progress)
-        });
-        let parts = parts?;
+        let units = KernelUnits::of(key);
+        let reused = tail.filter(|t| t.fits(key));
+        // With a tail that fits, only the frequency blocks are computed.
+        let count = if reused.is_some() { units.moving.len() } else { units.count() };
+        let ranges = crate::parallel::split(count, crate::parallel::threads());
+        let parts = crate::parallel::run_parts(&ranges, &|r, p| units.build(key, r, p), progress)?;
         progress(1.0);
-        Self::assemble(key, parts, tail)
+        let (blocks, tail_blocks) = KernelPart::blocks(parts);
+        let tail = match reused {
+            Some(t) => t.clone(),
+            None => Lag0Tail::from_blocks(key, &tail_blocks),
+        };
+        Self::assemble(key, blocks, tail)
     }
 
-    /// The part of the moving table of `key` (v > 0) for the load positions `qs` alone, to be put
-    /// together with the others by [`Self::from_parts`] (the page's Workers each build one). The
-    /// table so assembled is bit-identical to [`Self::build`]'s.
+    /// The part of the moving table of `key` (v > 0) made of its units of work `units` alone
+    /// ([`KernelUnits`]: frequency blocks, then blocks of the lag-0 tail), to be put together with
+    /// the others by [`Self::from_parts`] (the page's Workers each build one). The table so
+    /// assembled is bit-identical to [`Self::build`]'s.
     ///
     /// # Errors
-    /// As [`Self::build`]; [`Error::Setup`] for v = 0 or positions outside `0 … positions_per_bay`.
+    /// As [`Self::build`]; [`Error::Setup`] for v = 0 or units outside `0 … KernelUnits::count`.
     pub fn build_part(
         key: &MovingIrfKey,
-        qs: std::ops::Range<usize>,
+        units: std::ops::Range<usize>,
         progress: &mut dyn FnMut(f64) -> bool,
     ) -> Result<KernelPart, Error> {
         check_key(key)?;
-        if key.speed_m_s == 0.0 || qs.is_empty() || qs.end > key.positions_per_bay {
+        let all = KernelUnits::of(key);
+        if key.speed_m_s == 0.0 || units.is_empty() || units.end > all.count() {
             return Err(Error::Setup(format!(
-                "kernel part: positions {qs:?} of 0..{} at {} m/s",
-                key.positions_per_bay, key.speed_m_s
+                "kernel part: units {units:?} of 0..{} at {} m/s",
+                all.count(),
+                key.speed_m_s
             )));
         }
-        Ok(KernelPart { positions: qs.clone(), part: accumulate_positions(key, qs, progress)? })
+        all.build(key, units, progress)
     }
 
-    /// The moving table of `key` from parts that cover its load positions each once, in any order,
-    /// with the lag-0 tail taken from `tail` if it fits, else computed here.
+    /// The moving table of `key` from parts that cover its units of work ([`KernelUnits`]) each
+    /// once, in any order.
     ///
     /// # Errors
-    /// [`Error::Setup`] if the parts do not cover the positions exactly once or do not fit the key.
-    pub fn from_parts(
-        key: &MovingIrfKey,
-        mut parts: Vec<KernelPart>,
-        tail: Option<&Lag0Tail>,
-    ) -> Result<MovingIrfTable, Error> {
+    /// [`Error::Setup`] if the parts do not cover the units exactly once or do not fit the key.
+    pub fn from_parts(key: &MovingIrfKey, mut parts: Vec<KernelPart>) -> Result<MovingIrfTable, Error> {
         check_key(key)?;
-        parts.sort_by_key(|p| p.positions.start);
-        let next = contiguous_cover(parts.iter().map(|p| {
-            let fits = p.part.acc.len() == p.positions.len()
-                && p.part.lag0.len() == p.positions.len()
-                && p.part.acc.iter().all(|row| row.len() == key.lags);
-            (p.positions.clone(), fits)
-        }))
-        .map_err(|(positions, next)| {
-            Error::Setup(format!(
-                "kernel parts do not fit together: positions {positions:?} after {next}, {} lags wanted",
-                key.lags
-            ))
-        })?;
-        if next != key.positions_per_bay || key.speed_m_s == 0.0 {
-            return Err(Error::Setup(format!("kernel parts cover {next} of {} positions", key.positions_per_bay)));
+        let all = KernelUnits::of(key);
+        parts.sort_by_key(|p| p.units.start);
+        let next =
+            contiguous_cover(parts.iter().map(|p| (p.units.clone(), p.fits(key, &all)))).map_err(|(units, next)| {
+                Error::Setup(format!(
+                    "kernel parts do not fit together: units {units:?} after {next} ({} positions, {} lags wanted)",
+                    key.positions_per_bay, key.lags
+                ))
+            })?;
+        if next != all.count() || key.speed_m_s == 0.0 {
+            return Err(Error::Setup(format!("kernel parts cover {next} of {} units", all.count())));
         }
-        let tail = Lag0Tail::given_or_computed(tail, key);
-        Self::assemble(key, parts.into_iter().map(|p| p.part).collect(), tail)
+        let (blocks, tail_blocks) = KernelPart::blocks(parts);
+        let tail = Lag0Tail::from_blocks(key, &tail_blocks);
+        Self::assemble(key, blocks, tail)
     }
 
-    /// The table from its parts in position order and its lag-0 tail.
-    fn assemble(key: &MovingIrfKey, parts: Vec<PositionsPart>, tail: Lag0Tail) -> Result<MovingIrfTable, Error> {
+    /// The table from the sums of its frequency blocks in frequency order (added in that order)
+    /// and its lag-0 tail.
+    fn assemble(key: &MovingIrfKey, blocks: Vec<BlockSums>, tail: Lag0Tail) -> Result<MovingIrfTable, Error> {
         let q_count = key.positions_per_bay;
-        let probe = [0usize, q_count / 2];
-        let mut acc: Vec<Vec<f64>> = Vec::with_capacity(q_count);
-        let mut lag0 = Vec::with_capacity(q_count);
-        let mut negative = Vec::new();
+        let mut acc = vec![vec![0.0f64; key.lags]; q_count];
+        let mut lag0 = vec![0.0f64; q_count];
+        let mut negative = [vec![0.0f64; key.lags], vec![0.0f64; key.lags]];
         let mut max_samples = 0;
-        for part in parts {
-            acc.extend(part.acc);
-            lag0.extend(part.lag0);
-            negative.extend(part.negative);
-            max_samples = max_samples.max(part.max_samples);
+        for b in &blocks {
+            for (row, add) in acc.iter_mut().zip(&b.acc) {
+                add_into(row, add);
+            }
+            add_into(&mut lag0, &b.lag0);
+            for (row, add) in negative.iter_mut().zip(&b.negative) {
+                add_into(row, add);
+            }
+            max_samples = max_samples.max(b.max_samples);
         }
         let mut frac = 0.0;
-        for (slot, &q) in probe.iter().enumerate() {
+        for (slot, &q) in probes(q_count).iter().enumerate() {
             let pos: f64 = acc[q].iter().map(|w| w * w).sum();
-            let neg: f64 =
-                negative.iter().find(|(s, _)| *s == slot).map_or(0.0, |(_, n)| n.iter().map(|w| w * w).sum());
-            frac += neg / (pos + neg) / probe.len() as f64;
+            let neg: f64 = negative[slot].iter().map(|w| w * w).sum();
+            frac += neg / (pos + neg) / 2.0;
         }
         for ((w, a0), t) in acc.iter_mut().zip(&lag0).zip(&tail.weights) {
             w[0] = a0 + t;
@@ -521,34 +524,107 @@ fn check_key(key: &MovingIrfKey) -> Result<(), Error> {
     Ok(())
 }
 
-/// The part of a moving table for some of its load positions ([`MovingIrfTable::build_part`]), and
-/// its flat form for a message between Workers ([`KernelPart::to_flat`]).
+/// The load positions whose negative-lag weights give the non-causal energy fraction: above a
+/// sleeper (slot 0) and at mid-span (slot 1).
+fn probes(positions_per_bay: usize) -> [usize; 2] {
+    [0, positions_per_bay / 2]
+}
+
+/// Frequency blocks of a moving table at most (docs/theory.md §2.10).
+const FREQUENCY_BLOCKS: usize = 12;
+/// Blocks of its lag-0 tail.
+const TAIL_BLOCKS: usize = 4;
+/// Memory that the block sums of one table may take together (bytes): a table of more than
+/// 1/12 of it is cut into fewer blocks.
+const BLOCK_SUMS_BYTES: usize = 32 << 20;
+
+/// How the frequency sums of a moving table are cut into units of work (docs/theory.md §2.10):
+/// the frequencies `f = iΔf` of the main grid into contiguous blocks, each summed on its own and
+/// the block sums added in frequency order, then the lag-0 tail's points into blocks likewise. The
+/// cut depends on the key alone, so a table is the same bits whichever threads or Workers built
+/// which units.
+#[derive(Clone, Debug, PartialEq)]
+pub struct KernelUnits {
+    /// Blocks of the frequency indices i of the main grid (`0 … frequency_count − 1`; the last
+    /// frequency, `1/Δt`, where `sinc²` vanishes, contributes nothing).
+    pub moving: Vec<std::ops::Range<usize>>,
+    /// Blocks of the tail's points j (`0 …= points`, [`Lag0Tail`]).
+    pub tail: Vec<std::ops::Range<usize>>,
+}
+
+impl KernelUnits {
+    /// The units of `key`'s table.
+    pub fn of(key: &MovingIrfKey) -> KernelUnits {
+        let table_bytes = (key.positions_per_bay * key.lags * std::mem::size_of::<f64>()).max(1);
+        let blocks = (BLOCK_SUMS_BYTES / table_bytes).clamp(1, FREQUENCY_BLOCKS);
+        let frequencies = key.frequency_count() - 1;
+        KernelUnits {
+            moving: crate::parallel::split(frequencies, blocks),
+            tail: crate::parallel::split(Lag0Tail::points(key) + 1, TAIL_BLOCKS),
+        }
+    }
+
+    /// Number of units: the frequency blocks, then the tail's blocks.
+    pub fn count(&self) -> usize {
+        self.moving.len() + self.tail.len()
+    }
+
+    /// The part made of the units `units` (within `0 … count`).
+    fn build(
+        &self,
+        key: &MovingIrfKey,
+        units: std::ops::Range<usize>,
+        progress: &mut dyn FnMut(f64) -> bool,
+    ) -> Result<KernelPart, Error> {
+        let b = self.moving.len();
+        let moving = &self.moving[units.start.min(b)..units.end.min(b)];
+        let tail = &self.tail[units.start.max(b) - b..units.end.max(b) - b];
+        // Progress: the frequency blocks first, the tail's after (a tail block costs about as much).
+        let share = moving.len() as f64 / (moving.len() + tail.len()).max(1) as f64;
+        let blocks = accumulate_blocks(key, moving, &mut |x| progress(share * x))?;
+        let mut tail_blocks = Vec::with_capacity(tail.len());
+        for (k, points) in tail.iter().enumerate() {
+            if !progress(share + (1.0 - share) * k as f64 / tail.len() as f64) {
+                return Err(Error::Cancelled);
+            }
+            tail_blocks.push(Lag0Tail::block(key, points.clone()));
+        }
+        Ok(KernelPart { units, blocks, tail: tail_blocks })
+    }
+}
+
+/// The part of a moving table made of some of its units of work ([`MovingIrfTable::build_part`]),
+/// and its flat form for a message between Workers ([`KernelPart::to_flat`]).
 #[derive(Clone, Debug, PartialEq)]
 pub struct KernelPart {
-    pub positions: std::ops::Range<usize>,
-    part: PositionsPart,
+    pub units: std::ops::Range<usize>,
+    /// The sums of the frequency blocks among the units, in order.
+    blocks: Vec<BlockSums>,
+    /// The sums of the tail's blocks among the units (one per position), in order.
+    tail: Vec<Vec<f64>>,
 }
 
 impl KernelPart {
-    /// `[start, end, lags, max_samples, count of negative rows, (slot, lags values)…, lag0…, rows…]`.
+    /// `[start, end, positions, lags, frequency blocks, tail blocks, (max_samples, lag0…, negative
+    /// lags at the two probes…, rows…) per frequency block…, (one per position) per tail block…]`.
     pub fn to_flat(&self) -> Vec<f64> {
-        let p = &self.part;
-        let lags = p.acc.first().map_or(0, Vec::len);
+        let q = self.blocks.first().map_or(self.tail.first().map_or(0, Vec::len), |b| b.lag0.len());
+        let lags = self.blocks.first().map_or(0, |b| b.negative[0].len());
         let mut out = vec![
-            self.positions.start as f64,
-            self.positions.end as f64,
+            self.units.start as f64,
+            self.units.end as f64,
+            q as f64,
             lags as f64,
-            p.max_samples as f64,
-            p.negative.len() as f64,
+            self.blocks.len() as f64,
+            self.tail.len() as f64,
         ];
-        for (slot, row) in &p.negative {
-            out.push(*slot as f64);
-            out.extend(row);
+        for b in &self.blocks {
+            out.push(b.max_samples as f64);
+            out.extend(&b.lag0);
+            out.extend(b.negative.iter().flatten());
+            out.extend(b.acc.iter().flatten());
         }
-        out.extend(&p.lag0);
-        for row in &p.acc {
-            out.extend(row);
-        }
+        out.extend(self.tail.iter().flatten());
         out
     }
 
@@ -558,22 +634,58 @@ impl KernelPart {
     /// [`Error::Setup`] if the numbers are not the flat form of a part.
     pub fn from_flat(v: &[f64]) -> Result<KernelPart, Error> {
         let bad = || Error::Setup(format!("not a kernel part ({} numbers)", v.len()));
-        let [start, end, lags, max_samples, neg] = flat_header(v).ok_or_else(bad)?;
-        let n = end.checked_sub(start).ok_or_else(bad)?;
-        if v.len() != 5 + neg * (lags + 1) + n + n * lags || neg > 2 {
+        let [start, end, q, lags, nb, nt] = flat_header(v).ok_or_else(bad)?;
+        let block_len = 1 + q + 2 * lags + q * lags;
+        if end < start || v.len() != 6 + nb * block_len + nt * q {
             return Err(bad());
         }
-        let mut at = 5;
-        let mut negative = Vec::with_capacity(neg);
-        for _ in 0..neg {
-            let slot = flat_count(v[at]).filter(|&s| s < 2).ok_or_else(bad)?;
-            negative.push((slot, v[at + 1..at + 1 + lags].to_vec()));
-            at += 1 + lags;
+        let rows = |x: &[f64], n: usize| x.chunks_exact(n.max(1)).map(<[f64]>::to_vec).collect::<Vec<_>>();
+        let mut blocks = Vec::with_capacity(nb);
+        for b in v[6..6 + nb * block_len].chunks_exact(block_len.max(1)).take(nb) {
+            let max_samples = flat_count(b[0]).ok_or_else(bad)?;
+            let lag0 = b[1..1 + q].to_vec();
+            let neg = &b[1 + q..1 + q + 2 * lags];
+            let negative = [neg[..lags].to_vec(), neg[lags..].to_vec()];
+            let acc = if lags == 0 { vec![Vec::new(); q] } else { rows(&b[1 + q + 2 * lags..], lags) };
+            blocks.push(BlockSums { acc, lag0, negative, max_samples });
         }
-        let lag0 = v[at..at + n].to_vec();
-        at += n;
-        let acc = (0..n).map(|i| v[at + i * lags..at + (i + 1) * lags].to_vec()).collect();
-        Ok(KernelPart { positions: start..end, part: PositionsPart { acc, lag0, negative, max_samples } })
+        let tail = if q == 0 { vec![Vec::new(); nt] } else { rows(&v[6 + nb * block_len..], q) };
+        Ok(KernelPart { units: start..end, blocks, tail })
+    }
+
+    /// Whether the part holds the units of its range of `all`, each of `key`'s size.
+    fn fits(&self, key: &MovingIrfKey, all: &KernelUnits) -> bool {
+        let b = all.moving.len();
+        let (q, lags) = (key.positions_per_bay, key.lags);
+        self.units.end <= all.count()
+            && self.blocks.len() == self.units.end.min(b) - self.units.start.min(b)
+            && self.tail.len() == self.units.end.max(b) - self.units.start.max(b)
+            && self.blocks.iter().all(|s| {
+                s.lag0.len() == q
+                    && s.acc.len() == q
+                    && s.acc.iter().all(|r| r.len() == lags)
+                    && s.negative.iter().all(|r| r.len() == lags)
+            })
+            && self.tail.iter().all(|t| t.len() == q)
+    }
+
+    /// The frequency blocks' sums and the tail blocks' sums of `parts` (in unit order), in order.
+    fn blocks(mut parts: Vec<KernelPart>) -> (Vec<BlockSums>, Vec<Vec<f64>>) {
+        parts.sort_by_key(|p| p.units.start);
+        let mut blocks = Vec::new();
+        let mut tail = Vec::new();
+        for p in parts {
+            blocks.extend(p.blocks);
+            tail.extend(p.tail);
+        }
+        (blocks, tail)
+    }
+}
+
+/// `acc[k] += add[k]`.
+fn add_into(acc: &mut [f64], add: &[f64]) {
+    for (a, x) in acc.iter_mut().zip(add) {
+        *a += x;
     }
 }
 
@@ -679,19 +791,21 @@ impl StationaryPart {
     }
 }
 
-/// What the load positions `qs` contribute to a moving table (module docs): their weights without the
-/// lag-0 tail, their causal lag-0 weights below `1/Δt`, and the negative-lag weights of the probe
-/// positions among them (`(probe slot, weights)`, slot 0 above a sleeper, 1 at mid-span).
+/// What one block of frequencies contributes to a moving table (module docs), at every load
+/// position: the weights without the lag-0 tail (free beam included), the causal lag-0 weights
+/// below `1/Δt`, and the negative-lag weights of the two probe positions ([`probes`]).
 #[derive(Clone, Debug, PartialEq)]
-struct PositionsPart {
+struct BlockSums {
     acc: Vec<Vec<f64>>,
     lag0: Vec<f64>,
-    negative: Vec<(usize, Vec<f64>)>,
+    negative: [Vec<f64>; 2],
     max_samples: usize,
 }
 
-/// The frequency sum of [`MovingIrfTable::build`] for the load positions `qs` alone (docs/theory.md
-/// §2.10). Every position's sums are the same whichever others are computed with it.
+/// The frequency sums of [`MovingIrfTable::build`] over the contiguous frequency blocks `blocks`
+/// ([`KernelUnits`]), one [`BlockSums`] each (docs/theory.md §2.10). Each block's sums are the same
+/// whichever blocks are computed with it: the phase recurrences start at the first block by
+/// running through the frequencies before it.
 ///
 /// With the receiver at step `j = q·stride + m` (bay `j div S`, local step `j mod S`), the weight of
 /// lag m sums, over the frequencies, `Re[(G∞(m vΔt) + Σ_p r_p(j) W_qp(j div S)) e^{iωmΔt}]` times the
@@ -700,11 +814,13 @@ struct PositionsPart {
 /// once; in the rest, `e^{iωmΔt} = e^{iωjΔt} e^{−iω q·stride Δt}`, so with `P_p(j) = r_p(j) e^{iωjΔt}`
 /// (once per frequency for all positions) and `W'_qp = weight · e^{−iω q·stride Δt} W_qp` (once per
 /// bay) each lag costs four real multiply–adds of `Re(W'_qp P_p(j))` per wave.
-fn accumulate_positions(
+fn accumulate_blocks(
     key: &MovingIrfKey,
-    qs: std::ops::Range<usize>,
+    blocks: &[std::ops::Range<usize>],
     progress: &mut dyn FnMut(f64) -> bool,
-) -> Result<PositionsPart, Error> {
+) -> Result<Vec<BlockSums>, Error> {
+    let Some(first) = blocks.first() else { return Ok(Vec::new()) };
+    let (begin, end) = (first.start, blocks.last().map_or(first.end, |b| b.end));
     let l = key.track.spacing_m();
     let dt = key.time_step_s;
     let steps = key.steps_per_bay;
@@ -713,7 +829,7 @@ fn accumulate_positions(
     let lags = key.lags;
     // Negative lags for the causality report, above a sleeper and at mid-span.
     let neg = lags;
-    let probe = [0usize, q_count / 2];
+    let probe = probes(q_count);
     let dx = key.speed_m_s * dt; // receiver advance per lag (m)
     let max_offset = ((l + dx * lags as f64) / l).ceil() as usize + 1;
     let nf = key.frequency_count();
@@ -722,11 +838,6 @@ fn accumulate_positions(
     // Receiver steps j = q·stride + m reach below steps + lags.
     let span = steps + lags;
 
-    let mut acc = vec![vec![0.0f64; lags]; qs.len()];
-    let mut free_acc = vec![0.0f64; lags];
-    let mut acc_neg = vec![vec![0.0f64; neg]; probe.len()];
-    // Causal lag-0 weight ∫_0^{Δt} h(τ)(1 − τ/Δt) dτ per position (module docs).
-    let mut lag0 = vec![0.0f64; qs.len()];
     // Phases e^{i2πf jΔt} for j = 0 … span−1 and e^{−i2πf kΔt} for the negative lags k = 1 … neg,
     // advanced by recurrence over f; separate real and imaginary arrays so that the loops vectorise.
     let phase_steps = |n: usize, sign: f64| -> (Vec<f64>, Vec<f64>) {
@@ -739,32 +850,42 @@ fn accumulate_positions(
     };
     let (mut ph_re, mut ph_im) = (vec![1.0f64; span], vec![0.0f64; span]);
     let (mut nph_re, mut nph_im) = (vec![1.0f64; neg], vec![0.0f64; neg]);
+    for _ in 0..begin {
+        advance(&mut ph_re, &mut ph_im, &step_re, &step_im);
+        advance(&mut nph_re, &mut nph_im, &nstep_re, &nstep_im);
+    }
     let mut free = vec![C::new(0.0, 0.0); lags + neg];
     // −K_s × partial-wave coefficients of the receiver at each step position, per wave p, and the
     // same times e^{i2πf jΔt} along the receiver steps j.
     let mut rcv = vec![[C::new(0.0, 0.0); 4]; steps];
     let mut pj_re = vec![vec![0.0f64; span]; 4];
     let mut pj_im = vec![vec![0.0f64; span]; 4];
-    let mut max_samples = 0;
-    let probes_here = probe.iter().any(|p| qs.contains(p));
-
-    for i in 0..nf {
-        if i % 16 == 0 && !progress(i as f64 / nf as f64) {
-            return Err(Error::Cancelled);
-        }
-        let f = (i as f64 * df).max(f_dc);
-        let trapezoid = df * if i == 0 || i + 1 == nf { 0.5 } else { 1.0 };
-        let weight = trapezoid * 2.0 * dt * sinc(i as f64 * df * dt).powi(2);
-        let weight_causal = trapezoid * 2.0;
-        let k_plus = hold_kernel_causal(i as f64 * df, dt);
-        if i + 1 < nf {
+    let empty = || BlockSums {
+        acc: vec![vec![0.0f64; lags]; q_count],
+        lag0: vec![0.0f64; q_count],
+        negative: [vec![0.0f64; neg], vec![0.0f64; neg]],
+        max_samples: 0,
+    };
+    let mut out = Vec::with_capacity(blocks.len());
+    for block in blocks {
+        let mut sums = empty();
+        let mut free_acc = vec![0.0f64; lags];
+        for i in block.clone() {
+            if (i - begin).is_multiple_of(16) && !progress((i - begin) as f64 / (end - begin) as f64) {
+                return Err(Error::Cancelled);
+            }
+            let f = (i as f64 * df).max(f_dc);
+            let trapezoid = df * if i == 0 || i + 1 == nf { 0.5 } else { 1.0 };
+            let weight = trapezoid * 2.0 * dt * sinc(i as f64 * df * dt).powi(2);
+            let weight_causal = trapezoid * 2.0;
+            let k_plus = hold_kernel_causal(i as f64 * df, dt);
             let at = key.track.at(f);
             let table = at.floquet(max_offset);
-            max_samples = max_samples.max(table.samples());
+            sums.max_samples = sums.max_samples.max(table.samples());
             receiver_waves(&at, &ph_re, &ph_im, &mut rcv, &mut pj_re, &mut pj_im);
             free_beam_along(&at, dx, lags, &mut free);
             add_free_beam(&mut free_acc, &free, weight, &ph_re, &ph_im);
-            for q in qs.clone() {
+            for q in 0..q_count {
                 let src = at.partial_coefficients(q as f64 * l / q_count as f64);
                 let probe_slot = probe.iter().position(|&p| p == q);
                 let lo = if probe_slot.is_some() { -(max_offset as i64) } else { 0 };
@@ -774,14 +895,14 @@ fn accumulate_positions(
                 for p in 0..4 {
                     g0 += rcv[start % steps][p] * w[(0 - lo) as usize][p];
                 }
-                lag0[q - qs.start] += weight_causal * (g0 * k_plus).re;
+                sums.lag0[q] += weight_causal * (g0 * k_plus).re;
                 // Positive lags, one bay segment at a time: within a segment the receiver bay
                 // (hence W) is fixed and the receiver steps run contiguously.
                 let turn = weight * C::new(ph_re[start], -ph_im[start]);
                 let inputs = LagInputs { w: &w, lo, start, steps, turn, pj_re: &pj_re, pj_im: &pj_im };
-                add_lags(&mut acc[q - qs.start], inputs);
+                add_lags(&mut sums.acc[q], inputs);
                 if let Some(slot) = probe_slot {
-                    for (k, a) in acc_neg[slot].iter_mut().enumerate() {
+                    for (k, a) in sums.negative[slot].iter_mut().enumerate() {
                         let jj = start as i64 - (k as i64 + 1);
                         let nx = jj.div_euclid(steps as i64);
                         let sidx = jj.rem_euclid(steps as i64) as usize;
@@ -794,27 +915,18 @@ fn accumulate_positions(
                     }
                 }
             }
-        }
-        advance(&mut ph_re, &mut ph_im, &step_re, &step_im);
-        if probes_here {
+            advance(&mut ph_re, &mut ph_im, &step_re, &step_im);
             advance(&mut nph_re, &mut nph_im, &nstep_re, &nstep_im);
         }
-    }
-    for row in &mut acc {
-        for (a, f) in row.iter_mut().zip(&free_acc) {
-            *a += f;
+        for row in &mut sums.acc {
+            add_into(row, &free_acc);
         }
+        out.push(sums);
     }
-    let negative = probe
-        .iter()
-        .enumerate()
-        .filter(|&(slot, q)| qs.contains(q) && probe.iter().position(|p| p == q) == Some(slot))
-        .map(|(slot, _)| (slot, std::mem::take(&mut acc_neg[slot])))
-        .collect();
-    Ok(PositionsPart { acc, lag0, negative, max_samples })
+    Ok(out)
 }
 
-// The per-frequency and per-position pieces of `accumulate_positions` are functions of their own
+// The per-frequency and per-position pieces of `accumulate_blocks` are functions of their own
 // (not inlined), called thousands of times per build: a WebAssembly engine runs a function's first
 // call in its baseline tier and optimises it only for later calls, so the hot loops must not sit
 // inside the one long call of the build (docs/theory.md §2.10).
@@ -986,33 +1098,32 @@ impl Lag0Tail {
         }
     }
 
-    /// The tail of `key` from its weights (one per position, as [`Self::for_key`] computed them on
-    /// another Worker), or `None` if there are not one per position.
-    pub fn from_weights(key: &MovingIrfKey, weights: Vec<f64>) -> Option<Lag0Tail> {
-        (weights.len() == key.positions_per_bay).then(|| Lag0Tail {
-            track: key.track.clone(),
-            time_step_s: key.time_step_s,
-            positions_per_bay: key.positions_per_bay,
-            frequency_step_hz: key.effective_frequency_step_hz(),
-            weights,
-        })
+    /// The tail a table of `key` needs: its blocks ([`KernelUnits`]) one after another.
+    pub fn for_key(key: &MovingIrfKey) -> Lag0Tail {
+        let blocks: Vec<Vec<f64>> =
+            KernelUnits::of(key).tail.into_iter().map(|points| Self::block(key, points)).collect();
+        Self::from_blocks(key, &blocks)
     }
 
-    /// The tail a table of `key` needs (the page computes it on one Worker while others build the
-    /// positions, [`MovingIrfTable::from_parts`]).
-    pub fn for_key(key: &MovingIrfKey) -> Lag0Tail {
+    /// The index of the last point of the trapezoidal rule on `[1/Δt, 8/Δt]` (steps ≤ 40 Hz).
+    fn points(key: &MovingIrfKey) -> usize {
+        let fs = 1.0 / key.time_step_s;
+        (7.0 * fs / 40.0).ceil() as usize
+    }
+
+    /// The rule's sum over its points `points` (within `0 …= Self::points`), per position.
+    fn block(key: &MovingIrfKey, points: std::ops::Range<usize>) -> Vec<f64> {
         let df_main = key.effective_frequency_step_hz();
         let dt = key.time_step_s;
         let fs = 1.0 / dt;
         let l = key.track.spacing_m();
         let q_count = key.positions_per_bay;
-        let span = 7.0 * fs;
-        let points = (span / 40.0).ceil() as usize;
-        let h = span / points as f64;
+        let last = Self::points(key);
+        let h = 7.0 * fs / last as f64;
         let mut out = vec![0.0; q_count];
-        for j in 0..=points {
+        for j in points {
             let f = fs + j as f64 * h;
-            let mut wgt = if j == 0 || j == points { 0.5 * h } else { h };
+            let mut wgt = if j == 0 || j == last { 0.5 * h } else { h };
             if j == 0 {
                 wgt += 0.5 * df_main;
             }
@@ -1023,13 +1134,25 @@ impl Lag0Tail {
                 *o += wgt * 2.0 * (table.green(x, x) * k_plus).re;
             }
         }
-        let big_f = fs + span;
+        out
+    }
+
+    /// The tail from the sums of its blocks (in order, added in that order), plus the remainder
+    /// beyond `F = 8/Δt`.
+    fn from_blocks(key: &MovingIrfKey, blocks: &[Vec<f64>]) -> Lag0Tail {
+        let dt = key.time_step_s;
+        let mut out = vec![0.0; key.positions_per_bay];
+        for b in blocks {
+            add_into(&mut out, b);
+        }
+        let fs = 1.0 / dt;
+        let big_f = fs + 7.0 * fs;
         let rest = 2.0 * (C::new(0.0, 1.0) * key.track.at(big_f).free_beam(0.0)).re / (3.0 * PI);
         Lag0Tail {
             track: key.track.clone(),
             time_step_s: dt,
-            positions_per_bay: q_count,
-            frequency_step_hz: df_main,
+            positions_per_bay: key.positions_per_bay,
+            frequency_step_hz: key.effective_frequency_step_hz(),
             weights: out.iter().map(|o| o + rest).collect(),
         }
     }

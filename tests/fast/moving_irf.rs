@@ -150,7 +150,7 @@ fn short_key(p: &Params) -> MovingIrfKey {
     key
 }
 
-/// The tables are split over threads by load position (moving kernel) and by frequency (stationary
+/// The tables are split over threads by blocks of frequencies (moving kernel) and by frequency (stationary
 /// kernel, ESD1), and put together in a fixed order (src/parallel.rs): one thread and three threads
 /// give bit-identical tables, and a stationary kernel that takes the moving kernel's lag-0 tail equals
 /// one that computes its own. A shortened grid (8 positions, 0.02 s) keeps the test quick.
@@ -182,17 +182,22 @@ fn tables_are_bit_identical_for_any_number_of_threads_and_with_a_shared_tail() {
     assert_eq!(esd1(1), esd1(3));
 }
 
-/// The page builds the moving kernel in parts on several Workers: parts of any split, each through
-/// its flat (Float64Array) form, put together in any order, give the table `build` gives, bit for
-/// bit; a Workspace that is offered it uses it (and runs to the same report as one that built its
-/// own); parts that do not cover the positions once are refused.
+/// The page builds the moving kernel in parts on several Workers: parts of any split of its units
+/// of work (frequency blocks, then blocks of the lag-0 tail), each through its flat
+/// (Float64Array) form, put together in any order, give the table `build` gives, bit for bit; a
+/// Workspace that is offered it uses it (and runs to the same report as one that built its own);
+/// parts that do not cover the units once are refused.
 #[test]
 fn a_kernel_built_in_parts_is_the_kernel_built_whole() {
-    use rollnoise::track::moving::KernelPart;
+    use rollnoise::track::moving::{KernelPart, KernelUnits};
     let p = Params::default();
     let key = short_key(&p);
     let whole = build(&key);
-    for cuts in [vec![0, 8], vec![0, 3, 8], vec![0, 1, 4, 5, 8]] {
+    let units = KernelUnits::of(&key);
+    let n = units.count();
+    assert_eq!((units.moving.len(), units.tail.len()), (12, 4), "a small table: 12 frequency blocks");
+    let b = units.moving.len();
+    for cuts in [vec![0, n], vec![0, 3, n], vec![0, 1, b - 1, b + 1, n], vec![0, b, n]] {
         let mut parts: Vec<KernelPart> = cuts
             .windows(2)
             .map(|c| {
@@ -201,16 +206,24 @@ fn a_kernel_built_in_parts_is_the_kernel_built_whole() {
             })
             .collect();
         parts.reverse();
-        let assembled = MovingIrfTable::from_parts(&key, parts, None).unwrap();
+        let assembled = MovingIrfTable::from_parts(&key, parts).unwrap();
         assert_eq!(assembled.weights, whole.weights, "cuts {cuts:?}");
+        assert_eq!(assembled.lag0_tail, whole.lag0_tail, "cuts {cuts:?}");
         assert_eq!(assembled.noncausal_energy_fraction, whole.noncausal_energy_fraction);
         assert_eq!(assembled.max_floquet_samples, whole.max_floquet_samples);
     }
-    let half = MovingIrfTable::build_part(&key, 0..4, &mut |_| true).unwrap();
-    assert!(MovingIrfTable::from_parts(&key, vec![half.clone()], None).is_err(), "half the positions");
-    assert!(MovingIrfTable::from_parts(&key, vec![half.clone(), half.clone()], None).is_err(), "twice the same half");
+    let half = MovingIrfTable::build_part(&key, 0..n / 2, &mut |_| true).unwrap();
+    assert!(MovingIrfTable::from_parts(&key, vec![half.clone()]).is_err(), "half the units");
+    assert!(MovingIrfTable::from_parts(&key, vec![half.clone(), half.clone()]).is_err(), "twice the same half");
     assert!(KernelPart::from_flat(&half.to_flat()[1..]).is_err(), "a truncated part");
-    assert!(MovingIrfTable::build_part(&key, 4..9, &mut |_| true).is_err(), "beyond the positions");
+    assert!(MovingIrfTable::build_part(&key, n / 2..n + 1, &mut |_| true).is_err(), "beyond the units");
+    // A part of another key's size does not fit.
+    let mut other = key.clone();
+    other.lags += 1;
+    let rest = MovingIrfTable::build_part(&other, n / 2..n, &mut |_| true).unwrap();
+    assert!(MovingIrfTable::from_parts(&key, vec![half.clone(), rest]).is_err(), "a part with other lags");
+    // The lag-0 tail computed on its own is the one the parts put together.
+    assert_eq!(rollnoise::track::moving::Lag0Tail::for_key(&key), whole.lag0_tail);
 
     // The workspace takes an offered table of the key it needs, and the run is the same.
     use rollnoise::workspace::Workspace;
@@ -220,11 +233,10 @@ fn a_kernel_built_in_parts_is_the_kernel_built_whole() {
     let (want, _) = rollnoise::pipeline::simulate(&q, &mut own, &mut |_, _| true).unwrap();
     let mut offered = Workspace::new();
     let needed = offered.moving_key_to_build(&q).expect("an empty workspace needs a kernel");
-    let parts = [0..5, 5..needed.positions_per_bay]
-        .into_iter()
-        .map(|r| MovingIrfTable::build_part(&needed, r, &mut |_| true).unwrap())
-        .collect();
-    let table = MovingIrfTable::from_parts(&needed, parts, None).unwrap();
+    let units = KernelUnits::of(&needed).count();
+    let parts =
+        [0..5, 5..units].into_iter().map(|r| MovingIrfTable::build_part(&needed, r, &mut |_| true).unwrap()).collect();
+    let table = MovingIrfTable::from_parts(&needed, parts).unwrap();
     offered.offer_moving_table(table.clone());
     let (got, _) = rollnoise::pipeline::simulate(&q, &mut offered, &mut |_, _| true).unwrap();
     assert_eq!(serde_json::to_string(&got).unwrap(), serde_json::to_string(&want).unwrap());

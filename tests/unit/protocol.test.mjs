@@ -15,23 +15,6 @@ test("the parts, their progress weights and the track grid", () => {
   assert.throws(() => msg.PARTS.push("sweep"), TypeError);
 });
 
-test("kernel shares cover the load positions once, in order, the compute Worker's smaller", () => {
-  for (const [n, helpers] of [[32, 1], [32, 2], [32, 3], [8, 3], [2, 3], [1, 3], [32, 0]]) {
-    const shares = msg.kernelShares(n, helpers);
-    assert.equal(shares[0][0], 0, `${n}/${helpers}: starts at 0`);
-    assert.equal(shares.at(-1)[1], n, `${n}/${helpers}: ends at n`);
-    for (let i = 1; i < shares.length; i++) {
-      assert.equal(shares[i][0], shares[i - 1][1], `${n}/${helpers}: contiguous`);
-      assert.ok(shares[i][1] > shares[i][0], `${n}/${helpers}: no empty helper share`);
-    }
-    assert.ok(shares.length <= helpers + 1);
-    const helperSizes = shares.slice(1).map(([a, b]) => b - a);
-    if (helperSizes.length) assert.ok(shares[0][1] - shares[0][0] <= Math.min(...helperSizes), `${n}/${helpers}: ${JSON.stringify(shares)}`);
-  }
-  assert.deepEqual(msg.kernelShares(32, 1), [[0, 11], [11, 32]], "Table 1 on two Workers");
-  assert.deepEqual(msg.kernelShares(32, 0), [[0, 32]]);
-});
-
 test("even shares cover 0 … n − 1 once, in order, none empty, lengths within one", () => {
   for (const [n, k] of [[1778, 2], [1778, 4], [5, 3], [2, 3], [1, 1], [7, 1]]) {
     const shares = msg.evenShares(n, k);
@@ -43,15 +26,15 @@ test("even shares cover 0 … n − 1 once, in order, none empty, lengths within
     assert.ok(Math.min(...sizes) >= 1 && Math.max(...sizes) - Math.min(...sizes) <= 1, `${n}/${k}: ${JSON.stringify(shares)}`);
   }
   assert.deepEqual(msg.evenShares(1778, 2), [[0, 889], [889, 1778]], "Table 1's stationary kernel on two Workers");
+  assert.deepEqual(msg.evenShares(16, 2), [[0, 8], [8, 16]], "Table 1's moving kernel (16 units) on two Workers");
 });
 
 test("stationary-part and track-report messages", () => {
   assert.deepEqual(msg.stationaryPart(5, { k: 0 }, 0, 889), { type: "stationary-part", rid: 5, key: { k: 0 }, start: 0, end: 889 });
   const parts = [new Float64Array(1)];
-  const tail = new Float64Array(1);
   const stationary = { key: { k: 0 }, parts };
-  assert.deepEqual(msg.trackReport(6, { k: 1 }, parts, tail, stationary, { p: 1 }, msg.TRACK_GRID), {
-    type: "track-report", rid: 6, key: { k: 1 }, parts, tail, stationary, params: { p: 1 }, grid: msg.TRACK_GRID,
+  assert.deepEqual(msg.trackReport(6, { k: 1 }, parts, stationary, { p: 1 }, msg.TRACK_GRID), {
+    type: "track-report", rid: 6, key: { k: 1 }, parts, stationary, params: { p: 1 }, grid: msg.TRACK_GRID,
   });
   assert.deepEqual(msg.trackReportDone(6, null, 0, "no"), { type: "track-report-done", rid: 6, report: null, ms: 0, message: "no" });
 });
