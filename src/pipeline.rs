@@ -19,7 +19,7 @@ use crate::json::{Level, Levels};
 use crate::mechanism::{Mechanism, PerMechanism};
 use crate::model::Model;
 use crate::params::Params;
-use crate::radiation::{sleeper_sound_power_density, sound_power_density};
+use crate::radiation::{radiation_efficiency, sleeper_sound_power_density, sound_power_density_with};
 use crate::simulation::{run_with_kernel, History};
 use crate::spectrum::{
     a_weighted_total_db, band_mean_squares, level_db, third_octave_bands, welch_frequencies_hz, welch_psd, Quantity,
@@ -704,8 +704,13 @@ fn assemble(
         return Err(Error::Setup("the sleepers' radiation efficiency is not on the run's Welch grid".into()));
     }
     let width = params.rail.foot_width_m;
+    // The rail's radiation efficiency once per frequency, for the four mechanisms' spectra.
+    let rail_sigma: Vec<f64> =
+        freqs.iter().map(|&f| radiation_efficiency(rad.efficiency, f, width, rad.sound_speed_m_s)).collect();
     let power = |sff: &[f64]| -> Vec<f64> {
-        freqs.iter().zip(sff).zip(&esd_grid).map(|((&f, &s), &e)| sound_power_density(rad, width, f, s, e)).collect()
+        (0..freqs.len())
+            .map(|i| sound_power_density_with(rad, width, freqs[i], rail_sigma[i], sff[i], esd_grid[i]))
+            .collect()
     };
     let sleeper_power = |sff: &[f64]| -> Vec<f64> {
         (0..freqs.len())

@@ -79,8 +79,21 @@ pub fn radiation_efficiency(kind: Efficiency, frequency_hz: f64, width_m: f64, c
 /// Sound power spectral density per wheel (W/Hz) at `frequency_hz` from the force PSD (N²/Hz) and
 /// `ESD1` (m³/N²) (paper eq. 9 without the pass-by average).
 pub fn sound_power_density(p: &RadiationParams, width_m: f64, frequency_hz: f64, force_psd: f64, esd1: f64) -> f64 {
-    let omega = 2.0 * PI * frequency_hz;
     let sigma = radiation_efficiency(p.efficiency, frequency_hz, width_m, p.sound_speed_m_s);
+    sound_power_density_with(p, width_m, frequency_hz, sigma, force_psd, esd1)
+}
+
+/// [`sound_power_density`] with the rail's radiation efficiency `sigma` (–) given, for a run that
+/// evaluates several force spectra on one frequency grid (its σ computed once per frequency).
+pub fn sound_power_density_with(
+    p: &RadiationParams,
+    width_m: f64,
+    frequency_hz: f64,
+    sigma: f64,
+    force_psd: f64,
+    esd1: f64,
+) -> f64 {
+    let omega = 2.0 * PI * frequency_hz;
     p.air_density_kg_m3 * p.sound_speed_m_s * sigma * width_m * omega * omega * force_psd * esd1
 }
 

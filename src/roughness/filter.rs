@@ -146,6 +146,15 @@ impl ContactFilter {
         }
     }
 
+    /// The gain in band n if it is constant over the band (no filter, CNOSSOS), else `None`; then
+    /// [`Self::gain_integral`] over `[lo, hi]` within the band is this times `hi − lo`.
+    pub(super) fn band_gain(&self, band_index: i32) -> Option<f64> {
+        match *self {
+            ContactFilter::None | ContactFilter::Cnossos { .. } => Some(self.gain_in_band(band_index, 0.0)),
+            ContactFilter::Analytic { .. } => None,
+        }
+    }
+
     /// `∫_{lo}^{hi} gain dκ` within band n (cycles/m): exact for the band-constant filters, composite
     /// 8-point Gauss–Legendre with `Δ(ka) ≤ 0.5` per panel for the analytic one (relative error
     /// < 1e-12).

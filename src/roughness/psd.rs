@@ -8,6 +8,9 @@ pub struct RoughnessPsd {
     /// (band, unfiltered density m³ = m²/(cycle/m)), wavelength descending.
     bands: Vec<(ThirdOctaveBand, f64)>,
     filter: ContactFilter,
+    /// The filter's gain in each band where it is constant there ([`ContactFilter::band_gain`]),
+    /// computed once: [`Self::integral`] runs for every bin of a synthesis.
+    band_gains: Vec<Option<f64>>,
 }
 
 impl RoughnessPsd {
@@ -21,8 +24,9 @@ impl RoughnessPsd {
                 let b = wavenumber_band(n);
                 (b, spectrum::from_level_db(Quantity::Roughness, l) / (b.upper - b.lower))
             })
-            .collect();
-        Self { bands, filter }
+            .collect::<Vec<_>>();
+        let band_gains = bands.iter().map(|(b, _)| filter.band_gain(b.index)).collect();
+        Self { bands, filter, band_gains }
     }
 
     /// The contact filter in use.
@@ -47,9 +51,21 @@ impl RoughnessPsd {
         }
         self.bands
             .iter()
-            .filter_map(|(b, s)| {
-                let (a, c) = (lo.max(b.lower), hi.min(b.upper));
-                (c > a).then(|| s * self.filter.gain_integral(b.index, a, c))
+            .zip(&self.band_gains)
+            .filter_map(|((b, s), gain)| {
+                // Only the bands that overlap [lo, hi] (for the others c ≤ a below), and max/min by
+                // comparison (nothing here is NaN): wasm has no instruction for f64::max/min.
+                if hi <= b.lower || lo >= b.upper {
+                    return None;
+                }
+                let a = if lo > b.lower { lo } else { b.lower };
+                let c = if hi < b.upper { hi } else { b.upper };
+                (c > a).then(|| {
+                    s * match gain {
+                        Some(g) => g * (c - a),
+                        None => self.filter.gain_integral(b.index, a, c),
+                    }
+                })
             })
             .sum()
     }

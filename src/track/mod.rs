@@ -300,6 +300,23 @@ fn cosh_inverse_decaying(c: C) -> C {
     w.ln()
 }
 
+/// The θ samples `z_k = e^{i2πk/N}`, k = 0 … N−1, computed once per N on each thread (a table is
+/// built at thousands of frequencies with a few sizes N).
+fn roots_of_unity(n: usize) -> std::rc::Rc<[C]> {
+    thread_local! {
+        static ROOTS: std::cell::RefCell<Vec<std::rc::Rc<[C]>>> = const { std::cell::RefCell::new(Vec::new()) };
+    }
+    ROOTS.with(|cache| {
+        let mut cache = cache.borrow_mut();
+        if let Some(z) = cache.iter().find(|z| z.len() == n) {
+            return z.clone();
+        }
+        let z: std::rc::Rc<[C]> = (0..n).map(|kk| C::from_polar(1.0, 2.0 * PI * kk as f64 / n as f64)).collect();
+        cache.push(z.clone());
+        z
+    })
+}
+
 /// The 16 bay-index transforms `M_pq(Δn)` at one frequency (module docs), for all
 /// `Δn ∈ [−N/2, N/2)`, stored in FFT order.
 #[derive(Clone, Debug)]
@@ -318,12 +335,8 @@ impl FloquetTable {
         let ifft = crate::numerics::fft_inverse(n);
         let ks = at.ks;
         let mut m = vec![vec![C::from(0.0); n]; 16];
-        let mut inv_d = vec![C::from(0.0); n];
-        let mut zs = vec![C::from(0.0); n];
-        for (kk, (z, d)) in zs.iter_mut().zip(inv_d.iter_mut()).enumerate() {
-            *z = C::from_polar(1.0, 2.0 * PI * kk as f64 / n as f64);
-            *d = 1.0 / at.dispersion(*z);
-        }
+        let zs = roots_of_unity(n);
+        let inv_d: Vec<C> = zs.iter().map(|&z| 1.0 / at.dispersion(z)).collect();
         let phi = |p: usize, z: C| at.source_function(p, z);
         let psi = |q: usize, z: C| at.receiver_function(q, z);
         let phis: Vec<Vec<C>> = (0..4).map(|p| zs.iter().map(|&z| phi(p, z)).collect()).collect();
@@ -411,10 +424,11 @@ impl FloquetTable {
     pub(crate) fn folded_source(&self, src: &[C; 4], lo: i64, hi: i64) -> Vec<[C; 4]> {
         (lo..=hi)
             .map(|dn| {
+                let idx = dn.rem_euclid(self.n as i64) as usize; // as in `transform`, once per Δn
                 let mut w = [C::from(0.0); 4];
                 for (q, wq) in w.iter_mut().enumerate() {
                     for (p, sp) in src.iter().enumerate() {
-                        *wq += sp * self.transform(4 * p + q, dn);
+                        *wq += sp * self.m[4 * p + q][idx];
                     }
                 }
                 w

@@ -888,9 +888,14 @@ fn accumulate_blocks(
             for q in 0..q_count {
                 let src = at.partial_coefficients(q as f64 * l / q_count as f64);
                 let probe_slot = probe.iter().position(|&p| p == q);
-                let lo = if probe_slot.is_some() { -(max_offset as i64) } else { 0 };
-                let w = table.folded_source(&src, lo, max_offset as i64);
                 let start = q * stride;
+                // The receiver bays the lags reach: up to (start + lags − 1) div S, and for a probe
+                // back to (start − neg) div S (all within the table's max_offset).
+                let hi = ((start + lags - 1) / steps) as i64;
+                let lo =
+                    if probe_slot.is_some() { (start as i64 - neg as i64).div_euclid(steps as i64).min(0) } else { 0 };
+                debug_assert!(hi < max_offset as i64 && -lo < max_offset as i64);
+                let w = table.folded_source(&src, lo, hi);
                 let mut g0 = free[0];
                 for p in 0..4 {
                     g0 += rcv[start % steps][p] * w[(0 - lo) as usize][p];
@@ -902,17 +907,17 @@ fn accumulate_blocks(
                 let inputs = LagInputs { w: &w, lo, start, steps, turn, pj_re: &pj_re, pj_im: &pj_im };
                 add_lags(&mut sums.acc[q], inputs);
                 if let Some(slot) = probe_slot {
-                    for (k, a) in sums.negative[slot].iter_mut().enumerate() {
-                        let jj = start as i64 - (k as i64 + 1);
-                        let nx = jj.div_euclid(steps as i64);
-                        let sidx = jj.rem_euclid(steps as i64) as usize;
-                        let wq = &w[(nx - lo) as usize];
-                        let mut g = free[lags + k];
-                        for p in 0..4 {
-                            g += rcv[sidx][p] * wq[p];
-                        }
-                        *a += weight * (g.re * nph_re[k] - g.im * nph_im[k]);
-                    }
+                    let inputs = NegativeLagInputs {
+                        w: &w,
+                        lo,
+                        start,
+                        rcv: &rcv,
+                        free: &free[lags..],
+                        weight,
+                        nph_re: &nph_re,
+                        nph_im: &nph_im,
+                    };
+                    add_negative_lags(&mut sums.negative[slot], inputs);
                 }
             }
             advance(&mut ph_re, &mut ph_im, &step_re, &step_im);
@@ -1037,6 +1042,49 @@ fn add_lags_body(acc_q: &mut [f64], x: LagInputs) {
                 - wq[3].im * pi[3][t];
         }
         m += len;
+    }
+}
+
+/// What the negative-lag loop of a probe position reads at one frequency: the source-folded
+/// transforms `w` of the receiver bays `lo …`, the position's first receiver step `start`, the
+/// receiver waves `rcv` (−K_s × partial-wave coefficients per local step), the free beam at the
+/// negative lags `free` (k = 1, 2, …), the frequency weight and the phases `e^{−iωkΔt}`.
+#[derive(Clone, Copy)]
+struct NegativeLagInputs<'a> {
+    w: &'a [[C; 4]],
+    lo: i64,
+    start: usize,
+    rcv: &'a [[C; 4]],
+    free: &'a [C],
+    weight: f64,
+    nph_re: &'a [f64],
+    nph_im: &'a [f64],
+}
+
+/// The negative lags k = 1 … of a probe position at one frequency (for the non-causal energy
+/// fraction): the receiver at step `j = start − k`, `acc[k−1] += weight · Re[(G∞(−k vΔt) + Σ_p
+/// r_p(j mod S) W_p(j div S)) e^{−iωkΔt}]`, one bay segment at a time (within a segment the bay,
+/// hence W, is fixed and the local step falls by one per lag).
+#[inline(never)]
+fn add_negative_lags(acc: &mut [f64], x: NegativeLagInputs) {
+    let NegativeLagInputs { w, lo, start, rcv, free, weight, nph_re, nph_im } = x;
+    let steps = rcv.len() as i64;
+    let n = acc.len();
+    let mut k = 0usize;
+    while k < n {
+        let j = start as i64 - (k as i64 + 1);
+        let (nx, top) = (j.div_euclid(steps), j.rem_euclid(steps) as usize);
+        let len = (top + 1).min(n - k);
+        let wq = w[(nx - lo) as usize];
+        for t in 0..len {
+            let (kk, r) = (k + t, &rcv[top - t]);
+            let mut g = free[kk];
+            for p in 0..4 {
+                g += r[p] * wq[p];
+            }
+            acc[kk] += weight * (g.re * nph_re[kk] - g.im * nph_im[kk]);
+        }
+        k += len;
     }
 }
 
