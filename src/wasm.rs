@@ -167,6 +167,14 @@ fn arg_progress(func: &str, v: &JsValue) -> Result<Option<js_sys::Function>, JsE
         .map_err(|_| arg_error(func, "progress", "a function (stage, fraction) or null", v))
 }
 
+/// A flag that defaults to true: `undefined`, `null`, `true` or `false`.
+fn arg_flag(func: &str, name: &str, v: &JsValue) -> Result<bool, JsError> {
+    if v.is_undefined() || v.is_null() {
+        return Ok(true);
+    }
+    v.as_bool().ok_or_else(|| arg_error(func, name, "true, false or undefined", v))
+}
+
 fn arg_canvas(func: &str, v: &JsValue) -> Result<HtmlCanvasElement, JsError> {
     v.clone().dyn_into::<HtmlCanvasElement>().map_err(|_| arg_error(func, "canvas", "a <canvas> element", v))
 }
@@ -492,17 +500,21 @@ pub mod js {
         /// Run the rolling simulation (see `pipeline::SimulationReport`, with `timings_s`);
         /// `progress(stage, fraction)` (a function, or null). Beside the report's keys, `listening`:
         /// the run's sound as signals to play (`listening_to_js`; not part of the report, the page
-        /// keeps it out of exports).
-        pub fn simulate(&self, params: JsValue, progress: JsValue) -> Result<JsValue, JsValue> {
+        /// keeps it out of exports), unless `listening` is false (a sweep's runs, which only plot the
+        /// levels; undefined or null: true).
+        pub fn simulate(&self, params: JsValue, progress: JsValue, listening: JsValue) -> Result<JsValue, JsValue> {
             let f = "simulate";
             let p = params_from_js(f, &params)?;
             let progress = arg_progress(f, &progress)?;
+            let with_listening = arg_flag(f, "listening", &listening)?;
             let mut ws = self.cache()?;
             let (report, timings, history) = simulate_with_history(&p, &mut ws, &mut progress_fn(progress.as_ref()))
                 .map_err(|e| JsError::new(&e.to_string()))?;
             let out = to_js(&WithTimings { report: &report, timings_s: &timings })?;
-            let signals = listening::from_workspace(&p, &ws, &report, &history);
-            set(&out, "listening", &listening_to_js(&signals)?)?;
+            if with_listening {
+                let signals = listening::from_workspace(&p, &ws, &report, &history);
+                set(&out, "listening", &listening_to_js(&signals)?)?;
+            }
             Ok(out)
         }
 

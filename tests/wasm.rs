@@ -72,9 +72,9 @@ fn ws_track(
     WORKSPACE.with(|w| w.track_report(params, fmin_hz, fmax_hz, points, progress))
 }
 
-/// `workspace.simulate(params, progress)` on the shared workspace.
+/// `workspace.simulate(params, progress)` on the shared workspace (with its listening signals).
 fn ws_simulate(params: JsValue, progress: JsValue) -> Result<JsValue, JsValue> {
-    WORKSPACE.with(|w| w.simulate(params, progress))
+    WORKSPACE.with(|w| w.simulate(params, progress, JsValue::UNDEFINED))
 }
 
 /// [`ws_track`] with typed arguments.
@@ -574,7 +574,7 @@ fn workspace_reuses_its_tables_and_says_what_is_stale() {
     let stale = ws.stale(p.clone()).map_err(error_message).unwrap();
     assert_eq!(get(&stale, "kernel_tables"), JsValue::TRUE);
     assert_eq!(get(&stale, "esd1"), JsValue::TRUE);
-    ws.simulate(p.clone(), JsValue::NULL).map_err(error_message).unwrap();
+    ws.simulate(p.clone(), JsValue::NULL, JsValue::UNDEFINED).map_err(error_message).unwrap();
     let builds = ws.builds().unwrap();
     assert_eq!((number(&builds, "kernel_tables"), number(&builds, "esd1_tables")), (2.0, 1.0));
 
@@ -587,7 +587,7 @@ fn workspace_reuses_its_tables_and_says_what_is_stale() {
         (get(&parts, "track"), get(&parts, "wheel"), get(&parts, "simulation")),
         (JsValue::FALSE, JsValue::FALSE, JsValue::TRUE)
     );
-    ws.simulate(q, JsValue::NULL).unwrap();
+    ws.simulate(q, JsValue::NULL, JsValue::UNDEFINED).unwrap();
     assert_eq!(number(&ws.builds().unwrap(), "kernel_tables"), 2.0, "a roughness change rebuilt the kernels");
 
     let r = short_params();
@@ -611,7 +611,8 @@ fn a_kernel_built_in_parts_gives_the_same_simulation() {
         String::from(js_sys::JSON::stringify(&report).unwrap())
     };
     let whole = Workspace::new();
-    let want = without_timings(whole.simulate(p.clone(), JsValue::NULL).map_err(error_message).unwrap());
+    let want =
+        without_timings(whole.simulate(p.clone(), JsValue::NULL, JsValue::UNDEFINED).map_err(error_message).unwrap());
 
     let ws = Workspace::new();
     let request = ws.kernel_request(p.clone()).map_err(error_message).unwrap();
@@ -639,10 +640,31 @@ fn a_kernel_built_in_parts_gives_the_same_simulation() {
     let refused = ws.offer_stationary_kernel(skey.clone(), half).map_err(error_message).unwrap_err();
     assert!(refused.contains("frequencies"), "{refused}");
     ws.offer_stationary_kernel(skey, sparts).map_err(error_message).unwrap();
-    let got = without_timings(ws.simulate(p.clone(), JsValue::NULL).map_err(error_message).unwrap());
+    let got =
+        without_timings(ws.simulate(p.clone(), JsValue::NULL, JsValue::UNDEFINED).map_err(error_message).unwrap());
     assert_eq!(got, want);
     assert!(ws.stationary_request(p.clone()).unwrap().is_null(), "nothing offered any more");
     assert!(ws.kernel_request(p).unwrap().is_null(), "the kernel is cached after the run");
+}
+
+/// A sweep's runs skip the listening signals (`simulate(params, progress, false)`): the same report,
+/// without `listening`.
+#[wasm_bindgen_test]
+fn a_run_without_listening_gives_the_same_report() {
+    let p = short_params();
+    let ws = Workspace::new();
+    let with = ws.simulate(p.clone(), JsValue::NULL, JsValue::TRUE).map_err(error_message).unwrap();
+    let without = ws.simulate(p, JsValue::NULL, JsValue::FALSE).map_err(error_message).unwrap();
+    let listening = JsValue::from_str("listening");
+    assert!(js_sys::Reflect::has(&with, &listening).unwrap());
+    assert!(!js_sys::Reflect::has(&without, &listening).unwrap());
+    let bare = |report: &JsValue| {
+        for k in ["listening", "timings_s"] {
+            js_sys::Reflect::delete_property(&report.clone().into(), &JsValue::from_str(k)).unwrap();
+        }
+        String::from(js_sys::JSON::stringify(report).unwrap())
+    };
+    assert_eq!(bare(&with), bare(&without));
 }
 
 // ---- Hostile input: every export refuses garbage arguments with an Error naming them, and then works ----
@@ -861,6 +883,10 @@ mod garbage {
             super::ws_simulate(short_params(), v)
         });
         refuses("simulate(params)", "simulate: params must be", bad_params, |v| super::ws_simulate(v, JsValue::NULL));
+        let not_flags = vec![f(1.0), s("false"), js_sys::Object::new().into()];
+        refuses("simulate(listening)", "simulate: listening must be true, false or undefined", not_flags, |v| {
+            super::WORKSPACE.with(|w| w.simulate(short_params(), JsValue::NULL, v))
+        });
 
         // costEstimate: the same parameter checks; the defaults fit the browser's budget, a 0.4 s
         // IRF does not (and simulate refuses it with the same message).

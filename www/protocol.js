@@ -6,17 +6,18 @@
 //       module: the WebAssembly.Module that the page compiled once (www/pkg/rollnoise_bg.wasm).
 //               Sent first, so that a new Worker (after Cancel, or in a sweep) instantiates it without
 //               fetching or compiling the wasm again. Without it the worker fetches the file itself.
-//   {type: "run", id, params, parts, grid}
+//   {type: "run", id, params, parts, grid, listening}
 //       id:     a number chosen by the page, increasing; every reply carries it back.
 //       params: a complete parameter object in SI units, keys as in src/params.rs
 //               (e.g. params.support.pad_stiffness_n_m in N/m). The worker validates it again.
 //       parts:  which reports to compute, in this order, a subset of PARTS:
 //               "track"      → wasm trackReport(params, grid.fmin_hz, grid.fmax_hz, grid.points)
 //               "wheel"      → wasm wheelReport(params)
-//               "simulation" → wasm simulate(params)
+//               "simulation" → wasm simulate(params, progress, listening)
 //               The wasm instance caches the track tables and ESD1, so a run that changes only
 //               roughness or wheel parameters is cheap even when "simulation" is asked for again.
 //       grid:   {fmin_hz, fmax_hz, points} of the track report (TRACK_GRID).
+//       listening: false to skip the simulation's signals to play (a sweep's runs); else true.
 //
 // worker → main, for one run, in this order (except that "track" comes last when a helper computed it):
 //   {type: "progress", id, part, stage, fraction}   zero or more times
@@ -93,7 +94,7 @@ export const PART_WEIGHTS = Object.freeze({ track: 0.5, wheel: 0.02, simulation:
 export const TRACK_GRID = Object.freeze({ fmin_hz: 20, fmax_hz: 5000, points: 400 });
 
 export const init = (module) => ({ type: "init", module });
-export const run = (id, params, parts, grid = TRACK_GRID) => ({ type: "run", id, params, parts, grid });
+export const run = (id, params, parts, grid = TRACK_GRID, listening = true) => ({ type: "run", id, params, parts, grid, listening });
 export const progress = (id, part, stage, fraction) => ({ type: "progress", id, part, stage, fraction });
 export const part = (id, name, report, ms, listening = null) =>
   listening ? { type: "part", id, part: name, report, ms, listening } : { type: "part", id, part: name, report, ms };

@@ -65,14 +65,17 @@ export class ComputeWorker {
     return this.job !== null;
   }
 
-  /** Run `parts` for `params`; resolves with {timings}, rejects with a RunError. */
-  run(params, parts, handlers = {}) {
+  /**
+   * Run `parts` for `params`; resolves with {timings}, rejects with a RunError. `listening: false`
+   * skips the simulation's signals to play.
+   */
+  run(params, parts, handlers = {}, { listening = true } = {}) {
     if (this.dead) return Promise.reject(new RunError("crashed", "the compute worker has stopped"));
     if (this.job) return Promise.reject(new RunError("failed", "the compute worker is busy"));
     const id = nextId++;
     return new Promise((resolve, reject) => {
       this.job = { id, resolve, reject, handlers };
-      this.worker.postMessage(msg.run(id, params, parts));
+      this.worker.postMessage(msg.run(id, params, parts, msg.TRACK_GRID, listening));
     });
   }
 
@@ -197,7 +200,8 @@ export class Runner {
 }
 
 /**
- * Run `jobs` (an array of params) on up to `workers` fresh Workers, simulation only. Calls
+ * Run `jobs` (an array of params) on up to `workers` fresh Workers, simulation only (without its
+ * signals to play). Calls
  * `onResult(index, report, ms)` and `onError(index, RunError)` per job and `onProgress(fraction)`.
  * Returns {promise, cancel}; `cancel()` terminates every Worker at once.
  */
@@ -212,13 +216,15 @@ export function runPool(module, jobs, workers, { onResult, onError, onProgress }
       const i = next++;
       if (pool[slot].dead) pool[slot] = new ComputeWorker(module);
       try {
-        await pool[slot].run(jobs[i], ["simulation"], {
+        const handlers = {
           onProgress: (m) => {
             fractions[i] = m.fraction;
             report();
           },
           onPart: (_part, r, ms) => onResult?.(i, r, ms),
-        });
+        };
+        // A sweep plots levels: no signals to play.
+        await pool[slot].run(jobs[i], ["simulation"], handlers, { listening: false });
       } catch (e) {
         if (cancelled) return;
         onError?.(i, e);

@@ -33,11 +33,11 @@ function load(moduleOrPath) {
 const fatal = (e) =>
   e instanceof WebAssembly.RuntimeError || /RuntimeError|unreachable|memory access out of bounds|^busy:/.test(msg.messageOf(e));
 
-/** The computation of each part: (params, grid, progress) → report. */
+/** The computation of each part: (params, grid, progress, withListening) → report. */
 const COMPUTE = {
   track: (params, grid, progress) => workspace.trackReport(params, grid.fmin_hz, grid.fmax_hz, grid.points, progress),
   wheel: (params) => wheelReport(params),
-  simulation: (params, _grid, progress) => workspace.simulate(params, progress),
+  simulation: (params, _grid, progress, withListening) => workspace.simulate(params, progress, withListening !== false),
 };
 
 /** Send `message(rid)` to a helper; resolves with its reply (protocol.js), or null if it had none. */
@@ -141,7 +141,7 @@ function trackOnHelper(kernel, params, grid) {
   return askHelper(kernel.helper, (rid) => msg.trackReport(rid, kernel.key, kernel.parts, kernel.stationary, params, grid), transfer);
 }
 
-async function handleRun({ id, params, parts, grid }) {
+async function handleRun({ id, params, parts, grid, listening: withListening }) {
   postMessage(msg.progress(id, null, "loading wasm", 0));
   await (ready ?? load(WASM_URL));
   const timings = { wasm_load_ms: loadMs };
@@ -184,7 +184,7 @@ async function handleRun({ id, params, parts, grid }) {
     if (!result) {
       report(part === "wheel" ? "wheel" : "starting", 0);
       try {
-        result = COMPUTE[part](params, grid, report);
+        result = COMPUTE[part](params, grid, report, withListening);
       } catch (e) {
         throw Object.assign(new Error(msg.messageOf(e)), { part, fatal: fatal(e), detail: e?.detail ?? null });
       }

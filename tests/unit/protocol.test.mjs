@@ -51,7 +51,8 @@ test("main → worker messages", () => {
   assert.deepEqual(msg.init(module), { type: "init", module });
   assert.equal(msg.init(module).module, module, "the module itself, not a copy");
   const params = { speed_m_s: 30 };
-  assert.deepEqual(msg.run(7, params, ["simulation"]), { type: "run", id: 7, params, parts: ["simulation"], grid: msg.TRACK_GRID });
+  assert.deepEqual(msg.run(7, params, ["simulation"]), { type: "run", id: 7, params, parts: ["simulation"], grid: msg.TRACK_GRID, listening: true });
+  assert.equal(msg.run(9, params, ["simulation"], msg.TRACK_GRID, false).listening, false, "a sweep's run: no signals to play");
   const grid = { fmin_hz: 10, fmax_hz: 100, points: 3 };
   assert.equal(msg.run(8, params, ["track"], grid).grid, grid);
 });
