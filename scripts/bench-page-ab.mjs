@@ -7,7 +7,9 @@
 //
 // Prints, per version, the medians over LOADS page loads (default 8) of the page's own timings of
 // its first run: the moving kernel in parts, the run from its start to its end (the Worker's parts
-// received), the Worker's simulation and track report (ms). A measurement, not a check.
+// received) and to its end and last chart drawn, whichever is later (NaN for a version that does
+// not log it), the Worker's
+// simulation and track report (ms). A measurement, not a check.
 
 import { mkdtempSync, rmSync } from "node:fs";
 import { tmpdir } from "node:os";
@@ -47,8 +49,14 @@ for (let i = 0; i < LOADS; i++) {
     );
     got[k].push(
       await page.evaluate(() => {
-        const s = window.rollnoise.state;
-        return { kernel: s.timings.kernel_parts_ms, run: s.current.timings.run_ms, simulation: s.timings.simulation_ms, track: s.timings.track_ms };
+        const r = window.rollnoise;
+        const s = r.state;
+        // From the run's start to its end and its last chart drawn, whichever is later (versions
+        // that log both).
+        const job = r.jobLog?.find((j) => j.name === "run");
+        const drawn = s.drawLog.map((d) => d.at).filter(Number.isFinite);
+        const charts = job && drawn.length ? Math.max(job.end, ...drawn) - job.start : NaN;
+        return { kernel: s.timings.kernel_parts_ms, run: s.current.timings.run_ms, charts, simulation: s.timings.simulation_ms, track: s.timings.track_ms };
       }),
     );
   }
@@ -60,7 +68,9 @@ const median = (xs) => {
 console.log(`first run, ${LOADS} page loads each, alternating (medians, ms)`);
 for (const k of ["other", "this"]) {
   const f = (key) => median(got[k].map((r) => r[key])).toFixed(0).padStart(6);
-  console.log(`${(k === "this" ? ROOT : roots.other).padEnd(40)} kernel in parts ${f("kernel")}  run ${f("run")}  simulation ${f("simulation")}  track ${f("track")}`);
+  console.log(
+    `${(k === "this" ? ROOT : roots.other).padEnd(40)} kernel in parts ${f("kernel")}  run ${f("run")}  to the end and all charts ${f("charts")}  simulation ${f("simulation")}  track ${f("track")}`,
+  );
 }
 await context.close();
 for (const s of Object.values(servers)) await s.close();

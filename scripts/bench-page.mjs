@@ -3,7 +3,7 @@
 //
 //   first run       page load → every visible chart drawn (a fresh Worker: no cached track), and
 //                   the same run from its start (the page starts it when it has loaded, as a
-//                   click on Run would) to its last chart drawn
+//                   click on Run would) to its end and its last chart drawn, whichever is later
 //   non-track what-if   roughness offset changed, Run → all charts updated (track reused)
 //   pad change      pad stiffness changed, Run → all charts updated (the track is rebuilt)
 //   live slider     the roughness-offset slider dragged for 3 s at one move per frame:
@@ -64,8 +64,8 @@ for (let i = 0; i < REPEAT; i++) {
   firstRun.push(
     await page.evaluate(() => {
       const r = window.rollnoise;
-      const start = r.jobLog.find((j) => j.name === "run").start;
-      return Math.max(...r.state.drawLog.map((d) => d.at)) - start;
+      const job = r.jobLog.find((j) => j.name === "run");
+      return Math.max(job.end, ...r.state.drawLog.map((d) => d.at)) - job.start;
     }),
   );
   worker.kernel.push(await state("s.timings.kernel_parts_ms"));
@@ -128,7 +128,7 @@ const sweepMs = (await page.evaluate(() => performance.now())) - tSweep;
 const lines = [
   `rollnoise page benchmark: headless Chromium, ${REPEAT} repetitions (medians)`,
   row("first run: load → all charts", first),
-  row("first run: its start → all charts", firstRun),
+  row("first run: its start → all charts and its end", firstRun),
   row(`  of which the moving kernel in parts (${kernelWorkers} Workers)`, worker.kernel),
   row("  of which the Worker's track report", worker.track),
   row("  of which the Worker's simulation", worker.simulation),

@@ -19,7 +19,8 @@
 //       grid:   {fmin_hz, fmax_hz, points} of the track report (TRACK_GRID).
 //       listening: false to skip the simulation's signals to play (a sweep's runs); else true.
 //
-// worker → main, for one run, in this order (except that "track" comes last when a helper computed it):
+// worker → main, for one run, in this order (except that "track" comes from the helper Worker, at
+// any time before "done", when a helper computed it):
 //   {type: "progress", id, part, stage, fraction}   zero or more times
 //       part: the part being computed; stage: the wasm's stage text ("moving impulse response", …);
 //       fraction: 0 … 1 of the whole run (the parts weighted by PART_WEIGHTS).
@@ -66,15 +67,19 @@
 //            offered); start, end: the frequencies start … end − 1 of its grid to build (wasm
 //            stationaryKernelPart). The reply is a "kernel-part-done" as above, its part for wasm
 //            Workspace.offerStationaryKernel.
-//   compute → helper (port) {type: "track-report", rid, key, parts, stationary, params, grid}
+//   compute → helper (port) {type: "track-report", rid, id, key, parts, stationary, params, grid}
 //       After a kernel built in parts, for a run that asks for both "track" and "simulation": the
-//       kernel (its parts, transferred), its stationary kernel ({key, parts} or null) and the
-//       track part's arguments. The helper puts the kernels together on its own instance
+//       run's id, the kernel (its parts, transferred), its stationary kernel ({key, parts} or null)
+//       and the track part's arguments. The helper puts the kernels together on its own instance
 //       (bit-identical) and computes the track report while the compute Worker computes "wheel"
-//       and "simulation"; the compute Worker then sends "track" last.
-//   helper → compute (port) {type: "track-report-done", rid, report, ms, message}
-//       report: the TrackReport, or null with message saying why (the compute Worker then computes
-//               it itself, as it does if the helper has not answered in time).
+//       and "simulation", and posts it to the page itself, as the run's "part" message above (the
+//       page takes it as it takes the compute Worker's: runner.js), so that the track's charts are
+//       drawn while the simulation is still computing.
+//   helper → compute (port) {type: "track-report-done", rid, ok, ms, message}
+//       ok: the helper posted the track part to the page; else message says why (the compute
+//           Worker then computes it itself, as it does if the helper has not answered in time).
+//       The compute Worker's "done" then says track_on_helper: true, and the page waits for that
+//       part before it ends the run.
 //   A compute Worker with helpers builds a new moving kernel in parts before the run's first
 //   track or simulation part; its `done` timings then carry kernel_workers (Workers that built it)
 //   and kernel_parts_ms. The result is bit-identical to one Worker's.
@@ -104,14 +109,14 @@ export const listeningBuffers = (listening) =>
 export const done = (id, timings) => ({ type: "done", id, timings });
 export const kernelPart = (rid, key, start, end) => ({ type: "kernel-part", rid, key, start, end });
 export const kernelPartDone = (rid, part, message = null) => ({ type: "kernel-part-done", rid, part, message });
-export const trackReport = (rid, key, parts, stationary, params, grid) => ({ type: "track-report", rid, key, parts, stationary, params, grid });
+export const trackReport = (rid, id, key, parts, stationary, params, grid) => ({ type: "track-report", rid, id, key, parts, stationary, params, grid });
 export const stationaryPart = (rid, key, start, end) => ({ type: "stationary-part", rid, key, start, end });
 /** `0 … n − 1` cut into `k` contiguous [start, end) shares of nearly equal length, none empty. */
 export function evenShares(n, k) {
   const m = Math.max(1, Math.min(k, n));
   return Array.from({ length: m }, (_, i) => [Math.floor((i * n) / m), Math.floor(((i + 1) * n) / m)]);
 }
-export const trackReportDone = (rid, report, ms, message = null) => ({ type: "track-report-done", rid, report, ms, message });
+export const trackReportDone = (rid, ok, ms, message = null) => ({ type: "track-report-done", rid, ok, ms, message });
 export const error = (id, part, message, fatal = false, detail = null) => ({ type: "error", id, part, message: String(message), fatal, detail });
 
 /** The message of a thrown value (wasm throws JS Errors; be lenient about anything else). */

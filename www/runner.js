@@ -28,6 +28,9 @@ export class RunError extends Error {
 
 let nextId = 1;
 
+/** How long a run whose track report a helper Worker posted waits for it after `done` (ms). */
+const TRACK_WAIT_MS = 5000;
+
 /**
  * Give worker `w` ({worker, dead}) the compiled wasm `module`, or, if `module` is a Promise of it,
  * once it is compiled: a Worker started before the page's wasm is compiled loads its scripts
@@ -86,6 +89,20 @@ export class ComputeWorker {
     this.#finish((job) => job.reject(new RunError("cancelled", "cancelled")));
   }
 
+  /**
+   * The Worker's `done`. If a helper posted the track part (`track_on_helper`), the run ends when
+   * that part is here too: it was posted before the helper told this Worker, but through another
+   * Worker, so it may come after `done`. If it is not here within TRACK_WAIT_MS, the run fails
+   * rather than end with the track report of the run before.
+   */
+  #done(job, timings) {
+    if (!timings?.track_on_helper || job.track) return this.#finish((j) => j.resolve({ timings }));
+    job.done = timings;
+    setTimeout(() => {
+      if (this.job === job) this.#finish((j) => j.reject(new RunError("failed", "the track report from the helper Worker did not arrive", { part: "track" })));
+    }, TRACK_WAIT_MS);
+  }
+
   #finish(settle) {
     const job = this.job;
     this.job = null;
@@ -98,12 +115,20 @@ export class ComputeWorker {
     this.#finish((job) => job.reject(new RunError("crashed", message)));
   }
 
+  /** A run's part that a helper Worker posted to the page (its track report), taken as this Worker's. */
+  deliver(m) {
+    if (m?.type === "part") this.#onMessage(m);
+  }
+
   #onMessage(m) {
     const job = this.job;
     if (!job || m?.id !== job.id) return;
     if (m.type === "progress") job.handlers.onProgress?.(m);
-    else if (m.type === "part") job.handlers.onPart?.(m.part, m.report, m.ms, m.listening ?? null);
-    else if (m.type === "done") this.#finish((j) => j.resolve({ timings: m.timings }));
+    else if (m.type === "part") {
+      job.handlers.onPart?.(m.part, m.report, m.ms, m.listening ?? null);
+      if (m.part === "track") job.track = true;
+      if (job.done && job.track) this.#finish((j) => j.resolve({ timings: j.done }));
+    } else if (m.type === "done") this.#done(job, m.timings);
     else if (m.type === "error") {
       if (m.fatal) this.#crash(trapMessage(m.message));
       else this.#finish((j) => j.reject(new RunError("failed", m.message, { part: m.part, detail: m.detail ?? null })));
@@ -119,9 +144,11 @@ export const KERNEL_HELPERS = Math.max(0, Math.min(3, (globalThis.navigator?.har
 
 /** A Worker that only serves kernel parts to the compute Workers connected to it. */
 class HelperWorker {
-  constructor(module) {
+  /** `onPart(message)`: a run's part that this helper posted to the page (its track report). */
+  constructor(module, onPart) {
     this.dead = false;
     this.worker = new Worker(WORKER_URL, { type: "module" });
+    this.worker.onmessage = (event) => onPart(event.data);
     this.worker.addEventListener("error", (event) => {
       event.preventDefault();
       this.dead = true; // the compute Workers build its parts themselves after their grace period
@@ -144,14 +171,16 @@ class HelperWorker {
 export class Runner {
   constructor(module, helpers = KERNEL_HELPERS) {
     this.module = module;
-    this.helpers = Array.from({ length: helpers }, () => new HelperWorker(module));
+    // A helper's track part goes to the compute Worker whose run it belongs to (by the run's id).
+    this.onHelperPart = (m) => [this.active, this.spare].forEach((w) => w?.deliver(m));
+    this.helpers = Array.from({ length: helpers }, () => new HelperWorker(module, this.onHelperPart));
     this.active = this.#connect(new ComputeWorker(module));
     this.spare = null;
     this.replacements = 0; // Workers replaced after a crash or trap
   }
 
   #connect(w) {
-    this.helpers = this.helpers.map((h) => (h.dead ? new HelperWorker(this.module) : h));
+    this.helpers = this.helpers.map((h) => (h.dead ? new HelperWorker(this.module, this.onHelperPart) : h));
     for (const h of this.helpers) h.serve(w);
     return w;
   }

@@ -131,14 +131,15 @@ async function collectParts(asked, working, grace, buildHere) {
 }
 
 /**
- * Ask `kernel.helper` for the track report of `params` on the kernel just built in parts (sent to
- * it, transferred: this Worker holds its own copy), so that it is computed while this Worker
- * computes the wheel and the simulation. Resolves with the helper's reply (protocol.js
- * `track-report-done`), or null.
+ * Ask `kernel.helper` for the track report of run `id`'s `params` on the kernel just built in parts
+ * (sent to it, transferred: this Worker holds its own copy), so that it is computed while this
+ * Worker computes the wheel and the simulation; the helper posts it to the page itself. Resolves
+ * with the helper's reply (protocol.js `track-report-done`), or null.
  */
-function trackOnHelper(kernel, params, grid) {
+function trackOnHelper(kernel, id, params, grid) {
   const transfer = [...kernel.parts, ...(kernel.stationary?.parts ?? [])].map((p) => p.buffer);
-  return askHelper(kernel.helper, (rid) => msg.trackReport(rid, kernel.key, kernel.parts, kernel.stationary, params, grid), transfer);
+  const ask = (rid) => msg.trackReport(rid, id, kernel.key, kernel.parts, kernel.stationary, params, grid);
+  return askHelper(kernel.helper, ask, transfer);
 }
 
 async function handleRun({ id, params, parts, grid, listening: withListening }) {
@@ -170,43 +171,44 @@ async function handleRun({ id, params, parts, grid, listening: withListening }) 
   }
   // A new track with a simulation to run as well: a helper that built a part of the kernel
   // computes the track report from it meanwhile (the same bits as here: the same table, the same
-  // code). If it fails, or has not answered in time, the report is computed here.
+  // code) and posts it to the page. If it fails, or has not answered in time, the report is
+  // computed here.
   let trackAsked = null;
   if (kernel?.helper && todo.includes("track") && todo.includes("simulation")) {
-    trackAsked = { reply: trackOnHelper(kernel, params, grid), helper: kernel.helper, t: performance.now() };
+    trackAsked = { reply: trackOnHelper(kernel, id, params, grid), helper: kernel.helper, t: performance.now() };
     todo = todo.filter((p) => p !== "track");
   }
-  const compute = (part, result) => {
+  const compute = (part) => {
     const weight = msg.PART_WEIGHTS[part];
     const report = (stage, fraction) =>
       postMessage(msg.progress(id, part, stage, (done + weight * Math.min(1, Math.max(0, fraction))) / total));
     const t = performance.now();
-    if (!result) {
-      report(part === "wheel" ? "wheel" : "starting", 0);
-      try {
-        result = COMPUTE[part](params, grid, report, withListening);
-      } catch (e) {
-        throw Object.assign(new Error(msg.messageOf(e)), { part, fatal: fatal(e), detail: e?.detail ?? null });
-      }
-      timings[`${part}_ms`] = performance.now() - t;
+    report(part === "wheel" ? "wheel" : "starting", 0);
+    let result;
+    try {
+      result = COMPUTE[part](params, grid, report, withListening);
+    } catch (e) {
+      throw Object.assign(new Error(msg.messageOf(e)), { part, fatal: fatal(e), detail: e?.detail ?? null });
     }
+    timings[`${part}_ms`] = performance.now() - t;
     // The simulation's signals to listen to travel beside the report (transferred), not in it.
     const listening = result?.listening ?? null;
     if (listening) delete result.listening;
     postMessage(msg.part(id, part, result, timings[`${part}_ms`], listening), msg.listeningBuffers(listening));
     done += weight;
   };
-  for (const part of todo) compute(part, null);
+  for (const part of todo) compute(part);
   if (trackAsked) {
     postMessage(msg.progress(id, "track", "track report (on a helper Worker)", done / total));
     const got = await within(trackAsked.reply, Math.max(2000, 3 * (performance.now() - trackAsked.t)));
     if (got === "late") dropHelper(trackAsked.helper);
-    const onHelper = got?.report ?? null;
-    if (onHelper) {
+    if (got?.ok) {
+      // The helper posted the track part to the page (the page waits for it before the run ends).
       timings.track_ms = got.ms;
       timings.track_on_helper = true;
+    } else {
+      compute("track");
     }
-    compute("track", onHelper);
   }
   timings.compute_ms = performance.now() - t0;
   postMessage(msg.done(id, timings));
@@ -245,7 +247,10 @@ self.onmessage = (event) => {
             workspace.offerMovingKernel(ask.key, ask.parts);
             if (ask.stationary) workspace.offerStationaryKernel(ask.stationary.key, ask.stationary.parts);
             const report = COMPUTE.track(ask.params, ask.grid, () => true);
-            m.port.postMessage(msg.trackReportDone(ask.rid, report, performance.now() - t));
+            const ms = performance.now() - t;
+            // To the page first, as the run's part; then the compute Worker learns it went.
+            postMessage(msg.part(ask.id, "track", report, ms));
+            m.port.postMessage(msg.trackReportDone(ask.rid, true, ms));
           } else {
             const part =
               ask?.type === "stationary-part"
@@ -254,7 +259,7 @@ self.onmessage = (event) => {
             m.port.postMessage(msg.kernelPartDone(ask.rid, part), [part.buffer]);
           }
         } catch (err) {
-          if (ask?.type === "track-report") m.port.postMessage(msg.trackReportDone(ask.rid, null, 0, msg.messageOf(err)));
+          if (ask?.type === "track-report") m.port.postMessage(msg.trackReportDone(ask.rid, false, 0, msg.messageOf(err)));
           else m.port.postMessage(msg.kernelPartDone(ask.rid, null, msg.messageOf(err)));
         }
       });

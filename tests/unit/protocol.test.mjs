@@ -33,10 +33,10 @@ test("stationary-part and track-report messages", () => {
   assert.deepEqual(msg.stationaryPart(5, { k: 0 }, 0, 889), { type: "stationary-part", rid: 5, key: { k: 0 }, start: 0, end: 889 });
   const parts = [new Float64Array(1)];
   const stationary = { key: { k: 0 }, parts };
-  assert.deepEqual(msg.trackReport(6, { k: 1 }, parts, stationary, { p: 1 }, msg.TRACK_GRID), {
-    type: "track-report", rid: 6, key: { k: 1 }, parts, stationary, params: { p: 1 }, grid: msg.TRACK_GRID,
+  assert.deepEqual(msg.trackReport(6, 41, { k: 1 }, parts, stationary, { p: 1 }, msg.TRACK_GRID), {
+    type: "track-report", rid: 6, id: 41, key: { k: 1 }, parts, stationary, params: { p: 1 }, grid: msg.TRACK_GRID,
   });
-  assert.deepEqual(msg.trackReportDone(6, null, 0, "no"), { type: "track-report-done", rid: 6, report: null, ms: 0, message: "no" });
+  assert.deepEqual(msg.trackReportDone(6, false, 0, "no"), { type: "track-report-done", rid: 6, ok: false, ms: 0, message: "no" });
 });
 
 test("kernel-part messages", () => {
