@@ -454,6 +454,9 @@ pub mod js {
     #[wasm_bindgen]
     pub struct Workspace {
         inner: RefCell<crate::workspace::Workspace>,
+        /// The last run that `simulate` ran without its listening signals: its parameters, report
+        /// and time-domain history, for `listening`.
+        last_run: RefCell<Option<(Params, crate::pipeline::SimulationReport, crate::simulation::History)>>,
     }
 
     impl Default for Workspace {
@@ -473,7 +476,7 @@ pub mod js {
     impl Workspace {
         #[wasm_bindgen(constructor)]
         pub fn new() -> Workspace {
-            Workspace { inner: RefCell::new(crate::workspace::Workspace::new()) }
+            Workspace { inner: RefCell::new(crate::workspace::Workspace::new()), last_run: RefCell::new(None) }
         }
 
         /// The full track report (see `track::report::TrackReport`, with `timings_s`) on a log grid;
@@ -500,22 +503,42 @@ pub mod js {
         /// Run the rolling simulation (see `pipeline::SimulationReport`, with `timings_s`);
         /// `progress(stage, fraction)` (a function, or null). Beside the report's keys, `listening`:
         /// the run's sound as signals to play (`listening_to_js`; not part of the report, the page
-        /// keeps it out of exports), unless `listening` is false (a sweep's runs, which only plot the
-        /// levels; undefined or null: true).
+        /// keeps it out of exports), unless `listening` is false (undefined or null: true); then
+        /// `listening(params)` gives them afterwards (the page shows the report first), and a
+        /// sweep's runs, which only plot levels, never ask.
         pub fn simulate(&self, params: JsValue, progress: JsValue, listening: JsValue) -> Result<JsValue, JsValue> {
             let f = "simulate";
             let p = params_from_js(f, &params)?;
             let progress = arg_progress(f, &progress)?;
             let with_listening = arg_flag(f, "listening", &listening)?;
             let mut ws = self.cache()?;
+            let mut last = self.last_run.try_borrow_mut().map_err(|_| JsError::new(BUSY))?;
+            *last = None;
             let (report, timings, history) = simulate_with_history(&p, &mut ws, &mut progress_fn(progress.as_ref()))
                 .map_err(|e| JsError::new(&e.to_string()))?;
             let out = to_js(&WithTimings { report: &report, timings_s: &timings })?;
             if with_listening {
                 let signals = listening::from_workspace(&p, &ws, &report, &history);
                 set(&out, "listening", &listening_to_js(&signals)?)?;
+            } else {
+                *last = Some((p, report, history));
             }
             Ok(out)
+        }
+
+        /// The listening signals (as `simulate` gives them) of the last run that `simulate` ran
+        /// without them, if it was of `params` and this workspace still holds its tables.
+        pub fn listening(&self, params: JsValue) -> Result<JsValue, JsValue> {
+            let f = "listening";
+            let p = params_from_js(f, &params)?;
+            let ws = self.cache()?;
+            let last = self.last_run.try_borrow().map_err(|_| JsError::new(BUSY))?;
+            let Some((_, report, history)) = last.as_ref().filter(|(q, _, _)| *q == p) else {
+                return Err(
+                    JsError::new("listening: no run of these parameters without its signals is held here").into()
+                );
+            };
+            Ok(listening_to_js(&listening::from_workspace(&p, &ws, report, history))?)
         }
 
         /// What a run of `params` would rebuild here: `{kernel_tables, esd1}` (true/false).

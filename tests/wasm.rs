@@ -647,14 +647,29 @@ fn a_kernel_built_in_parts_gives_the_same_simulation() {
     assert!(ws.kernel_request(p).unwrap().is_null(), "the kernel is cached after the run");
 }
 
-/// A sweep's runs skip the listening signals (`simulate(params, progress, false)`): the same report,
-/// without `listening`.
+/// A run without its listening signals (`simulate(params, progress, false)`: the page's, which get
+/// them afterwards from `listening(params)`, and a sweep's) gives the same report, without
+/// `listening`; `listening(params)` then gives the signals `simulate` would have given, and refuses
+/// other parameters.
 #[wasm_bindgen_test]
-fn a_run_without_listening_gives_the_same_report() {
+fn a_run_without_listening_gives_the_same_report_and_its_signals_after() {
     let p = short_params();
     let ws = Workspace::new();
     let with = ws.simulate(p.clone(), JsValue::NULL, JsValue::TRUE).map_err(error_message).unwrap();
-    let without = ws.simulate(p, JsValue::NULL, JsValue::FALSE).map_err(error_message).unwrap();
+    let m = ws.listening(p.clone()).map_err(error_message).unwrap_err();
+    assert!(m.starts_with("listening: no run of these parameters"), "{m}");
+    let without = ws.simulate(p.clone(), JsValue::NULL, JsValue::FALSE).map_err(error_message).unwrap();
+    let after = ws.listening(p.clone()).map_err(error_message).unwrap();
+    let inline = js_sys::Reflect::get(&with, &JsValue::from_str("listening")).unwrap();
+    assert_eq!(
+        String::from(js_sys::JSON::stringify(&after).unwrap()),
+        String::from(js_sys::JSON::stringify(&inline).unwrap()),
+        "the same signals"
+    );
+    let other = short_params();
+    set(&get(&other, "roughness"), "offset_db", JsValue::from_f64(7.0));
+    let m = ws.listening(other).map_err(error_message).unwrap_err();
+    assert!(m.starts_with("listening: no run of these parameters"), "{m}");
     let listening = JsValue::from_str("listening");
     assert!(js_sys::Reflect::has(&with, &listening).unwrap());
     assert!(!js_sys::Reflect::has(&without, &listening).unwrap());

@@ -228,6 +228,7 @@ export function renderListen() {
   $("listen-play").textContent = player.voice ? "Play the chosen source" : "Play";
   let status;
   if (!cur?.simulation) status = "No run yet.";
+  else if (!l && state.listeningPending) status = "Preparing the sound of this run …";
   else if (!l) status = "This run was loaded from a file, which holds no sound: re-run to listen.";
   else if (l.error) status = `No sound for this run: ${l.error}.`;
   else if (player.voice) {
@@ -249,8 +250,9 @@ export function renderListen() {
       `A limiter protects the speakers: it is exactly linear up to a peak of ${LIMIT_PEAK} of full scale (−6 dBFS) and acts only above it` +
       (limited.length ? `, which the peaks of ${limited.join(", ")} reach in this run: what you hear of them is limited.` : "; no source of this run reaches it.");
   } else $("listen-calibration").textContent = "";
-  // A new run while playing: the same choice, now of the new run (crossfaded).
-  if (player.voice && player.source && !sources.some((s) => s.listening === player.source.listening && s.key === player.source.key)) {
+  // A new run while playing: the same choice, now of the new run (crossfaded), once its signals
+  // are in (until then the old one plays on).
+  if (player.voice && player.source && !state.listeningPending && !sources.some((s) => s.listening === player.source.listening && s.key === player.source.key)) {
     if (sources.some((s) => s.key === player.playing)) play();
     else stop();
   }

@@ -20,7 +20,7 @@ import { messageOf } from "./protocol.js";
 import { state, page, jobLog, watchLongTasks, pinBaseline } from "./state.js";
 import { setStatus, setError } from "./status.js";
 import { overBudget, clearBudget } from "./budget.js";
-import { readForm, checkForm, markChanged, updateStale, run, runLive, cancel, showResults } from "./run.js";
+import { readForm, checkForm, markChanged, updateStale, run, runLive, cancel, showResults, onListening } from "./run.js";
 import { buildTabs, selectTab } from "./tabs.js";
 import { writeUrl, readUrl } from "./url.js";
 import { exportRun, importRun } from "./io.js";
@@ -147,6 +147,7 @@ async function main() {
   // The Workers start now and load their scripts while the wasm compiles; they get the module
   // when it is ready (runner.js).
   page.runner = new Runner(compiling.catch(() => null));
+  page.runner.onListening = onListening;
   try {
     page.module = await compiling;
     await W.load(page.module);

@@ -13,11 +13,12 @@
 //       parts:  which reports to compute, in this order, a subset of PARTS:
 //               "track"      → wasm trackReport(params, grid.fmin_hz, grid.fmax_hz, grid.points)
 //               "wheel"      → wasm wheelReport(params)
-//               "simulation" → wasm simulate(params, progress, listening)
+//               "simulation" → wasm simulate(params, progress, false), its signals after "done"
 //               The wasm instance caches the track tables and ESD1, so a run that changes only
 //               roughness or wheel parameters is cheap even when "simulation" is asked for again.
 //       grid:   {fmin_hz, fmax_hz, points} of the track report (TRACK_GRID).
-//       listening: false to skip the simulation's signals to play (a sweep's runs); else true.
+//       listening: false to skip the simulation's signals to play (a sweep's runs); else true: they
+//               follow "done" in a "listening" message.
 //
 // worker → main, for one run, in this order (except that "track" comes from the helper Worker, at
 // any time before "done", when a helper computed it):
@@ -27,16 +28,19 @@
 //   {type: "part", id, part, report, ms}            once per part, as soon as it is computed
 //       report: the wasm report object (TrackReport, WheelReport or SimulationReport; SI units);
 //       ms: its compute time in the worker (wall clock).
-//       listening: for "simulation" only (absent otherwise): the run's sound as signals to play
-//               (wasm simulate's `listening`, docs/theory.md §7.7: {sample_rate_hz, duration_s,
-//               band_lo_hz, band_hi_hz, played_nominal_hz, calibration_level_db, calibration_rms,
-//               signals: {time, freq, local, smooth: {samples: Float32Array (transferred),
-//               mean_square_w, lw_played_db, lw_report_db}}} or {error}). Kept beside the report,
-//               never in it, so exports do not carry the samples.
 //   then exactly one of
 //   {type: "done", id, timings}
 //       timings: {wasm_load_ms, track_ms, wheel_ms, simulation_ms, compute_ms}
 //                (wasm_load_ms is 0 once the worker's wasm is loaded; *_ms of skipped parts absent).
+//   after "done", for a run with "simulation" and listening true:
+//   {type: "listening", id, listening}
+//       listening: the run's sound as signals to play (wasm Workspace.listening, docs/theory.md
+//               §7.7: {sample_rate_hz, duration_s, band_lo_hz, band_hi_hz, played_nominal_hz,
+//               calibration_level_db, calibration_rms, signals: {time, freq, local, smooth:
+//               {samples: Float32Array (transferred), mean_square_w, lw_played_db,
+//               lw_report_db}}} or {error}). Computed after the report is sent, so that the page
+//               shows the run first; kept beside the report, never in it, so exports do not carry
+//               the samples.
 //   {type: "error", id, part, message, fatal, detail}
 //       part: the part that failed (or null before any part, e.g. invalid parameters);
 //       fatal: true if the wasm instance trapped (a Rust panic or out of memory: a
@@ -101,8 +105,8 @@ export const TRACK_GRID = Object.freeze({ fmin_hz: 20, fmax_hz: 5000, points: 40
 export const init = (module) => ({ type: "init", module });
 export const run = (id, params, parts, grid = TRACK_GRID, listening = true) => ({ type: "run", id, params, parts, grid, listening });
 export const progress = (id, part, stage, fraction) => ({ type: "progress", id, part, stage, fraction });
-export const part = (id, name, report, ms, listening = null) =>
-  listening ? { type: "part", id, part: name, report, ms, listening } : { type: "part", id, part: name, report, ms };
+export const part = (id, name, report, ms) => ({ type: "part", id, part: name, report, ms });
+export const listening = (id, signals) => ({ type: "listening", id, listening: signals });
 /** The transferable buffers of a simulation's `listening` signals (www/listen.js), for postMessage. */
 export const listeningBuffers = (listening) =>
   Object.values(listening?.signals ?? {}).map((s) => s?.samples?.buffer).filter((b) => b instanceof ArrayBuffer);

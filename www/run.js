@@ -83,23 +83,53 @@ export async function run() {
   setStatus("running", parts.includes("track") ? "starting …" : "track unchanged: reusing it; starting …", 0);
   startElapsed(t0);
   try {
-    const { timings } = await page.runner.run(params, parts, {
+    const { timings, id } = await page.runner.run(params, parts, {
       onProgress: (m) => setStatus("running", progressText(m), m.fraction),
-      onPart: (part, report, _ms, listening) => {
+      onPart: (part, report) => {
         state.pending[part] = report;
-        if (part === "simulation") state.pending.listening = listening;
         // The track part may come after the simulation (when a helper Worker computed it).
         if (part === "track") renderHeadline({ ...state.current, track: report, simulation: state.pending.simulation ?? state.current?.simulation }, null, NaN);
         page.scheduler.schedule();
       },
     });
+    state.listeningPending = true; // its signals follow (the player keeps the old ones till then)
     finishRun(params, timings, performance.now() - t0);
+    expectListening(id);
   } catch (e) {
+    state.listeningPending = false;
     failRun(e);
   } finally {
     stopElapsed();
     afterRun();
   }
+}
+
+// ---- The run's signals to listen to, which the Worker sends after the run -----------------------
+const LISTENING_WAIT_MS = 60_000;
+let listeningFor = null; // the id of the completed run whose signals are awaited
+let arrived = null; // signals that came before their run completed (it waited for the helper's track)
+
+/** The Worker's `listening` message ({id, listening}, protocol.js): the signals of run `id`. */
+export function onListening(m) {
+  if (m.id === listeningFor) attachListening(m.listening);
+  else arrived = m;
+}
+
+/** The run `id` just completed (state.current): its signals follow, or are here already. */
+function expectListening(id) {
+  if (arrived?.id === id) return attachListening(arrived.listening);
+  listeningFor = id;
+  setTimeout(() => {
+    if (listeningFor === id) attachListening({ error: "its signals did not arrive from the compute worker" });
+  }, LISTENING_WAIT_MS);
+}
+
+function attachListening(listening) {
+  listeningFor = null;
+  arrived = null;
+  if (state.current) state.current.listening = listening;
+  state.listeningPending = false;
+  renderListen();
 }
 
 // ---- Live runs: a slider reruns as it moves ------------------------------------------------------

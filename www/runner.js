@@ -2,7 +2,8 @@
 // callbacks and a Promise, and stop a run at once by terminating its Worker.
 //
 //   const w = new ComputeWorker(wasmModule);  // or a Promise of it
-//   const {timings} = await w.run(params, ["track", "simulation"], {onProgress, onPart});
+//   const {timings, id} = await w.run(params, ["track", "simulation"], {onProgress, onPart});
+//   w.onListening = ({id, listening}) => …;  // the run's signals to play, after the run
 //   w.terminate();   // the pending run rejects with a RunError of kind "cancelled"
 //
 // `Runner` keeps one Worker for the page's runs plus one warm spare, so that Cancel swaps in a
@@ -69,8 +70,9 @@ export class ComputeWorker {
   }
 
   /**
-   * Run `parts` for `params`; resolves with {timings}, rejects with a RunError. `listening: false`
-   * skips the simulation's signals to play.
+   * Run `parts` for `params`; resolves with {timings, id}, rejects with a RunError. The
+   * simulation's signals to play come after the run, to `onListening({id, listening})`;
+   * `listening: false` skips them.
    */
   run(params, parts, handlers = {}, { listening = true } = {}) {
     if (this.dead) return Promise.reject(new RunError("crashed", "the compute worker has stopped"));
@@ -96,7 +98,7 @@ export class ComputeWorker {
    * rather than end with the track report of the run before.
    */
   #done(job, timings) {
-    if (!timings?.track_on_helper || job.track) return this.#finish((j) => j.resolve({ timings }));
+    if (!timings?.track_on_helper || job.track) return this.#finish((j) => j.resolve({ timings, id: j.id }));
     job.done = timings;
     setTimeout(() => {
       if (this.job === job) this.#finish((j) => j.reject(new RunError("failed", "the track report from the helper Worker did not arrive", { part: "track" })));
@@ -121,13 +123,15 @@ export class ComputeWorker {
   }
 
   #onMessage(m) {
+    // A run's signals to listen to come after its `done`, when the run has ended here.
+    if (m?.type === "listening") return this.onListening?.(m);
     const job = this.job;
     if (!job || m?.id !== job.id) return;
     if (m.type === "progress") job.handlers.onProgress?.(m);
     else if (m.type === "part") {
-      job.handlers.onPart?.(m.part, m.report, m.ms, m.listening ?? null);
+      job.handlers.onPart?.(m.part, m.report, m.ms);
       if (m.part === "track") job.track = true;
-      if (job.done && job.track) this.#finish((j) => j.resolve({ timings: j.done }));
+      if (job.done && job.track) this.#finish((j) => j.resolve({ timings: j.done, id: j.id }));
     } else if (m.type === "done") this.#done(job, m.timings);
     else if (m.type === "error") {
       if (m.fatal) this.#crash(trapMessage(m.message));
@@ -177,11 +181,14 @@ export class Runner {
     this.active = this.#connect(new ComputeWorker(module));
     this.spare = null;
     this.replacements = 0; // Workers replaced after a crash or trap
+    /** `({id, listening})`: a run's signals to play, after the run (protocol.js `listening`). */
+    this.onListening = null;
   }
 
   #connect(w) {
     this.helpers = this.helpers.map((h) => (h.dead ? new HelperWorker(this.module, this.onHelperPart) : h));
     for (const h of this.helpers) h.serve(w);
+    w.onListening = (m) => this.onListening?.(m);
     return w;
   }
 

@@ -21,6 +21,7 @@ export const state = {
   job: null, // "run" | "fig7" while the page's Worker is busy
   runs: 0, // completed runs
   timings: {}, // page-side: main_wasm_load_ms, worker_wasm_load_ms, kernel_parts_ms, kernel_workers, track_ms, simulation_ms, draw_ms, run_ms, …
+  listeningPending: false, // the current run's signals to listen to are on their way (run.js)
   drawLog: [], // {chart, ms, at (performance.now() when it was drawn)} of every drawing
   longTasks: [], // main-thread tasks > 50 ms while a run goes on: {start, duration, during}
 };

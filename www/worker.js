@@ -33,11 +33,14 @@ function load(moduleOrPath) {
 const fatal = (e) =>
   e instanceof WebAssembly.RuntimeError || /RuntimeError|unreachable|memory access out of bounds|^busy:/.test(msg.messageOf(e));
 
-/** The computation of each part: (params, grid, progress, withListening) → report. */
+/**
+ * The computation of each part: (params, grid, progress) → report. The simulation's signals to
+ * listen to come after the run's `done` (handleRun), so that the page shows the report first.
+ */
 const COMPUTE = {
   track: (params, grid, progress) => workspace.trackReport(params, grid.fmin_hz, grid.fmax_hz, grid.points, progress),
   wheel: (params) => wheelReport(params),
-  simulation: (params, _grid, progress, withListening) => workspace.simulate(params, progress, withListening !== false),
+  simulation: (params, _grid, progress) => workspace.simulate(params, progress, false),
 };
 
 /** Send `message(rid)` to a helper; resolves with its reply (protocol.js), or null if it had none. */
@@ -186,15 +189,12 @@ async function handleRun({ id, params, parts, grid, listening: withListening }) 
     report(part === "wheel" ? "wheel" : "starting", 0);
     let result;
     try {
-      result = COMPUTE[part](params, grid, report, withListening);
+      result = COMPUTE[part](params, grid, report);
     } catch (e) {
       throw Object.assign(new Error(msg.messageOf(e)), { part, fatal: fatal(e), detail: e?.detail ?? null });
     }
     timings[`${part}_ms`] = performance.now() - t;
-    // The simulation's signals to listen to travel beside the report (transferred), not in it.
-    const listening = result?.listening ?? null;
-    if (listening) delete result.listening;
-    postMessage(msg.part(id, part, result, timings[`${part}_ms`], listening), msg.listeningBuffers(listening));
+    postMessage(msg.part(id, part, result, timings[`${part}_ms`]));
     done += weight;
   };
   for (const part of todo) compute(part);
@@ -212,6 +212,16 @@ async function handleRun({ id, params, parts, grid, listening: withListening }) 
   }
   timings.compute_ms = performance.now() - t0;
   postMessage(msg.done(id, timings));
+  // Then the simulation's signals to listen to, beside the report (transferred), never in it.
+  if (withListening !== false && todo.includes("simulation")) {
+    let listening;
+    try {
+      listening = workspace.listening(params);
+    } catch (e) {
+      listening = { error: msg.messageOf(e) };
+    }
+    postMessage(msg.listening(id, listening), msg.listeningBuffers(listening));
+  }
 }
 
 // Runs are handled one after another, in the order they arrive.

@@ -66,12 +66,12 @@ export async function open({ width = 1280, height = 720, scale = 1 } = {}) {
   return { server, context, page, problems, foreign, close };
 }
 
-/** Resolves when no run is going on and every visible chart is drawn. */
+/** Resolves when no run is going on, every visible chart is drawn and the run's sound is in. */
 export async function settled(page, timeout = 90_000) {
   await page.waitForFunction(
     () => {
       const r = window.rollnoise;
-      return r?.state && r.scheduler && r.state.status !== "loading" && r.state.job === null && r.scheduler.idle;
+      return r?.state && r.scheduler && r.state.status !== "loading" && r.state.job === null && r.scheduler.idle && !r.state.listeningPending;
     },
     null,
     { timeout, polling: 50 },

@@ -63,7 +63,7 @@ test("worker → main messages", () => {
   assert.deepEqual(msg.part(3, "simulation", report, 12.5), { type: "part", id: 3, part: "simulation", report, ms: 12.5 });
   const samples = new Float32Array(8);
   const listening = { sample_rate_hz: 17800, signals: { time: { samples }, freq: { samples: new Float32Array(8) } } };
-  assert.deepEqual(msg.part(3, "simulation", report, 12.5, listening), { type: "part", id: 3, part: "simulation", report, ms: 12.5, listening });
+  assert.deepEqual(msg.listening(3, listening), { type: "listening", id: 3, listening });
   assert.deepEqual(msg.listeningBuffers(listening).length, 2);
   assert.equal(msg.listeningBuffers(listening)[0], samples.buffer);
   assert.deepEqual(msg.listeningBuffers({ error: "no bands" }), []);
