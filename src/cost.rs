@@ -91,13 +91,12 @@ fn run_cost(params: &Params, g: &SimulationGrid) -> (f64, f64) {
     let esd1 = 640.0 * 8.0 * 2e4;
     let ops = moving + tail + stationary + layout + looping + esd1 + 50.0 * steps;
     // Memory: the loop's kernel rows, the tables, the moving kernel's block sums while it is built
-    // (12 tables' worth, fewer where that would pass 32 MiB, at least one: src/track/moving.rs
-    // KernelUnits),
-    // the frequency-domain FFTs, the roughness synthesis (complex, next power of two), the
-    // histories (force, displacements, roughness), and the stationary spectra (Q × N complex).
+    // (one table per frequency block, `KernelUnits::frequency_blocks`), the frequency-domain FFTs,
+    // the roughness synthesis (complex, next power of two), the histories (force, displacements,
+    // roughness), and the stationary spectra (Q × N complex).
     let fd_lags = (g.irf_length_s * fd_rate).ceil();
-    let table = 8.0 * q * m;
-    let block_sums = (12.0 * table).min(table.max(f64::from(32u32 << 20)));
+    let blocks = crate::track::moving::KernelUnits::frequency_blocks(g.irf_positions_per_bay, g.irf_lags);
+    let block_sums = 8.0 * q * m * blocks as f64;
     let mem = 8.0 * s * m
         + 8.0 * q * (m + fd_lags)
         + block_sums

@@ -555,13 +555,19 @@ pub struct KernelUnits {
 impl KernelUnits {
     /// The units of `key`'s table.
     pub fn of(key: &MovingIrfKey) -> KernelUnits {
-        let table_bytes = (key.positions_per_bay * key.lags * std::mem::size_of::<f64>()).max(1);
-        let blocks = (BLOCK_SUMS_BYTES / table_bytes).clamp(1, FREQUENCY_BLOCKS);
         let frequencies = key.frequency_count() - 1;
         KernelUnits {
-            moving: crate::parallel::split(frequencies, blocks),
+            moving: crate::parallel::split(frequencies, Self::frequency_blocks(key.positions_per_bay, key.lags)),
             tail: crate::parallel::split(Lag0Tail::points(key) + 1, TAIL_BLOCKS),
         }
+    }
+
+    /// Frequency blocks of a table of `positions` × `lags` weights: 12, fewer where their sums would
+    /// take more than 32 MiB, at least one (and no more than the grid has frequencies, in
+    /// [`Self::of`]). The cost model counts their memory ([`crate::cost`]).
+    pub fn frequency_blocks(positions: usize, lags: usize) -> usize {
+        let table_bytes = (positions * lags * std::mem::size_of::<f64>()).max(1);
+        (BLOCK_SUMS_BYTES / table_bytes).clamp(1, FREQUENCY_BLOCKS)
     }
 
     /// Number of units: the frequency blocks, then the tail's blocks.
@@ -669,9 +675,9 @@ impl KernelPart {
             && self.tail.iter().all(|t| t.len() == q)
     }
 
-    /// The frequency blocks' sums and the tail blocks' sums of `parts` (in unit order), in order.
-    fn blocks(mut parts: Vec<KernelPart>) -> (Vec<BlockSums>, Vec<Vec<f64>>) {
-        parts.sort_by_key(|p| p.units.start);
+    /// The frequency blocks' sums and the tail blocks' sums of `parts`, which follow each other in
+    /// unit order, in order.
+    fn blocks(parts: Vec<KernelPart>) -> (Vec<BlockSums>, Vec<Vec<f64>>) {
         let mut blocks = Vec::new();
         let mut tail = Vec::new();
         for p in parts {
