@@ -233,10 +233,12 @@ export async function runFig7() {
       Object.assign(params.roughness, r.roughness);
       const prefix = `Fig. 7, ${r.label} (${i + 1}/3): `;
       setStatus("running", `${prefix}starting …`, i / 3);
-      await page.runner.run(params, ["simulation"], {
+      // The comparison plots force levels: no signals to play.
+      const handlers = {
         onProgress: (m) => setStatus("running", progressText(m, prefix), (i + m.fraction) / 3),
         onPart: (_p, report) => reports.push(report),
-      });
+      };
+      await page.runner.run(params, ["simulation"], handlers, { listening: false });
     }
     state.fig7 = fig7Chart(base, reports);
     setJob(null);

@@ -196,11 +196,12 @@ export class Runner {
     return this.active?.busy ?? false;
   }
 
-  async run(params, parts, handlers) {
+  /** ComputeWorker.run on the page's Worker (`options`: {listening}). */
+  async run(params, parts, handlers, options) {
     if (!this.active || this.active.dead) this.active = this.#take();
     const worker = this.active;
     try {
-      return await worker.run(params, parts, handlers);
+      return await worker.run(params, parts, handlers, options);
     } catch (e) {
       // A Worker that crashed or trapped is dead: put a fresh one in its place at once, so that
       // the next run starts on a clean instance.
