@@ -4,9 +4,13 @@
 //   first run       page load → every visible chart drawn (a fresh Worker: no cached track), and
 //                   the same run from its start (the page starts it when it has loaded, as a
 //                   click on Run would) to its end and its last chart drawn, whichever is later
-//   non-track what-if   roughness offset changed, Run → all charts updated (track reused)
-//   pad change      pad stiffness changed, Run → all charts updated (the track is rebuilt)
-//   live slider     the roughness-offset slider dragged for 3 s at one move per frame:
+//   non-track what-if   roughness offset changed, Run → all charts updated (track reused), with
+//                   the Sound power tab shown (its charts, tables and the headline), and again
+//                   with the Contact force tab (three charts)
+//   pad change      pad stiffness changed, Run → all charts updated (the track is rebuilt), with
+//                   the Sound power tab shown
+//   live slider     the roughness-offset slider dragged for 3 s at one move per frame, with the
+//                   Sound power tab shown:
 //                   headline updates per second, and the longest main-thread task meanwhile
 //   sweep           8 pad stiffnesses 100 … 2000 MN/m on the page's Workers, and the CLI's sweep
 //
@@ -44,7 +48,7 @@ async function whatIf(id, value) {
     const frame = () => new Promise((resolve) => requestAnimationFrame(resolve));
     const t0 = performance.now();
     document.getElementById("run").click();
-    while (r.state.job === null && r.state.status !== "running") await frame();
+    if (r.state.job === null) throw new Error(`the run did not start: ${document.getElementById("stage").textContent}`);
     while (!(r.state.job === null && r.scheduler.idle)) await frame();
     return performance.now() - t0;
   });
@@ -52,6 +56,8 @@ async function whatIf(id, value) {
   return ms;
 }
 
+const step = (what) => process.stderr.write(`bench-page: ${what} …\n`);
+step("first runs");
 const first = [];
 const firstRun = [];
 const worker = { kernel: [], track: [], simulation: [] };
@@ -74,14 +80,26 @@ for (let i = 0; i < REPEAT; i++) {
   worker.simulation.push(await state("s.timings.simulation_ms"));
 }
 
+// The what-ifs with the Sound power tab shown: its two charts, its A-weighted tables and the
+// headline change with every run. (The first tab's track charts do not change with the roughness:
+// timed there, a roughness what-if would draw no chart at all.) The roughness what-if also with the
+// Contact force tab, whose three charts all change.
+step("what-ifs");
+await showTab(page, "sound");
 const roughness = [];
 const pad = [];
 for (let i = 0; i < REPEAT; i++) {
   roughness.push(await whatIf("#f-roughness-offset_db", i % 2 ? 3 : -2));
   pad.push(await whatIf("#f-support-pad_stiffness_n_m", i % 2 ? 1000 : 800));
 }
+await showTab(page, "force");
+const roughnessForce = [];
+// (The loop above left -2 dB: each value here differs from the one before, or nothing would run.)
+for (let i = 0; i < REPEAT; i++) roughnessForce.push(await whatIf("#f-roughness-offset_db", i % 2 ? -2 : 3));
+await showTab(page, "sound");
 
 // The live slider: one move per animation frame for 3 s, then released.
+step("live slider");
 const rates = [];
 const longest = [];
 for (let i = 0; i < Math.min(REPEAT, 3); i++) {
@@ -115,6 +133,7 @@ for (let i = 0; i < Math.min(REPEAT, 3); i++) {
 await settled(page);
 
 // The sweep of 8 pad stiffnesses (100 … 2000 MN/m, the CLI's `rollnoise bench` sweep), once.
+step("sweep");
 await showTab(page, "sweep");
 await page.selectOption("#sweep-key", "support.pad_stiffness_n_m");
 await page.fill("#sweep-lo", "100");
@@ -133,6 +152,7 @@ const lines = [
   row("  of which the Worker's track report", worker.track),
   row("  of which the Worker's simulation", worker.simulation),
   row("non-track what-if (roughness): Run → charts", roughness),
+  row("  the same, Contact force tab (3 charts)", roughnessForce),
   row("pad-stiffness change: Run → charts", pad),
   row("live slider: headline updates", rates, "/s"),
   row("live slider: longest main-thread task", longest),

@@ -11,6 +11,9 @@ pub mod simulation;
 pub mod track;
 pub mod wheel;
 
+use crate::pipeline::SimulationReport;
+use crate::track::report::TrackReport;
+use crate::wheel::WheelReport;
 use plotters::prelude::*;
 
 /// Render a chart to an SVG string of `width` × `height` pixels.
@@ -41,6 +44,63 @@ pub fn to_csv(chart: &line::LineChart) -> String {
     out
 }
 
+/// A report of one kind (`track`, `simulation`, `wheel`), read from JSON and checked
+/// ([`check_report`]) once, from which each of its charts is built ([`Report::chart`]). The page
+/// keeps one per report, so that drawing a tab of charts reads the report once, not once per chart.
+pub enum Report {
+    Track(Box<TrackReport>),
+    Simulation(Box<SimulationReport>),
+    Wheel(Box<WheelReport>),
+}
+
+impl Report {
+    /// Read and check a report of `kind`.
+    ///
+    /// # Errors
+    /// An unknown kind, or a report that does not parse or does not pass the checks.
+    pub fn from_json(kind: &str, report: &serde_json::Value) -> Result<Report, String> {
+        match kind {
+            "track" => {
+                let r = check::parse(kind, report)?;
+                check::track(&r)?;
+                Ok(Report::Track(Box::new(r)))
+            }
+            "simulation" => {
+                let r = check::parse(kind, report)?;
+                check::simulation(&r)?;
+                Ok(Report::Simulation(Box::new(r)))
+            }
+            "wheel" => {
+                let r = check::parse(kind, report)?;
+                check::wheel(&r)?;
+                Ok(Report::Wheel(Box::new(r)))
+            }
+            _ => Err(unknown_kind(kind)),
+        }
+    }
+
+    /// The kind this report is of.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            Report::Track(_) => "track",
+            Report::Simulation(_) => "simulation",
+            Report::Wheel(_) => "wheel",
+        }
+    }
+
+    /// Chart `name` of this report and its caption.
+    ///
+    /// # Errors
+    /// A chart name this kind does not have.
+    pub fn chart(&self, name: &str) -> Result<(line::LineChart, String), String> {
+        match self {
+            Report::Track(r) => track::chart(name, r),
+            Report::Simulation(r) => simulation::chart(name, r),
+            Report::Wheel(r) => wheel::chart(name, r),
+        }
+    }
+}
+
 /// Every chart of a kind (`track`, `simulation`, `wheel`) by name, from a report given as JSON. The
 /// report is checked first ([`check_report`]), so a malformed one (an imported file, a report object
 /// from the page) is refused with a message instead of being drawn.
@@ -52,24 +112,7 @@ pub fn chart_from_json(
     name: &str,
     report: &serde_json::Value,
 ) -> Result<(line::LineChart, String), String> {
-    match kind {
-        "track" => {
-            let r = check::parse(kind, report)?;
-            check::track(&r)?;
-            track::chart(name, &r)
-        }
-        "simulation" => {
-            let r = check::parse(kind, report)?;
-            check::simulation(&r)?;
-            simulation::chart(name, &r)
-        }
-        "wheel" => {
-            let r = check::parse(kind, report)?;
-            check::wheel(&r)?;
-            wheel::chart(name, &r)
-        }
-        _ => Err(unknown_kind(kind)),
-    }
+    Report::from_json(kind, report)?.chart(name)
 }
 
 fn unknown_kind(kind: &str) -> String {
@@ -82,12 +125,7 @@ fn unknown_kind(kind: &str) -> String {
 /// # Errors
 /// The first problems found, naming the keys (`"simulation report: frequency_hz is empty …"`).
 pub fn check_report(kind: &str, report: &serde_json::Value) -> Result<(), String> {
-    match kind {
-        "track" => check::track(&check::parse(kind, report)?),
-        "simulation" => check::simulation(&check::parse(kind, report)?),
-        "wheel" => check::wheel(&check::parse(kind, report)?),
-        _ => Err(unknown_kind(kind)),
-    }
+    Report::from_json(kind, report).map(drop)
 }
 
 /// What an overlaid reference run is, in its curves' legend names: "… (previous)" by default.

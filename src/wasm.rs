@@ -210,6 +210,25 @@ fn json_number(x: f64) -> serde_json::Value {
     }
 }
 
+// An array of numbers (most of a report: its curves) is copied into a Float64Array by JS in one call,
+// instead of being read from the wasm one element at a time (two calls across the boundary each):
+// a simulation report's 10⁵ numbers took about 6 ms that way in Chromium.
+#[wasm_bindgen(inline_js = r#"
+export function numbers_of(a) {
+    const out = new Float64Array(a.length);
+    for (let i = 0; i < a.length; i++) {
+        const x = a[i];
+        if (typeof x !== "number") return null;
+        out[i] = x;
+    }
+    return out;
+}
+"#)]
+extern "C" {
+    /// The elements of `a` as a Float64Array if every one is a number, else null.
+    fn numbers_of(a: &js_sys::Array) -> JsValue;
+}
+
 fn js_to_json(v: &JsValue, path: &mut Vec<JsValue>, budget: &mut usize) -> Result<serde_json::Value, String> {
     use serde_json::Value;
     if *budget == 0 {
@@ -243,6 +262,10 @@ fn js_to_json(v: &JsValue, path: &mut Vec<JsValue>, budget: &mut usize) -> Resul
             let n = a.length() as usize;
             if n > *budget {
                 return Err(format!("it holds more than {MAX_VALUES} values"));
+            }
+            if let Ok(t) = numbers_of(a).dyn_into::<js_sys::Float64Array>() {
+                *budget -= n;
+                return Ok(Value::Array(t.to_vec().into_iter().map(json_number).collect()));
             }
             let mut items = Vec::with_capacity(n);
             for i in 0..n as u32 {
@@ -704,22 +727,16 @@ pub mod js {
         Ok(names.iter().map(|s| s.to_string()).collect())
     }
 
-    fn chart_of(
-        func: &str,
-        kind: &str,
-        name: &str,
-        arg: &str,
-        report: &JsValue,
-    ) -> Result<(line::LineChart, String), JsError> {
-        let v = report_from_js(func, arg, kind, report)?;
-        crate::charts::chart_from_json(kind, name, &v).map_err(|e| JsError::new(&e))
-    }
-
-    fn kind_and_name(func: &str, kind: &JsValue, name: &JsValue) -> Result<(String, String), JsError> {
+    fn arg_kind(func: &str, kind: &JsValue) -> Result<String, JsError> {
         let k = arg_str(func, "kind", kind, KINDS)?;
         if !["track", "simulation", "wheel"].contains(&k.as_str()) {
             return Err(arg_error(func, "kind", KINDS, kind));
         }
+        Ok(k)
+    }
+
+    fn kind_and_name(func: &str, kind: &JsValue, name: &JsValue) -> Result<(String, String), JsError> {
+        let k = arg_kind(func, kind)?;
         let n = arg_str(func, "name", name, "a chart name (see chartNames(kind))")?;
         Ok((k, n))
     }
@@ -730,12 +747,150 @@ pub mod js {
     #[wasm_bindgen(js_name = checkReport)]
     pub fn check_report(kind: JsValue, report: JsValue) -> Result<(), JsError> {
         let f = "checkReport";
-        let k = arg_str(f, "kind", &kind, KINDS)?;
-        if !["track", "simulation", "wheel"].contains(&k.as_str()) {
-            return Err(arg_error(f, "kind", KINDS, &kind));
+        let k = arg_kind(f, &kind)?;
+        read_report(f, "report", &k, &report).map(drop)
+    }
+
+    /// How a report's chart is drawn: the device pixel ratio, the page's text size, and the name of
+    /// a reference run (checked only when there is one).
+    struct DrawOptions {
+        ratio: f64,
+        text_px: f64,
+        reference_label: String,
+    }
+
+    fn draw_options(
+        f: &str,
+        pixel_ratio: &JsValue,
+        reference_label: &JsValue,
+        text_px: &JsValue,
+        with_reference: bool,
+    ) -> Result<DrawOptions, JsError> {
+        let ratio = if pixel_ratio.is_undefined() || pixel_ratio.is_null() {
+            1.0
+        } else {
+            let max = line::MAX_PIXEL_RATIO;
+            arg_f64(
+                f,
+                "pixel_ratio",
+                pixel_ratio,
+                0.1,
+                max,
+                &format!("a device pixel ratio from 0.1 to {max}, or undefined"),
+            )?
+        };
+        let text_px = if text_px.is_undefined() || text_px.is_null() {
+            0.0
+        } else {
+            let (lo, hi) = (*line::TEXT_PX_RANGE.start(), *line::TEXT_PX_RANGE.end());
+            let want = format!("the page's text size from {lo} to {hi} CSS px, or undefined");
+            arg_f64(f, "text_px", text_px, lo, hi, &want)?
+        };
+        let reference_label = if !with_reference || reference_label.is_undefined() || reference_label.is_null() {
+            crate::charts::DEFAULT_REFERENCE_LABEL.to_string()
+        } else {
+            let want = "a short name of the reference run (1 to 40 characters), or undefined";
+            let l = arg_str(f, "reference_label", reference_label, want)?;
+            if l.trim().is_empty() || l.chars().count() > 40 {
+                return Err(arg_error(f, "reference_label", want, reference_label));
+            }
+            l
+        };
+        Ok(DrawOptions { ratio, text_px, reference_label })
+    }
+
+    /// Draw chart `name` of `report` (with `reference`'s curves faint and dashed) onto `canvas`.
+    fn draw_report(
+        f: &str,
+        canvas: HtmlCanvasElement,
+        name: &str,
+        report: &crate::charts::Report,
+        reference: Option<&crate::charts::Report>,
+        options: &DrawOptions,
+    ) -> Result<JsValue, JsError> {
+        let (mut chart, caption) = report.chart(name).map_err(|e| JsError::new(&e))?;
+        chart.pixel_ratio = options.ratio;
+        chart.text_px = options.text_px;
+        if let Some(reference) = reference {
+            let (r, _) = reference.chart(name).map_err(|e| JsError::new(&e))?;
+            chart = crate::charts::with_reference(chart, r, &options.reference_label);
         }
-        let v = report_from_js(f, "report", &k, &report)?;
-        crate::charts::check_report(&k, &v).map_err(|e| JsError::new(&e))
+        let geometry = draw_chart(f, canvas, &chart)?;
+        to_js(&ChartInfo { caption, geometry })
+    }
+
+    /// A report read and checked once (`chartReport(kind, report)`), from which the page draws each
+    /// of its charts (`drawReportChart`), takes their series (`reportChartSeries`) and their CSV
+    /// (`reportChartCsv`) without reading the report object again for each: a simulation report
+    /// holds about 10⁵ numbers, and reading them from JS took most of a chart's drawing time.
+    #[wasm_bindgen]
+    pub struct ChartReport {
+        report: crate::charts::Report,
+    }
+
+    #[wasm_bindgen]
+    impl ChartReport {
+        /// The report's kind: `track`, `simulation` or `wheel`.
+        #[wasm_bindgen(getter)]
+        pub fn kind(&self) -> String {
+            self.report.kind().to_string()
+        }
+    }
+
+    /// Read and check a report of `kind` (as `checkReport`) once, for drawing its charts.
+    #[wasm_bindgen(js_name = chartReport)]
+    pub fn chart_report(kind: JsValue, report: JsValue) -> Result<ChartReport, JsError> {
+        let f = "chartReport";
+        let k = arg_kind(f, &kind)?;
+        Ok(ChartReport { report: read_report(f, "report", &k, &report)? })
+    }
+
+    fn read_report(f: &str, arg: &str, kind: &str, report: &JsValue) -> Result<crate::charts::Report, JsError> {
+        let v = report_from_js(f, arg, kind, report)?;
+        crate::charts::Report::from_json(kind, &v).map_err(|e| JsError::new(&e))
+    }
+
+    /// `drawChart` of a report read once (`chartReport`) with no reference: draw chart `name` of
+    /// `report` onto `canvas`.
+    #[wasm_bindgen(js_name = drawReportChart)]
+    pub fn draw_report_chart(
+        canvas: JsValue,
+        name: JsValue,
+        report: &ChartReport,
+        pixel_ratio: JsValue,
+        text_px: JsValue,
+    ) -> Result<JsValue, JsError> {
+        let f = "drawReportChart";
+        let canvas = arg_canvas(f, &canvas)?;
+        let name = arg_str(f, "name", &name, "a chart name (see chartNames(kind))")?;
+        let options = draw_options(f, &pixel_ratio, &JsValue::UNDEFINED, &text_px, false)?;
+        draw_report(f, canvas, &name, &report.report, None, &options)
+    }
+
+    /// `drawChart` of reports read once (`chartReport`): draw chart `name` of `report` onto
+    /// `canvas`, with the curves of `reference` (a report of the same kind) faint and dashed.
+    #[wasm_bindgen(js_name = drawReportChartWithReference)]
+    pub fn draw_report_chart_with_reference(
+        canvas: JsValue,
+        name: JsValue,
+        report: &ChartReport,
+        reference: &ChartReport,
+        pixel_ratio: JsValue,
+        reference_label: JsValue,
+        text_px: JsValue,
+    ) -> Result<JsValue, JsError> {
+        let f = "drawReportChartWithReference";
+        let canvas = arg_canvas(f, &canvas)?;
+        let name = arg_str(f, "name", &name, "a chart name (see chartNames(kind))")?;
+        if reference.report.kind() != report.report.kind() {
+            return Err(JsError::new(&format!(
+                "{f}: the reference is a {} report, the report a {} report",
+                reference.report.kind(),
+                report.report.kind()
+            )));
+        }
+        let options = draw_options(f, &pixel_ratio, &reference_label, &text_px, true)?;
+        draw_report(f, canvas, &name, &report.report, Some(&reference.report), &options)
     }
 
     /// Draw chart `name` of a report of `kind` onto `canvas`; with `reference` (an earlier report of the
@@ -743,7 +898,8 @@ pub mod js {
     /// ("previous" if undefined: e.g. "baseline" for a pinned run); `pixel_ratio` (devicePixelRatio,
     /// default 1) scales text and lines for HiDPI canvases; `text_px` (the canvas' CSS font size,
     /// or undefined) is the size the chart's text follows (`LineChart::text_px`). Returns
-    /// `{caption, plot_px, x_range, y_range, x_log, x_label, y_label}`.
+    /// `{caption, plot_px, x_range, y_range, x_log, x_label, y_label}`. (`drawReportChart` draws
+    /// from a report read once.)
     #[wasm_bindgen(js_name = drawChart)]
     pub fn draw_chart_js(
         canvas: JsValue,
@@ -758,45 +914,11 @@ pub mod js {
         let f = "drawChart";
         let canvas = arg_canvas(f, &canvas)?;
         let (kind, name) = kind_and_name(f, &kind, &name)?;
-        let ratio = if pixel_ratio.is_undefined() || pixel_ratio.is_null() {
-            1.0
-        } else {
-            let max = line::MAX_PIXEL_RATIO;
-            arg_f64(
-                f,
-                "pixel_ratio",
-                &pixel_ratio,
-                0.1,
-                max,
-                &format!("a device pixel ratio from 0.1 to {max}, or undefined"),
-            )?
-        };
-        let text = if text_px.is_undefined() || text_px.is_null() {
-            0.0
-        } else {
-            let (lo, hi) = (*line::TEXT_PX_RANGE.start(), *line::TEXT_PX_RANGE.end());
-            let want = format!("the page's text size from {lo} to {hi} CSS px, or undefined");
-            arg_f64(f, "text_px", &text_px, lo, hi, &want)?
-        };
-        let (mut chart, caption) = chart_of(f, &kind, &name, "report", &report)?;
-        chart.pixel_ratio = ratio;
-        chart.text_px = text;
-        if !reference.is_null() && !reference.is_undefined() {
-            let (r, _) = chart_of(f, &kind, &name, "reference", &reference)?;
-            let label = if reference_label.is_undefined() || reference_label.is_null() {
-                crate::charts::DEFAULT_REFERENCE_LABEL.to_string()
-            } else {
-                let want = "a short name of the reference run (1 to 40 characters), or undefined";
-                let l = arg_str(f, "reference_label", &reference_label, want)?;
-                if l.trim().is_empty() || l.chars().count() > 40 {
-                    return Err(arg_error(f, "reference_label", want, &reference_label));
-                }
-                l
-            };
-            chart = crate::charts::with_reference(chart, r, &label);
-        }
-        let geometry = draw_chart(f, canvas, &chart)?;
-        to_js(&ChartInfo { caption: caption.to_string(), geometry })
+        let with_reference = !reference.is_null() && !reference.is_undefined();
+        let options = draw_options(f, &pixel_ratio, &reference_label, &text_px, with_reference)?;
+        let report = read_report(f, "report", &kind, &report)?;
+        let reference = if with_reference { Some(read_report(f, "reference", &kind, &reference)?) } else { None };
+        draw_report(f, canvas, &name, &report, reference.as_ref(), &options)
     }
 
     /// The data of chart `name` of a report of `kind` as CSV (long form: series, x, y).
@@ -804,7 +926,18 @@ pub mod js {
     pub fn chart_csv(kind: JsValue, name: JsValue, report: JsValue) -> Result<String, JsError> {
         let f = "chartCsv";
         let (kind, name) = kind_and_name(f, &kind, &name)?;
-        Ok(crate::charts::to_csv(&chart_of(f, &kind, &name, "report", &report)?.0))
+        csv_of(&read_report(f, "report", &kind, &report)?, &name)
+    }
+
+    /// `chartCsv` of a report read once (`chartReport`).
+    #[wasm_bindgen(js_name = reportChartCsv)]
+    pub fn report_chart_csv(name: JsValue, report: &ChartReport) -> Result<String, JsError> {
+        let name = arg_str("reportChartCsv", "name", &name, "a chart name (see chartNames(kind))")?;
+        csv_of(&report.report, &name)
+    }
+
+    fn csv_of(report: &crate::charts::Report, name: &str) -> Result<String, JsError> {
+        Ok(crate::charts::to_csv(&report.chart(name).map_err(|e| JsError::new(&e))?.0))
     }
 
     /// The series of chart `name` of a report of `kind`, the data of `chartCsv` as values: `[{name, x,
@@ -814,7 +947,19 @@ pub mod js {
     pub fn chart_series(kind: JsValue, name: JsValue, report: JsValue) -> Result<js_sys::Array, JsError> {
         let f = "chartSeries";
         let (kind, name) = kind_and_name(f, &kind, &name)?;
-        let (chart, _) = chart_of(f, &kind, &name, "report", &report)?;
+        series_of(f, &read_report(f, "report", &kind, &report)?, &name)
+    }
+
+    /// `chartSeries` of a report read once (`chartReport`).
+    #[wasm_bindgen(js_name = reportChartSeries)]
+    pub fn report_chart_series(name: JsValue, report: &ChartReport) -> Result<js_sys::Array, JsError> {
+        let f = "reportChartSeries";
+        let name = arg_str(f, "name", &name, "a chart name (see chartNames(kind))")?;
+        series_of(f, &report.report, &name)
+    }
+
+    fn series_of(f: &str, report: &crate::charts::Report, name: &str) -> Result<js_sys::Array, JsError> {
+        let (chart, _) = report.chart(name).map_err(|e| JsError::new(&e))?;
         let out = js_sys::Array::new();
         for s in &chart.series {
             let y: Vec<f64> = s.y.iter().map(|&y| if y.is_finite() { y } else { f64::NAN }).collect();

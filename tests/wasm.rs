@@ -3,7 +3,8 @@
 //! Covers the exports the page uses (`defaults`, `validate`, `chartNames`, the `Workspace` object's
 //! `trackReport`, `simulate`, `stale`, `builds`, `kernelRequest` and `offerMovingKernel`,
 //! `movingKernelPart`, `partsToRecompute`, `wheelReport`, `drawChart`,
-//! `chartCsv`, `chartSeries`, `drawLineChart`, `lineChartCsv`, `sweepRange`, `importRoughness`). The checks are on shapes, finiteness, drawing and error messages, not on exact
+//! `chartCsv`, `chartSeries`, `chartReport` with `drawReportChart(WithReference)`, `reportChartCsv` and
+//! `reportChartSeries`, `drawLineChart`, `lineChartCsv`, `sweepRange`, `importRoughness`). The checks are on shapes, finiteness, drawing and error messages, not on exact
 //! numbers (those are the native tests' job). Simulations are short (`simulation.duration_s` = 0.05).
 //!
 //! Run: `scripts/test-wasm.sh` (part of `npm test`), or `wasm-pack test --headless --chrome
@@ -36,6 +37,9 @@ export function non_white_pixels(canvas) {
     }
     return n;
 }
+export function pixels(canvas) {
+    return new Uint8Array(canvas.getContext("2d").getImageData(0, 0, canvas.width, canvas.height).data.buffer);
+}
 export function recorder() {
     const f = (stage, fraction) => { f.calls.push([stage, fraction]); };
     f.calls = [];
@@ -51,6 +55,7 @@ export function recorded_fractions(f) {
 extern "C" {
     fn make_canvas(width: u32, height: u32) -> web_sys::HtmlCanvasElement;
     fn non_white_pixels(canvas: &web_sys::HtmlCanvasElement) -> u32;
+    fn pixels(canvas: &web_sys::HtmlCanvasElement) -> Vec<u8>;
     fn recorder() -> js_sys::Function;
     fn recorded_stages(f: &js_sys::Function) -> js_sys::Array;
     fn recorded_fractions(f: &js_sys::Function) -> Vec<f64>;
@@ -376,10 +381,12 @@ fn short_rough_simulation_is_finite_and_every_simulation_chart_draws() {
     set(&get(&p, "roughness"), "spectrum", JsValue::from_str("smooth"));
     let earlier = simulate_js(p, no_progress()).map_err(error_message).unwrap();
     let canvas = make_canvas(640, 360);
-    let info = draw_chart_js(canvas.clone(), "simulation", "force_time", r.clone(), earlier, Some(2.0))
+    let info = draw_chart_js(canvas.clone(), "simulation", "force_time", r.clone(), earlier.clone(), Some(2.0))
         .map_err(error_message)
         .unwrap();
     assert!(non_white_pixels(&canvas) > 500 && get(&info, "caption").as_string().is_some());
+    let wheel = wheel_report_js(short_params()).map_err(error_message).unwrap();
+    assert_read_once_draws_the_same("simulation", &r, &earlier, Some(("wheel", &wheel)));
 }
 
 /// A short smooth-rail run: the mean contact force over whole bays is the preload, the time-domain
@@ -426,9 +433,118 @@ fn wheel_report_is_finite_and_its_charts_draw() {
     let alone = make_canvas(640, 360);
     draw_chart_js(alone.clone(), "wheel", "wheel_receptance", r.clone(), JsValue::NULL, None).unwrap();
     let both = make_canvas(640, 360);
-    draw_chart_js(both.clone(), "wheel", "wheel_receptance", r, heavier, None).unwrap();
+    draw_chart_js(both.clone(), "wheel", "wheel_receptance", r.clone(), heavier.clone(), None).unwrap();
     let (a, b) = (non_white_pixels(&alone), non_white_pixels(&both));
     assert!(b > a, "reference drew nothing: {a} → {b} pixels");
+    assert_read_once_draws_the_same("wheel", &r, &heavier, None);
+}
+
+/// A report read once (`chartReport`, as the page keeps them) draws each chart to the same pixels as
+/// `drawChart` reading the report object, alone and with a reference, and gives the same CSV and
+/// series; a reference of another kind, a bad report and a bad argument are refused by name.
+fn assert_read_once_draws_the_same(
+    kind: &str,
+    report: &JsValue,
+    reference: &JsValue,
+    mismatched: Option<(&str, &JsValue)>,
+) {
+    use rollnoise::wasm::js;
+    let s = |x: &str| JsValue::from_str(x);
+    let once = js::chart_report(s(kind), report.clone()).map_err(error_message).unwrap();
+    let other = js::chart_report(s(kind), reference.clone()).map_err(error_message).unwrap();
+    assert_eq!(once.kind(), kind);
+    for name in chart_names(kind).map_err(error_message).unwrap() {
+        let (a, b) = (make_canvas(480, 300), make_canvas(480, 300));
+        let ia = draw_chart_js(a.clone(), kind, &name, report.clone(), JsValue::NULL, Some(1.5)).unwrap();
+        let ib = js::draw_report_chart(b.clone().into(), s(&name), &once, JsValue::from_f64(1.5), JsValue::UNDEFINED)
+            .unwrap();
+        assert!(pixels(&a) == pixels(&b), "{kind}/{name}: read once, other pixels");
+        assert_eq!(js_sys::JSON::stringify(&ia).unwrap(), js_sys::JSON::stringify(&ib).unwrap(), "{kind}/{name}");
+        let (a, b) = (make_canvas(480, 300), make_canvas(480, 300));
+        let label = s("baseline");
+        js::draw_chart_js(
+            a.clone().into(),
+            s(kind),
+            s(&name),
+            report.clone(),
+            reference.clone(),
+            JsValue::UNDEFINED,
+            label.clone(),
+            JsValue::UNDEFINED,
+        )
+        .unwrap();
+        js::draw_report_chart_with_reference(
+            b.clone().into(),
+            s(&name),
+            &once,
+            &other,
+            JsValue::UNDEFINED,
+            label,
+            JsValue::UNDEFINED,
+        )
+        .unwrap();
+        assert!(pixels(&a) == pixels(&b), "{kind}/{name}: read once with a reference, other pixels");
+        assert_eq!(chart_csv(kind, &name, report.clone()).unwrap(), js::report_chart_csv(s(&name), &once).unwrap());
+        let (sa, sb) =
+            (chart_series(kind, &name, report.clone()).unwrap(), js::report_chart_series(s(&name), &once).unwrap());
+        assert_eq!(sa.length(), sb.length());
+        for (x, y) in sa.iter().zip(sb.iter()) {
+            for key in ["x", "y"] {
+                let (x, y) = (
+                    js_sys::Float64Array::from(get(&x, key)).to_vec(),
+                    js_sys::Float64Array::from(get(&y, key)).to_vec(),
+                );
+                assert!(
+                    x.len() == y.len() && x.iter().zip(&y).all(|(p, q)| p == q || (p.is_nan() && q.is_nan())),
+                    "{kind}/{name}: series {key}"
+                );
+            }
+        }
+    }
+    let canvas = make_canvas(320, 200);
+    let wrong_kind = if kind == "wheel" { "track" } else { "wheel" };
+    let m = error_message(js::chart_report(s(wrong_kind), report.clone()).map(|_| ()).unwrap_err());
+    let want = error_message(js::check_report(s(wrong_kind), report.clone()).unwrap_err());
+    assert_eq!(
+        m.replace("chartReport", "checkReport"),
+        want,
+        "a report of another kind is refused as checkReport refuses it"
+    );
+    let m = error_message(js::chart_report(s("bogus"), report.clone()).map(|_| ()).unwrap_err());
+    assert!(m.contains("chartReport") && m.contains("kind"), "{m}");
+    let m = error_message(
+        js::draw_report_chart(canvas.clone().into(), s("no_such_chart"), &once, JsValue::UNDEFINED, JsValue::UNDEFINED)
+            .unwrap_err(),
+    );
+    assert!(m.contains("no_such_chart"), "{m}");
+    let m = error_message(
+        js::draw_report_chart(
+            canvas.clone().into(),
+            s(&chart_names(kind).unwrap()[0]),
+            &once,
+            JsValue::from_f64(-1.0),
+            JsValue::UNDEFINED,
+        )
+        .unwrap_err(),
+    );
+    assert!(m.contains("pixel_ratio"), "{m}");
+    if let Some((other_kind, other_report)) = mismatched {
+        let mismatched = js::chart_report(s(other_kind), other_report.clone()).unwrap();
+        let name = chart_names(kind).unwrap()[0].clone();
+        let m = error_message(
+            js::draw_report_chart_with_reference(
+                canvas.into(),
+                s(&name),
+                &once,
+                &mismatched,
+                JsValue::UNDEFINED,
+                JsValue::UNDEFINED,
+                JsValue::UNDEFINED,
+            )
+            .unwrap_err(),
+        );
+        assert!(m.contains("reference is a") && m.contains(kind), "{m}");
+    }
 }
 
 /// A chart as the page builds one of several runs (www/fig7.js): x as a Float64Array, a NaN gap, a

@@ -341,6 +341,17 @@ export function buildAnimation(panel, mini) {
     }
     a.frames += 1;
   };
+  // A new run is drawn at the next animation frame, not at once: the run's end changes the page
+  // (headline, tables), and asking then whether the canvases are visible would lay the page out
+  // once more before the frame does (about 12 ms of a what-if).
+  let soon = 0;
+  const drawSoon = () => {
+    if (soon || a.playing) return; // a playing animation draws at its next frame anyway
+    soon = requestAnimationFrame(() => {
+      soon = 0;
+      draw();
+    });
+  };
   const advance = (simulated) => {
     a.t += simulated;
     a.travel += simulated * a.data.v;
@@ -441,7 +452,7 @@ export function buildAnimation(panel, mini) {
       play.disabled = step.disabled = !a.data || !!a.data.why;
       if (miniPlay) miniPlay.disabled = play.disabled;
       describe();
-      draw();
+      drawSoon();
     },
     /** Redraw (a tab was shown, the window resized). */
     redraw: draw,

@@ -4,14 +4,15 @@
 // changed.
 //
 // Every chart is drawn by wasm (src/charts/line.rs). A view's `source()` returns what to draw:
-//   charts of a report (kind track | wheel | simulation): {report, reference} → wasm drawChart
+//   charts of a report (kind track | wheel | simulation): {report, reference} → wasm drawReportChart(WithReference)
+//     (of the reports as the wasm read them once: wasm.js chartReport)
 //   charts the page builds of several runs (kind js):     {chart, caption}    → wasm drawLineChart
 // or null when there is nothing to draw yet. `chart` is a plain object in the shape of line.rs'
 // LineChart ({title, x_label, y_label, x_log, series: [{name, x, y, colour, dash?, points?}],
 // markers?, y_span?, legend?}; colours are palette indices, NaN y are gaps), as www/fig7.js and
 // www/sweep.js build it.
 
-import { drawChart, chartCsv, chartSeries, drawLineChart, lineChartCsv } from "./wasm.js";
+import { chartReport, drawReportChart, drawReportChartWithReference, reportChartCsv, reportChartSeries, drawLineChart, lineChartCsv } from "./wasm.js";
 
 const el = (tag, props = {}, ...children) => {
   const node = Object.assign(document.createElement(tag), props);
@@ -58,7 +59,7 @@ export class ChartView {
   /** spec: {id, kind, name, title, source: () => data | null, alt?: (data) => string} */
   constructor(spec) {
     Object.assign(this, spec);
-    this.info = null; // geometry of the last drawing (drawChart's return value)
+    this.info = null; // geometry of the last drawing (drawReportChart's return value)
     this.drawn = null; // what was drawn: {a, b, w, h}
     this.series = null; // hover data of the current drawing (lazy)
     this.cursor = null; // read-out position as a fraction 0 … 1 of the plot width (keyboard)
@@ -174,7 +175,11 @@ export class ChartView {
       this.info = drawLineChart(this.canvas, { ...data.chart, pixel_ratio: window.devicePixelRatio || 1, text_px: textPx ?? 0 });
       caption = data.caption;
     } else {
-      this.info = drawChart(this.canvas, this.kind, this.name, data.report, data.reference ?? null, window.devicePixelRatio || 1, data.referenceLabel ?? undefined, textPx);
+      const report = chartReport(this.kind, data.report);
+      const ratio = window.devicePixelRatio || 1;
+      this.info = data.reference
+        ? drawReportChartWithReference(this.canvas, this.name, report, chartReport(this.kind, data.reference), ratio, data.referenceLabel ?? undefined, textPx)
+        : drawReportChart(this.canvas, this.name, report, ratio, textPx);
       caption = this.info.caption;
     }
     this.caption.textContent = caption;
@@ -191,7 +196,7 @@ export class ChartView {
     if (this.series) return this.series;
     const data = this.source();
     if (!data) return [];
-    this.series = this.kind === "js" ? data.chart.series : chartSeries(this.kind, this.name, data.report);
+    this.series = this.kind === "js" ? data.chart.series : reportChartSeries(this.name, chartReport(this.kind, data.report));
     return this.series;
   }
 
@@ -247,7 +252,7 @@ export class ChartView {
   csvText() {
     const data = this.source();
     if (!data) return "";
-    return this.kind === "js" ? lineChartCsv(data.chart) : chartCsv(this.kind, this.name, data.report);
+    return this.kind === "js" ? lineChartCsv(data.chart) : reportChartCsv(this.name, chartReport(this.kind, data.report));
   }
 
   downloadCsv() {

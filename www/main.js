@@ -130,7 +130,7 @@ function watchPixelRatio() {
 function warmUp() {
   const t = performance.now();
   const canvas = el("canvas", { width: 320, height: 200 });
-  W.drawChart(canvas, "wheel", "wheel_irf", W.wheelReport(state.defaults), null);
+  W.drawReportChart(canvas, "wheel_irf", W.chartReport("wheel", W.wheelReport(state.defaults)));
   state.timings.warm_up_ms = performance.now() - t;
 }
 

@@ -76,22 +76,24 @@ export async function run() {
   }
   clearBudget();
   const parts = partsFor(cur, params);
-  setError("");
-  writeUrl(params);
   const t0 = performance.now();
   beginRun(params, parts);
+  // The Worker gets the run first; the page's own updates are made while it computes.
+  const running = page.runner.run(params, parts, {
+    onProgress: (m) => setStatus("running", progressText(m), m.fraction),
+    onPart: (part, report) => {
+      state.pending[part] = report;
+      // The track part may come after the simulation (when a helper Worker computed it).
+      if (part === "track") renderHeadline({ ...state.current, track: report, simulation: state.pending.simulation ?? state.current?.simulation }, null, NaN);
+      page.scheduler.schedule();
+    },
+  });
+  setError("");
+  writeUrl(params);
   setStatus("running", parts.includes("track") ? "starting …" : "track unchanged: reusing it; starting …", 0);
   startElapsed(t0);
   try {
-    const { timings, id } = await page.runner.run(params, parts, {
-      onProgress: (m) => setStatus("running", progressText(m), m.fraction),
-      onPart: (part, report) => {
-        state.pending[part] = report;
-        // The track part may come after the simulation (when a helper Worker computed it).
-        if (part === "track") renderHeadline({ ...state.current, track: report, simulation: state.pending.simulation ?? state.current?.simulation }, null, NaN);
-        page.scheduler.schedule();
-      },
-    });
+    const { timings, id } = await running;
     state.listeningPending = true; // its signals follow (the player keeps the old ones till then)
     finishRun(params, timings, performance.now() - t0);
     expectListening(id);

@@ -7,6 +7,7 @@
 //
 //   await load(module);              // once, with the page's compiled WebAssembly.Module
 //   drawChart(…), validate(…), …     // as the generated bindings (www/pkg/rollnoise.js)
+//   chartReport(kind, report)        // the instance's reading of a report object, kept for reuse
 //   onRestart((info) => …);          // after a replacement instance is ready
 //
 // The Workers have their own instances (www/worker.js); runner.js replaces a Worker that trapped.
@@ -102,6 +103,41 @@ export const chartNames = (...a) => call("chartNames", a);
 export const drawChart = (...a) => call("drawChart", a);
 export const chartCsv = (...a) => call("chartCsv", a);
 export const chartSeries = (...a) => call("chartSeries", a);
+export const drawReportChart = (...a) => call("drawReportChart", a);
+export const drawReportChartWithReference = (...a) => call("drawReportChartWithReference", a);
+export const reportChartCsv = (...a) => call("reportChartCsv", a);
+export const reportChartSeries = (...a) => call("reportChartSeries", a);
+
+// ---- Reports read once ----------------------------------------------------------------------------
+// A simulation report holds about 10⁵ numbers, and reading them from a JS object into the wasm took
+// most of a chart's drawing time: each chart of a tab, and each reference curve, read the whole
+// report again. The page treats a report object as a value (it never changes one: a new run is a
+// new object, and the charts already compare reports by identity), so the wasm's reading of it
+// (a ChartReport) is kept, per object and instance, for the most recent READ_REPORTS reports; an
+// older one is freed.
+const READ_REPORTS = 16;
+const readReports = new Map(); // report object → {kind, generation, handle}, least recently used first
+
+/** The current instance's ChartReport of `report` (a report object of `kind`), read once. */
+export function chartReport(kind, report) {
+  const got = readReports.get(report);
+  if (got) {
+    readReports.delete(report);
+    if (got.kind === kind && got.generation === current.generation) {
+      readReports.set(report, got);
+      return got.handle;
+    }
+    if (got.generation === current.generation) got.handle.free();
+  }
+  const handle = call("chartReport", [kind, report]);
+  readReports.set(report, { kind, generation: current.generation, handle });
+  while (readReports.size > READ_REPORTS) {
+    const [oldest, entry] = readReports.entries().next().value;
+    readReports.delete(oldest);
+    if (entry.generation === current.generation) entry.handle.free();
+  }
+  return handle;
+}
 export const drawLineChart = (...a) => call("drawLineChart", a);
 export const lineChartCsv = (...a) => call("lineChartCsv", a);
 export const checkReport = (...a) => call("checkReport", a);

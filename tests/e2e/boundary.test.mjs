@@ -252,9 +252,11 @@ test("a trap of the page's own wasm instance: a clear message, a fresh instance,
   await showTab(page, "track");
   const before = await ink(page, "chart-receptance");
   assert.equal(await page.evaluate(() => window.rollnoise.wasm.generation), 1);
-  // Stand in for a drawing that traps (a Rust panic or out of memory inside drawChart).
+  // Stand in for a drawing that traps (a Rust panic or out of memory while the page draws a report's
+  // chart, with or without a reference run).
   await page.evaluate(() => {
-    window.rollnoise.wasm.api.drawChart = () => {
+    const api = window.rollnoise.wasm.api;
+    api.drawReportChart = api.drawReportChartWithReference = () => {
       throw new WebAssembly.RuntimeError("unreachable");
     };
   });
