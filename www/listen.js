@@ -36,6 +36,18 @@ export function limiterCurve(n = 4097, k = LIMIT_PEAK) {
 }
 
 /** Digital amplitude per √W: calibration_rms at calibration_level_db (dB re 1 pW). */
+/** The largest |sample| of a signal's samples, computed once per samples array (a run's signals
+ * do not change, and the Listen section is drawn again at every run). */
+const peaks = new WeakMap();
+function peakOf(samples) {
+  let p = peaks.get(samples);
+  if (p === undefined) {
+    p = samples.reduce((a, x) => Math.max(a, Math.abs(x)), 0);
+    peaks.set(samples, p);
+  }
+  return p;
+}
+
 export const gainOf = (listening) => listening.calibration_rms / Math.sqrt(1e-12 * 10 ** (listening.calibration_level_db / 10));
 
 /** The sound power level (dB re 1 pW) that plays at digital RMS `rms`: the calibration read back. */
@@ -239,7 +251,7 @@ export function renderListen() {
   $("listen-status").textContent = status;
   if (l?.signals) {
     const bands = l.played_nominal_hz;
-    const peak = (key) => l.signals[key].samples.reduce((a, x) => Math.max(a, Math.abs(x)), 0) * gainOf(l);
+    const peak = (key) => peakOf(l.signals[key].samples) * gainOf(l);
     const limited = ["time", "freq", "local", "smooth"].filter((k) => peak(k) > LIMIT_PEAK);
     $("listen-calibration").textContent =
       `Bands ${bands[0]} Hz – ${bands.at(-1)} Hz (${l.band_lo_hz.toFixed(0)}–${l.band_hi_hz.toFixed(0)} Hz), ${l.sample_rate_hz.toFixed(0)} samples/s, ` +

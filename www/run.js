@@ -13,7 +13,7 @@ import { comparisonOf } from "./compare.js";
 import { state, page, setJob, beginRun, completeRun, dropRun } from "./state.js";
 import { setStatus, setError, startElapsed, stopElapsed, progressText, PART_LABELS } from "./status.js";
 import { overBudget, clearBudget, holdForBudget } from "./budget.js";
-import { writeUrl } from "./url.js";
+import { writeUrl, flushUrl } from "./url.js";
 import { appliedPresets } from "./components.js";
 import { importOf, refill } from "./roughfile.js";
 import { renderListen } from "./listen.js";
@@ -52,8 +52,8 @@ export function updateStale(params) {
 }
 
 // ---- Running ------------------------------------------------------------------------------------
-/** Run the form's parameters (not if they are above the browser's budget). */
-export async function run() {
+/** Run the form's parameters (not if they are above the browser's budget); `live`: a slider's rerun. */
+export async function run({ live = false } = {}) {
   if (state.job || state.status === "loading") return;
   refillImport();
   const checked = checkForm();
@@ -89,7 +89,7 @@ export async function run() {
     },
   });
   setError("");
-  writeUrl(params);
+  writeUrl(params, { throttle: live });
   setStatus("running", parts.includes("track") ? "starting …" : "track unchanged: reusing it; starting …", 0);
   startElapsed(t0);
   try {
@@ -102,6 +102,7 @@ export async function run() {
     failRun(e);
   } finally {
     stopElapsed();
+    flushUrl(); // the URL is the run's (a live run's write may have waited)
     afterRun();
   }
 }
@@ -149,7 +150,7 @@ export function runLive() {
     liveFrame = 0;
     if (state.job) return; // the running job's end calls again
     liveWanted = false;
-    run();
+    run({ live: true });
   });
 }
 
@@ -258,6 +259,7 @@ export async function runFig7() {
     }
   } finally {
     stopElapsed();
+    flushUrl(); // the URL is the run's (a live run's write may have waited)
     afterRun();
   }
 }

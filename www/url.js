@@ -17,10 +17,39 @@ export function urlFor({ pathname, search, hash }, params, defaults) {
   return url === `${pathname}${search}${hash}` ? null : url;
 }
 
-/** Put `params` into the page's URL (replacing the history entry; the hash is kept). */
-export function writeUrl(params) {
+// A live slider reruns about ten times a second, and history.replaceState takes a few ms each time
+// in Chromium (which also warns of, and then throttles, more than about 200 in 10 s). The URL of
+// such runs is written at most every THROTTLE_MS, the last one when the interval is over or when
+// flushUrl() is called (the end of a run): the URL never stays behind the form.
+const THROTTLE_MS = 300;
+let lastWrite = -Infinity;
+let pending = null; // the parameters of a throttled write not yet made
+let trailing = 0;
+
+/**
+ * Put `params` into the page's URL (replacing the history entry; the hash is kept). With
+ * `throttle` (live runs), a write soon after the last one is made later (see above).
+ */
+export function writeUrl(params, { throttle = false } = {}) {
+  const wait = lastWrite + THROTTLE_MS - performance.now();
+  if (throttle && wait > 0) {
+    pending = params;
+    trailing ||= setTimeout(flushUrl, wait);
+    return;
+  }
+  pending = null;
+  clearTimeout(trailing);
+  trailing = 0;
   const url = urlFor(location, params, state.defaults);
-  if (url !== null) history.replaceState(null, "", url);
+  if (url === null) return;
+  history.replaceState(null, "", url);
+  lastWrite = performance.now();
+}
+
+/** Make the throttled write that is waiting, if any, now. */
+export function flushUrl() {
+  if (pending) writeUrl(pending);
+  trailing = 0;
 }
 
 /**

@@ -555,6 +555,31 @@ pub fn reference_label<'a>(s: &'a Series, shown: &[&Series]) -> Option<&'a str> 
     shown.iter().any(|o| !o.faint && o.name == base && o.colour == s.colour).then_some(label)
 }
 
+std::thread_local! {
+    /// Text widths the backend measured, by text and font size (px). On the page a text is measured
+    /// by a canvas made for it each time (plotters' web font code), about 0.5 ms, and a chart's
+    /// legend names come back run after run.
+    static MEASURED: std::cell::RefCell<std::collections::HashMap<(String, u32), i32>> = Default::default();
+}
+
+/// The backend's width of `text` in `style` (of `font` px), 0 if it cannot tell; measured once per
+/// text and size (the font family is always sans-serif).
+fn measured_width<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, text: &str, style: &TextStyle, font: u32) -> i32 {
+    let key = (text.to_string(), font);
+    if let Some(w) = MEASURED.with(|m| m.borrow().get(&key).copied()) {
+        return w;
+    }
+    let w = area.estimate_text_size(text, style).map_or(0, |(w, _)| w as i32);
+    MEASURED.with(|m| {
+        let mut m = m.borrow_mut();
+        if m.len() >= 1024 {
+            m.clear(); // a bound on memory, far above the names of the page's charts
+        }
+        m.insert(key, w);
+    });
+    w
+}
+
 impl LegendBox {
     /// The entries of `chart`: every named series with something to draw, except that the faint
     /// curves of an earlier run (named "… (label)" after a curve of the chart in the same colour,
@@ -592,7 +617,7 @@ impl LegendBox {
         let text_w = entries
             .iter()
             .map(|s| {
-                let est = area.estimate_text_size(&s.name, &style).map_or(0, |(w, _)| w as i32);
+                let est = measured_width(area, &s.name, &style, font);
                 est.max((0.55 * font as f64 * s.name.chars().count() as f64).ceil() as i32)
             })
             .max()

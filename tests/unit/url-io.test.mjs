@@ -5,7 +5,8 @@
 
 import { test } from "node:test";
 import assert from "node:assert/strict";
-import { urlFor, paramsOfLink } from "../../www/url.js";
+import { urlFor, paramsOfLink, writeUrl, flushUrl } from "../../www/url.js";
+import { state } from "../../www/state.js";
 import { FORMAT, MAX_IMPORT_BYTES, exportDocument, readExport, sizeProblem } from "../../www/io.js";
 
 // A stand-in for wasm `defaults()`.
@@ -136,4 +137,43 @@ test("a file far larger than a run export is not read", () => {
   assert.equal(sizeProblem({ name: "run.json", size: 3e6 }), null);
   assert.equal(sizeProblem({ name: "run.json", size: MAX_IMPORT_BYTES }), null, "the limit itself is read");
   assert.equal(sizeProblem({ name: "big.json", size: 250e6 }), "Import: big.json is 250 MB; a run export is a few MB, at most 100 MB are read.");
+});
+
+test("writeUrl: a live run's write soon after the last one waits, the last of them is written, and never an older one", async () => {
+  const written = [];
+  globalThis.location = { pathname: "/", search: "", hash: "#sound" };
+  globalThis.history = {
+    replaceState(_state, _title, url) {
+      written.push(url);
+      const [path, rest = ""] = url.split("#")[0].split("?");
+      Object.assign(globalThis.location, { pathname: path, search: rest ? `?${rest}` : "" });
+    },
+  };
+  state.defaults = DEFAULTS;
+  const pad = (n) => {
+    const p = structuredClone(DEFAULTS);
+    p.support.pad_stiffness_n_m = n;
+    return p;
+  };
+  const url = (n) => `/?support.pad_stiffness_n_m=${n}#sound`;
+  const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
+  writeUrl(pad(1));
+  assert.deepEqual(written, [url(1)], "a write not throttled is made at once");
+  writeUrl(pad(2), { throttle: true });
+  writeUrl(pad(3), { throttle: true });
+  assert.deepEqual(written, [url(1)], "live writes right after one wait");
+  flushUrl();
+  assert.deepEqual(written, [url(1), url(3)], "flushUrl writes the last of them, not the one before");
+  flushUrl();
+  assert.equal(written.length, 2, "nothing is left to flush");
+  writeUrl(pad(4), { throttle: true });
+  await sleep(400);
+  assert.deepEqual(written.at(-1), url(4), "a waiting write is made when the interval is over");
+  writeUrl(pad(5), { throttle: true });
+  writeUrl(pad(6));
+  await sleep(400);
+  assert.deepEqual(written.slice(-1), [url(6)], "a write at once replaces a waiting one, which is not made later");
+  assert.equal(written.length, 4);
+  delete globalThis.location;
+  delete globalThis.history;
 });
