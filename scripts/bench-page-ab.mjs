@@ -9,7 +9,9 @@
 // its first run: the moving kernel in parts, the run from its start to its end (the Worker's parts
 // received) and to its end and last chart drawn, whichever is later (NaN for a version that does
 // not log it), the Worker's
-// simulation and track report (ms). A measurement, not a check.
+// simulation and track report (ms); and, after each first run, the median of two roughness-only
+// what-ifs from Run to every chart updated, with the Sound power tab shown (as bench-page.mjs
+// times them). A measurement, not a check.
 
 import { mkdtempSync, rmSync } from "node:fs";
 import { tmpdir } from "node:os";
@@ -36,6 +38,23 @@ const context = await chromium.launchPersistentContext(profile, {
 });
 const page = context.pages()[0] ?? (await context.newPage());
 const got = { other: [], this: [] };
+const whatIfs = { other: [], this: [] };
+const idle = () =>
+  page.waitForFunction(() => window.rollnoise.state.job === null && window.rollnoise.scheduler.idle, null, { timeout: 120_000, polling: 50 });
+/** Roughness offset `db`, Run, to every visible chart updated (ms, seen at an animation frame). */
+async function whatIf(db) {
+  await page.fill("#f-roughness-offset_db", String(db));
+  const ms = await page.evaluate(async () => {
+    const r = window.rollnoise;
+    const t0 = performance.now();
+    document.getElementById("run").click();
+    if (r.state.job === null) throw new Error(`the run did not start: ${document.getElementById("stage").textContent}`);
+    while (!(r.state.job === null && r.scheduler.idle)) await new Promise((res) => requestAnimationFrame(res));
+    return performance.now() - t0;
+  });
+  await idle();
+  return ms;
+}
 for (let i = 0; i < LOADS; i++) {
   for (const k of i % 2 ? ["this", "other"] : ["other", "this"]) {
     await page.goto(`${servers[k].url}?ab=${i}`);
@@ -59,6 +78,9 @@ for (let i = 0; i < LOADS; i++) {
         return { kernel: s.timings.kernel_parts_ms, run: s.current.timings.run_ms, charts, simulation: s.timings.simulation_ms, track: s.timings.track_ms };
       }),
     );
+    await page.click("#tab-sound");
+    await idle();
+    whatIfs[k].push(await whatIf(-2), await whatIf(3));
   }
 }
 const median = (xs) => {
@@ -69,7 +91,7 @@ console.log(`first run, ${LOADS} page loads each, alternating (medians, ms)`);
 for (const k of ["other", "this"]) {
   const f = (key) => median(got[k].map((r) => r[key])).toFixed(0).padStart(6);
   console.log(
-    `${(k === "this" ? ROOT : roots.other).padEnd(40)} kernel in parts ${f("kernel")}  run ${f("run")}  to the end and all charts ${f("charts")}  simulation ${f("simulation")}  track ${f("track")}`,
+    `${(k === "this" ? ROOT : roots.other).padEnd(40)} kernel in parts ${f("kernel")}  run ${f("run")}  to the end and all charts ${f("charts")}  simulation ${f("simulation")}  track ${f("track")}  what-if ${median(whatIfs[k]).toFixed(0).padStart(5)}`,
   );
 }
 await context.close();
