@@ -76,6 +76,9 @@ pub struct MovingIrfTable {
     tail_cache: std::sync::OnceLock<(f64, f64)>,
     /// The bay-averaged kernel once [`MovingIrfTable::mean_receptance`] needed it.
     mean_weights: std::sync::OnceLock<Vec<f64>>,
+    /// [`MovingIrfTable::receptance_on_fft_grid`] of the first grid asked for, with its n: a rerun
+    /// that keeps the track and the run's length asks for the same grid again.
+    fft_grid: std::sync::OnceLock<(usize, Vec<Vec<C>>)>,
 }
 
 /// The one-sided hold kernel `K₊(f) = ∫_0^{Δt} (1 − τ/Δt) e^{i2πfτ} dτ` (s): the lag-0 weight of a
@@ -263,6 +266,7 @@ impl MovingIrfTable {
             lag0_tail: tail,
             tail_cache: Default::default(),
             mean_weights: Default::default(),
+            fft_grid: Default::default(),
         })
     }
 
@@ -387,6 +391,7 @@ impl MovingIrfTable {
             lag0_tail: tail,
             tail_cache: Default::default(),
             mean_weights: Default::default(),
+            fft_grid: Default::default(),
         }
     }
 
@@ -406,8 +411,18 @@ impl MovingIrfTable {
 
     /// [`Self::receptance`] of every load position at all frequencies `f = k/(nΔt)`, k = 0 … n/2 (the
     /// grid of an n-point FFT, e.g. a Welch spectrum's), by one FFT per position: `out[q][k]`. The
-    /// kernel is wrapped modulo n, which leaves its transform at these frequencies exact.
+    /// kernel is wrapped modulo n, which leaves its transform at these frequencies exact. The first
+    /// grid's result is kept, and given again (a copy) for the same n.
     pub fn receptance_on_fft_grid(&self, n: usize) -> Vec<Vec<C>> {
+        let (kept, rows) = self.fft_grid.get_or_init(|| (n, self.compute_receptance_on_fft_grid(n)));
+        if *kept == n {
+            rows.clone()
+        } else {
+            self.compute_receptance_on_fft_grid(n) // another grid was kept first
+        }
+    }
+
+    fn compute_receptance_on_fft_grid(&self, n: usize) -> Vec<Vec<C>> {
         let fft = crate::numerics::fft_forward(n);
         self.weights
             .iter()

@@ -372,3 +372,28 @@ fn the_lag_loops_avx_and_portable_versions_give_the_same_bits() {
     assert!(avx.len() > 100_000, "a whole report: {} bytes", avx.len());
     assert!(avx == portable, "the AVX and the portable lag loop differ");
 }
+
+/// `receptance_on_fft_grid` keeps its first grid: asked again for it, the same values (a rerun that
+/// keeps the track), asked for another n, that grid's own values, and the kept one stays right; an
+/// FFT grid frequency's value is the discrete receptance there.
+#[test]
+fn the_receptance_on_an_fft_grid_is_kept_for_its_grid_only() {
+    let key = short_key(&Params::default());
+    let table = build(&key);
+    let fresh = || build(&key);
+    let first = table.receptance_on_fft_grid(512);
+    assert_eq!(first, fresh().receptance_on_fft_grid(512), "the first grid");
+    assert_eq!(table.receptance_on_fft_grid(512), first, "asked again");
+    let other = table.receptance_on_fft_grid(256);
+    assert_eq!(other, fresh().receptance_on_fft_grid(256), "another grid is computed, not the kept one");
+    assert_eq!(other[0].len(), 129);
+    assert_eq!(table.receptance_on_fft_grid(512), first, "the kept grid after another");
+    // Bin k of the 512-point grid is f = k/(512 Δt): the discrete receptance there, over sinc².
+    let dt = key.time_step_s;
+    let k = 37;
+    let f = k as f64 / (512.0 * dt);
+    let sinc = |x: f64| (std::f64::consts::PI * x).sin() / (std::f64::consts::PI * x);
+    let want = table.discrete_receptance(3, f) / sinc(k as f64 / 512.0).powi(2);
+    let got = first[3][k];
+    assert!((got - want).norm() <= 1e-9 * want.norm(), "bin {k}: {got} against {want}");
+}
