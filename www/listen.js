@@ -35,7 +35,6 @@ export function limiterCurve(n = 4097, k = LIMIT_PEAK) {
   return curve;
 }
 
-/** Digital amplitude per √W: calibration_rms at calibration_level_db (dB re 1 pW). */
 /** The largest |sample| of a signal's samples, computed once per samples array (a run's signals
  * do not change, and the Listen section is drawn again at every run). */
 const peaks = new WeakMap();
@@ -48,6 +47,7 @@ function peakOf(samples) {
   return p;
 }
 
+/** Digital amplitude per √W: calibration_rms at calibration_level_db (dB re 1 pW). */
 export const gainOf = (listening) => listening.calibration_rms / Math.sqrt(1e-12 * 10 ** (listening.calibration_level_db / 10));
 
 /** The sound power level (dB re 1 pW) that plays at digital RMS `rms`: the calibration read back. */

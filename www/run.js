@@ -259,7 +259,6 @@ export async function runFig7() {
     }
   } finally {
     stopElapsed();
-    flushUrl(); // the URL is the run's (a live run's write may have waited)
     afterRun();
   }
 }

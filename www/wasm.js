@@ -107,6 +107,15 @@ export const drawReportChart = (...a) => call("drawReportChart", a);
 export const drawReportChartWithReference = (...a) => call("drawReportChartWithReference", a);
 export const reportChartCsv = (...a) => call("reportChartCsv", a);
 export const reportChartSeries = (...a) => call("reportChartSeries", a);
+export const drawLineChart = (...a) => call("drawLineChart", a);
+export const lineChartCsv = (...a) => call("lineChartCsv", a);
+export const checkReport = (...a) => call("checkReport", a);
+export const wheelReport = (...a) => call("wheelReport", a);
+export const deflectionTable = (...a) => call("deflectionTable", a);
+export const sweepRange = (...a) => call("sweepRange", a);
+export const costEstimate = (...a) => call("costEstimate", a);
+export const partsToRecompute = (...a) => call("partsToRecompute", a);
+export const importRoughness = (...a) => call("importRoughness", a);
 
 // ---- Reports read once ----------------------------------------------------------------------------
 // A simulation report holds about 10⁵ numbers, and reading them from a JS object into the wasm took
@@ -138,12 +147,3 @@ export function chartReport(kind, report) {
   }
   return handle;
 }
-export const drawLineChart = (...a) => call("drawLineChart", a);
-export const lineChartCsv = (...a) => call("lineChartCsv", a);
-export const checkReport = (...a) => call("checkReport", a);
-export const wheelReport = (...a) => call("wheelReport", a);
-export const deflectionTable = (...a) => call("deflectionTable", a);
-export const sweepRange = (...a) => call("sweepRange", a);
-export const costEstimate = (...a) => call("costEstimate", a);
-export const partsToRecompute = (...a) => call("partsToRecompute", a);
-export const importRoughness = (...a) => call("importRoughness", a);
