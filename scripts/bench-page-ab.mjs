@@ -18,7 +18,7 @@ import { tmpdir } from "node:os";
 import { join, resolve } from "node:path";
 import { chromium } from "playwright-core";
 import { startServer } from "./serve.mjs";
-import { ROOT } from "../tests/e2e/helpers.mjs";
+import { ROOT, settled, timeWhatIf } from "../tests/e2e/helpers.mjs";
 
 const other = process.argv[2];
 if (!other) {
@@ -39,22 +39,6 @@ const context = await chromium.launchPersistentContext(profile, {
 const page = context.pages()[0] ?? (await context.newPage());
 const got = { other: [], this: [] };
 const whatIfs = { other: [], this: [] };
-const idle = () =>
-  page.waitForFunction(() => window.rollnoise.state.job === null && window.rollnoise.scheduler.idle, null, { timeout: 120_000, polling: 50 });
-/** Roughness offset `db`, Run, to every visible chart updated (ms, seen at an animation frame). */
-async function whatIf(db) {
-  await page.fill("#f-roughness-offset_db", String(db));
-  const ms = await page.evaluate(async () => {
-    const r = window.rollnoise;
-    const t0 = performance.now();
-    document.getElementById("run").click();
-    if (r.state.job === null) throw new Error(`the run did not start: ${document.getElementById("stage").textContent}`);
-    while (!(r.state.job === null && r.scheduler.idle)) await new Promise((res) => requestAnimationFrame(res));
-    return performance.now() - t0;
-  });
-  await idle();
-  return ms;
-}
 for (let i = 0; i < LOADS; i++) {
   for (const k of i % 2 ? ["this", "other"] : ["other", "this"]) {
     await page.goto(`${servers[k].url}?ab=${i}`);
@@ -79,8 +63,9 @@ for (let i = 0; i < LOADS; i++) {
       }),
     );
     await page.click("#tab-sound");
-    await idle();
-    whatIfs[k].push(await whatIf(-2), await whatIf(3));
+    await settled(page);
+    const offset = "#f-roughness-offset_db";
+    whatIfs[k].push(await timeWhatIf(page, offset, -2), await timeWhatIf(page, offset, 3));
   }
 }
 const median = (xs) => {

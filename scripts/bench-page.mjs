@@ -23,7 +23,7 @@
 import { execFileSync } from "node:child_process";
 import { existsSync } from "node:fs";
 import { join } from "node:path";
-import { open, settled, showTab, ROOT } from "../tests/e2e/helpers.mjs";
+import { open, settled, showTab, timeWhatIf, ROOT } from "../tests/e2e/helpers.mjs";
 
 const REPEAT = Math.max(1, Number(process.argv[2] ?? 5));
 const median = (xs) => {
@@ -37,24 +37,7 @@ const b = await open();
 const { page } = b;
 const state = (expr) => page.evaluate(`(() => { const s = window.rollnoise.state; return ${expr}; })()`);
 
-/**
- * Change field `id` to `value`, press Run, and time it to every visible chart drawn (ms), timed in
- * the page (the end is seen at the first animation frame after it, not at a test driver's poll).
- */
-async function whatIf(id, value) {
-  await page.fill(id, String(value));
-  const ms = await page.evaluate(async () => {
-    const r = window.rollnoise;
-    const frame = () => new Promise((resolve) => requestAnimationFrame(resolve));
-    const t0 = performance.now();
-    document.getElementById("run").click();
-    if (r.state.job === null) throw new Error(`the run did not start: ${document.getElementById("stage").textContent}`);
-    while (!(r.state.job === null && r.scheduler.idle)) await frame();
-    return performance.now() - t0;
-  });
-  await settled(page);
-  return ms;
-}
+const whatIf = (id, value) => timeWhatIf(page, id, value);
 
 const step = (what) => process.stderr.write(`bench-page: ${what} …\n`);
 step("first runs");

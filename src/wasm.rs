@@ -735,10 +735,12 @@ pub mod js {
         Ok(k)
     }
 
+    fn arg_chart_name(func: &str, name: &JsValue) -> Result<String, JsError> {
+        arg_str(func, "name", name, "a chart name (see chartNames(kind))")
+    }
+
     fn kind_and_name(func: &str, kind: &JsValue, name: &JsValue) -> Result<(String, String), JsError> {
-        let k = arg_kind(func, kind)?;
-        let n = arg_str(func, "name", name, "a chart name (see chartNames(kind))")?;
-        Ok((k, n))
+        Ok((arg_kind(func, kind)?, arg_chart_name(func, name)?))
     }
 
     /// Check a report of `kind` (`track`, `simulation`, `wheel`), e.g. from an imported run file,
@@ -799,7 +801,13 @@ pub mod js {
         Ok(DrawOptions { ratio, text_px, reference_label })
     }
 
-    /// Draw chart `name` of `report` (with `reference`'s curves faint and dashed) onto `canvas`.
+    /// Chart `name` of `report` and its caption.
+    fn chart_of(report: &crate::charts::Report, name: &str) -> Result<(line::LineChart, String), JsError> {
+        report.chart(name).map_err(|e| JsError::new(&e))
+    }
+
+    /// Draw chart `name` of `report` (with `reference`'s curves faint and dashed; a report of the
+    /// same kind) onto `canvas`.
     fn draw_report(
         f: &str,
         canvas: HtmlCanvasElement,
@@ -808,11 +816,18 @@ pub mod js {
         reference: Option<&crate::charts::Report>,
         options: &DrawOptions,
     ) -> Result<JsValue, JsError> {
-        let (mut chart, caption) = report.chart(name).map_err(|e| JsError::new(&e))?;
+        let (mut chart, caption) = chart_of(report, name)?;
         chart.pixel_ratio = options.ratio;
         chart.text_px = options.text_px;
         if let Some(reference) = reference {
-            let (r, _) = reference.chart(name).map_err(|e| JsError::new(&e))?;
+            if reference.kind() != report.kind() {
+                return Err(JsError::new(&format!(
+                    "{f}: the reference is a {} report, the report a {} report",
+                    reference.kind(),
+                    report.kind()
+                )));
+            }
+            let (r, _) = chart_of(reference, name)?;
             chart = crate::charts::with_reference(chart, r, &options.reference_label);
         }
         let geometry = draw_chart(f, canvas, &chart)?;
@@ -862,7 +877,7 @@ pub mod js {
     ) -> Result<JsValue, JsError> {
         let f = "drawReportChart";
         let canvas = arg_canvas(f, &canvas)?;
-        let name = arg_str(f, "name", &name, "a chart name (see chartNames(kind))")?;
+        let name = arg_chart_name(f, &name)?;
         let options = draw_options(f, &pixel_ratio, &JsValue::UNDEFINED, &text_px, false)?;
         draw_report(f, canvas, &name, &report.report, None, &options)
     }
@@ -881,14 +896,7 @@ pub mod js {
     ) -> Result<JsValue, JsError> {
         let f = "drawReportChartWithReference";
         let canvas = arg_canvas(f, &canvas)?;
-        let name = arg_str(f, "name", &name, "a chart name (see chartNames(kind))")?;
-        if reference.report.kind() != report.report.kind() {
-            return Err(JsError::new(&format!(
-                "{f}: the reference is a {} report, the report a {} report",
-                reference.report.kind(),
-                report.report.kind()
-            )));
-        }
+        let name = arg_chart_name(f, &name)?;
         let options = draw_options(f, &pixel_ratio, &reference_label, &text_px, true)?;
         draw_report(f, canvas, &name, &report.report, Some(&reference.report), &options)
     }
@@ -932,12 +940,12 @@ pub mod js {
     /// `chartCsv` of a report read once (`chartReport`).
     #[wasm_bindgen(js_name = reportChartCsv)]
     pub fn report_chart_csv(name: JsValue, report: &ChartReport) -> Result<String, JsError> {
-        let name = arg_str("reportChartCsv", "name", &name, "a chart name (see chartNames(kind))")?;
+        let name = arg_chart_name("reportChartCsv", &name)?;
         csv_of(&report.report, &name)
     }
 
     fn csv_of(report: &crate::charts::Report, name: &str) -> Result<String, JsError> {
-        Ok(crate::charts::to_csv(&report.chart(name).map_err(|e| JsError::new(&e))?.0))
+        Ok(crate::charts::to_csv(&chart_of(report, name)?.0))
     }
 
     /// The series of chart `name` of a report of `kind`, the data of `chartCsv` as values: `[{name, x,
@@ -954,12 +962,12 @@ pub mod js {
     #[wasm_bindgen(js_name = reportChartSeries)]
     pub fn report_chart_series(name: JsValue, report: &ChartReport) -> Result<js_sys::Array, JsError> {
         let f = "reportChartSeries";
-        let name = arg_str(f, "name", &name, "a chart name (see chartNames(kind))")?;
+        let name = arg_chart_name(f, &name)?;
         series_of(f, &report.report, &name)
     }
 
     fn series_of(f: &str, report: &crate::charts::Report, name: &str) -> Result<js_sys::Array, JsError> {
-        let (chart, _) = report.chart(name).map_err(|e| JsError::new(&e))?;
+        let (chart, _) = chart_of(report, name)?;
         let out = js_sys::Array::new();
         for s in &chart.series {
             let y: Vec<f64> = s.y.iter().map(|&y| if y.is_finite() { y } else { f64::NAN }).collect();

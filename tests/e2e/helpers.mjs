@@ -117,5 +117,25 @@ export async function showTab(page, id) {
   await settled(page);
 }
 
+/**
+ * Change field `selector` to `value`, press Run, and time it to every visible chart drawn (ms), timed
+ * in the page (the end is seen at the first animation frame after it, not at a driver's poll); then
+ * wait until the page has settled. For the benchmarks (scripts/bench-page*.mjs), not a check.
+ */
+export async function timeWhatIf(page, selector, value) {
+  await page.fill(selector, String(value));
+  const ms = await page.evaluate(async () => {
+    const r = window.rollnoise;
+    const frame = () => new Promise((resolve) => requestAnimationFrame(resolve));
+    const t0 = performance.now();
+    document.getElementById("run").click();
+    if (r.state.job === null) throw new Error(`the run did not start: ${document.getElementById("stage").textContent}`);
+    while (!(r.state.job === null && r.scheduler.idle)) await frame();
+    return performance.now() - t0;
+  });
+  await settled(page);
+  return ms;
+}
+
 /** The ids of the chart views of a tab. */
 export const chartsOf = (page, tab) => page.evaluate((tab) => window.rollnoise.views.filter((v) => v.tab === tab).map((v) => v.id), tab);
