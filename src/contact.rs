@@ -313,9 +313,10 @@ impl HertzContact {
     /// unknown is δ: `h(δ) = δ + α0 C_H δ^{3/2} − δ_free = 0` is increasing and convex on `δ ≥ 0`,
     /// with `h(0) < 0 ≤ h(δ_free)`, so Newton's method started anywhere in `(0, δ_free]` stays in that
     /// interval and converges monotonically after at most one step (global convergence for every
-    /// `α0 ≥ 0`); a bisection fallback guards against a non-finite step. The start is
-    /// `(guess/C_H)^{2/3}` clipped to `(0, δ_free]` (the previous step's force is a good guess), else
-    /// `δ_free`. Iteration stops when, between iterates, the force changes by at most
+    /// `α0 ≥ 0`); a bisection fallback guards against a non-finite step. The start is the guessed
+    /// compression `guess_compression_m` clipped to `(0, δ_free]` (the previous step's compression is
+    /// a good guess, and carrying it spares the power `(f/C_H)^{2/3}`, a library call in wasm, at every
+    /// step), else `δ_free`. Iteration stops when, between iterates, the force changes by at most
     /// `max(tolerance_n, 4ε f)` (N; the ε floor keeps a tolerance below round-off from failing) and
     /// the compression by at most `1e-12 δ_free` (so that a force far below `tolerance_n`, as in
     /// near-loss of contact, is still solved, not just bounded); docs/theory.md suggests
@@ -329,7 +330,7 @@ impl HertzContact {
         &self,
         free_compression_m: f64,
         compliance_m_per_n: f64,
-        guess_n: Option<f64>,
+        guess_compression_m: Option<f64>,
         tolerance_n: f64,
         max_iterations: usize,
     ) -> Result<StepSolution, ContactError> {
@@ -370,13 +371,10 @@ impl HertzContact {
         }
         let g = alpha * self.c_h;
         let h = |d: f64| d + g * d * d.sqrt() - d_free;
-        let mut delta = match guess_n {
-            Some(f) if f.is_finite() && f > 0.0 => self.compression(f).min(d_free),
+        let mut delta = match guess_compression_m {
+            Some(d) if d.is_finite() && d > 0.0 => d.min(d_free),
             _ => d_free,
         };
-        if delta.is_nan() || delta <= 0.0 {
-            delta = d_free;
-        }
         let (mut lo, mut hi) = (0.0f64, d_free);
         let mut force = self.force(delta);
         let mut last_change = f64::INFINITY;

@@ -78,22 +78,61 @@ impl Model {
     /// the measured profile `roughness.profile` if there is one, detrended, contact-filtered and
     /// resampled onto `vΔt` (docs/theory.md §5.9, [`crate::roughness::MeasuredProfile::resample`]);
     /// else synthesised from the filtered spectrum with the seed (docs/theory.md §5.6); zero for a
-    /// smooth rail.
+    /// smooth rail. It is [`Self::roughness_profile_at_0_db`] times [`Self::roughness_gain`].
     ///
     /// # Errors
     /// [`Error::Setup`] if the spectrum cannot be synthesised on this grid, or if `steps` reach beyond
     /// the measured profile (never wrapped around; [`Params::validate`] refuses such a run first).
     pub fn roughness_profile(&self, steps: usize) -> Result<Vec<f64>, Error> {
+        Ok(self.scale_roughness_profile(&self.roughness_profile_at_0_db(steps)?))
+    }
+
+    /// The ISO 3095 spectrum's offset as a gain on the synthesised profile, `10^(offset/20)`
+    /// (docs/theory.md §5.6): the offset scales every band's mean square by `10^(offset/10)`, so every
+    /// bin's amplitude `√(2E_m)` by its square root, and the phases do not depend on the spectrum.
+    /// 1 for the other spectra and a measured profile, which the offset does not enter.
+    pub fn roughness_gain(&self) -> f64 {
+        let r = &self.params.roughness;
+        if r.spectrum == RoughnessSpectrumKind::Iso3095 && r.profile.is_none() {
+            10f64.powf(r.offset_db / 20.0)
+        } else {
+            1.0
+        }
+    }
+
+    /// [`Self::roughness_profile`] before its gain: for the ISO 3095 spectrum the profile of its
+    /// 0 dB offset, otherwise the profile itself. It depends on the parameters other than
+    /// `roughness.offset_db` only, so that a change of the offset alone rescales a kept one
+    /// ([`crate::workspace::Workspace::roughness_profile`]).
+    ///
+    /// # Errors
+    /// As [`Self::roughness_profile`].
+    pub fn roughness_profile_at_0_db(&self, steps: usize) -> Result<Vec<f64>, Error> {
         let Some(psd) = &self.roughness else {
             return Ok(vec![0.0; steps]);
         };
         let dx = self.speed_m_s() * self.grid.time_step_s;
-        if let Some(measured) = &self.params.roughness.profile {
+        let r = &self.params.roughness;
+        if let Some(measured) = &r.profile {
             // The contact filter of the synthesised path, applied to the measured profile's spectrum.
             return measured.resample(psd.filter(), dx, steps).map_err(|e| Error::Setup(e.to_string()));
         }
-        let profile = psd.synthesize(dx, steps, self.params.roughness.seed).map_err(|e| Error::Setup(e.to_string()))?;
+        let at_0_db = if r.spectrum == RoughnessSpectrumKind::Iso3095 {
+            let unit = crate::roughness::RoughnessParams { offset_db: 0.0, ..r.clone() };
+            let half_length = self.contact.ellipse(self.wheel.preload_n).half_length_along_rail_m;
+            Some(unit.psd(self.wheel.preload_n, half_length).map_err(|e| Error::Setup(e.to_string()))?)
+        } else {
+            None
+        };
+        let profile =
+            at_0_db.as_ref().unwrap_or(psd).synthesize(dx, steps, r.seed).map_err(|e| Error::Setup(e.to_string()))?;
         Ok((0..steps).map(|j| profile.at(j)).collect())
+    }
+
+    /// `profile` (of [`Self::roughness_profile_at_0_db`]) times [`Self::roughness_gain`] (m).
+    pub fn scale_roughness_profile(&self, profile: &[f64]) -> Vec<f64> {
+        let gain = self.roughness_gain();
+        profile.iter().map(|r| gain * r).collect()
     }
 
     /// The same model with a rigid wheel: the elastic modes removed, the mass kept.

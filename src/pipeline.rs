@@ -373,7 +373,7 @@ pub fn simulate_with_history(
 
     let t = crate::wall_clock_s();
     let (run_in, recorded) = model.step_counts();
-    let rough = model.roughness_profile(run_in + recorded)?;
+    let rough = workspace.roughness_profile(&model, run_in + recorded)?;
     timings.roughness = crate::wall_clock_s() - t;
 
     let t = crate::wall_clock_s();

@@ -264,6 +264,8 @@ pub fn run_with_kernel(
     }
     let tolerance = FORCE_TOLERANCE_RELATIVE * p_n;
     let mut f_prev = p_n;
+    // The Newton start of each step: the previous step's compression (the static one before t = 0).
+    let mut delta_prev = delta0;
     for k in 0..total {
         if k.is_multiple_of(2048) && !progress(k as f64 / total as f64) {
             return Err(Error::Cancelled);
@@ -282,7 +284,7 @@ pub fn run_with_kernel(
         let delta_free = y_free - u_free - r_free + roughness_m[k];
         let alpha0 = -mass.instantaneous_coefficient() + alpha_w + alpha_r;
         let sol = hertz
-            .solve_step(delta_free, alpha0, Some(f_prev), tolerance, MAX_NEWTON_ITERATIONS)
+            .solve_step(delta_free, alpha0, Some(delta_prev), tolerance, MAX_NEWTON_ITERATIONS)
             .map_err(|e| Error::NoConvergence { step: k, message: e.to_string() })?;
         let f = sol.force_n;
         let y_m = mass.advance(f);
@@ -293,6 +295,7 @@ pub fn run_with_kernel(
         }
         force.push(f);
         f_prev = f;
+        delta_prev = sol.compression_m;
         if k >= run_in_steps {
             out.force_n.push(f);
             out.rail_displacement_m.push(y_r);

@@ -71,6 +71,8 @@ pub struct Builds {
     pub esd1_tables: usize,
     /// Smooth-rail runs of the loop ([`Workspace::smooth_run`]).
     pub smooth_runs: usize,
+    /// Roughness profiles synthesised or resampled ([`Workspace::roughness_profile`]).
+    pub roughness_profiles: usize,
 }
 
 /// What a run of some parameters would rebuild in a workspace.
@@ -101,6 +103,9 @@ pub struct Workspace {
     pinned_pinned: Option<(Track, f64)>,
     /// The sleepers' radiation efficiencies on a frequency grid, with what they depend on.
     sleeper_efficiency: Option<(SleeperEfficiencyKey, Vec<f64>)>,
+    /// The roughness profile before its gain ([`Model::roughness_profile_at_0_db`]), the parameters it
+    /// was made for with the offset left out ([`roughness_key`]), and its length in steps.
+    roughness: Option<(Params, usize, Vec<f64>)>,
     builds: Builds,
 }
 
@@ -112,6 +117,15 @@ type SleeperEfficiencyKey = (Vec<f64>, f64, f64, f64);
 /// the spectrum, offset, seed and contact filter do not enter it).
 fn smooth_key(params: &Params) -> Params {
     Params { roughness: crate::roughness::RoughnessParams::default(), ..params.clone() }
+}
+
+/// What [`Model::roughness_profile_at_0_db`] depends on: every parameter but the roughness offset,
+/// which is its gain ([`Model::roughness_gain`]).
+fn roughness_key(params: &Params) -> Params {
+    Params {
+        roughness: crate::roughness::RoughnessParams { offset_db: 0.0, ..params.roughness.clone() },
+        ..params.clone()
+    }
 }
 
 impl Workspace {
@@ -275,6 +289,24 @@ impl Workspace {
         self.builds.smooth_runs += 1;
         self.smooth = Some((key, h));
         Ok(())
+    }
+
+    /// The roughness under the wheel at `steps` steps of `model` ([`Model::roughness_profile`], the
+    /// same bits): its profile before the gain is kept, so that a run that changes only the
+    /// roughness offset scales the kept one instead of synthesising it again (about 2 ms in wasm).
+    ///
+    /// # Errors
+    /// As [`Model::roughness_profile`].
+    pub fn roughness_profile(&mut self, model: &Model, steps: usize) -> Result<Vec<f64>, Error> {
+        let key = roughness_key(&model.params);
+        if !self.roughness.as_ref().is_some_and(|(k, n, _)| *n == steps && *k == key) {
+            self.roughness = None;
+            let profile = model.roughness_profile_at_0_db(steps)?;
+            self.builds.roughness_profiles += 1;
+            self.roughness = Some((key, steps, profile));
+        }
+        let (_, _, profile) = self.roughness.as_ref().expect("kept just above");
+        Ok(model.scale_roughness_profile(profile))
     }
 
     /// The cached moving kernel table of `params` and its [`RailKernel`], if they are here

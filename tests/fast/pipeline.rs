@@ -240,8 +240,8 @@ fn roughness_and_wheel_changes_do_not_recompute_the_track() {
     simulate(&p, &mut workspace, &mut |_, _| true).unwrap();
     assert_eq!(
         workspace.builds(),
-        Builds { kernel_tables: 2, esd1_tables: 1, smooth_runs: 1 },
-        "one moving, one stationary, one ESD1, one smooth-rail run"
+        Builds { kernel_tables: 2, esd1_tables: 1, smooth_runs: 1, roughness_profiles: 1 },
+        "one moving, one stationary, one ESD1, one smooth-rail run, one roughness profile"
     );
     p.roughness.offset_db = -10.0;
     p.roughness.seed = 7;
@@ -251,7 +251,7 @@ fn roughness_and_wheel_changes_do_not_recompute_the_track() {
     simulate(&p, &mut workspace, &mut |_, _| true).unwrap();
     assert_eq!(
         workspace.builds(),
-        Builds { kernel_tables: 2, esd1_tables: 1, smooth_runs: 2 },
+        Builds { kernel_tables: 2, esd1_tables: 1, smooth_runs: 2, roughness_profiles: 2 },
         "track tables were rebuilt"
     );
     p.support.pad_stiffness_n_m = 5e8;
@@ -259,7 +259,7 @@ fn roughness_and_wheel_changes_do_not_recompute_the_track() {
     simulate(&p, &mut workspace, &mut |_, _| true).unwrap();
     assert_eq!(
         workspace.builds(),
-        Builds { kernel_tables: 4, esd1_tables: 2, smooth_runs: 3 },
+        Builds { kernel_tables: 4, esd1_tables: 2, smooth_runs: 3, roughness_profiles: 3 },
         "a track change must rebuild every table"
     );
     // A speed change keeps the track (ESD1) but not the moving kernel.
@@ -294,6 +294,45 @@ fn a_roughness_change_reuses_the_smooth_rail_run_bit_for_bit() {
     let (fresh, _) = simulate(&q, &mut Workspace::new(), &mut |_, _| true).unwrap();
     assert_eq!(serde_json::to_string(&after).unwrap(), serde_json::to_string(&fresh).unwrap());
     assert_ne!(after.sleeper_radiation_efficiency, reused.sleeper_radiation_efficiency);
+}
+
+/// A change of the roughness offset alone scales the kept 0 dB profile instead of synthesising it
+/// again, and the report is a fresh workspace's to the bit. The kept profile is the model's own
+/// ([`Model::roughness_profile`]): its 0 dB synthesis times `10^(offset/20)`, which is, to rounding,
+/// the profile synthesised directly from the spectrum with the offset in its bands (checked
+/// against `RoughnessPsd::synthesize`, to 1e-12 of the profile's peak).
+#[test]
+fn an_offset_change_scales_the_kept_roughness_profile() {
+    use rollnoise::model::Model;
+    let mut p = Params::default();
+    p.simulation.duration_s = 0.1;
+    let mut workspace = Workspace::new();
+    simulate(&p, &mut workspace, &mut |_, _| true).unwrap();
+    assert_eq!(workspace.builds().roughness_profiles, 1);
+    for offset_db in [-10.0, 7.5, 3.0] {
+        let mut q = p.clone();
+        q.roughness.offset_db = offset_db;
+        let (reused, _) = simulate(&q, &mut workspace, &mut |_, _| true).unwrap();
+        assert_eq!(workspace.builds().roughness_profiles, 1, "the profile was synthesised again for an offset change");
+        let (fresh, _) = simulate(&q, &mut Workspace::new(), &mut |_, _| true).unwrap();
+        assert_eq!(serde_json::to_string(&reused).unwrap(), serde_json::to_string(&fresh).unwrap());
+        // The profile against a direct synthesis of the offset spectrum.
+        let model = Model::new(&q).unwrap();
+        let (run_in, recorded) = model.step_counts();
+        let steps = run_in + recorded;
+        let kept = workspace.roughness_profile(&model, steps).unwrap();
+        assert_eq!(kept, model.roughness_profile(steps).unwrap());
+        let dx = q.speed_m_s * model.grid.time_step_s;
+        let direct = model.roughness.as_ref().unwrap().synthesize(dx, steps, q.roughness.seed).unwrap();
+        let peak = kept.iter().fold(0.0f64, |a, r| a.max(r.abs()));
+        let worst = kept.iter().enumerate().fold(0.0f64, |a, (j, r)| a.max((r - direct.at(j)).abs()));
+        assert!(peak > 0.0 && worst <= 1e-12 * peak, "offset {offset_db} dB: {worst:e} m against a peak of {peak:e} m");
+    }
+    // Another seed makes a new profile.
+    let mut q = p.clone();
+    q.roughness.seed = 9;
+    simulate(&q, &mut workspace, &mut |_, _| true).unwrap();
+    assert_eq!(workspace.builds().roughness_profiles, 2);
 }
 
 /// The workspace's pinned–pinned frequency is the track's own, for each of two tracks in turn.

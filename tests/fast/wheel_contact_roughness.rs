@@ -170,7 +170,8 @@ fn contact_step_converges_for_any_compliance_and_matches_bisection() {
     let mut max_it = 0;
     for alpha in [0.0, 1e-13, 1e-11, 1e-10, 7.3e-10, 1e-9, 1e-8, 1e-6, 1e-3] {
         for d_free in [1e-8, 1e-6, 3e-5, 9e-5, 2e-4, 1e-3] {
-            for guess in [None, Some(1e-6), Some(P), Some(1e12)] {
+            // Guessed compressions: none, of a tiny force, of the preload, of an enormous force.
+            for guess in [None, Some(1e-6), Some(P), Some(1e12)].map(|f| f.map(|f| c.compression(f))) {
                 let s = c.solve_step(d_free, alpha, guess, tol, 30).unwrap();
                 let reference = bisect_step(&c, d_free, alpha);
                 assert!(s.in_contact);
@@ -193,7 +194,7 @@ fn contact_step_converges_for_any_compliance_and_matches_bisection() {
 fn loss_of_contact_and_failures_are_reported() {
     let c = default_contact();
     for d in [0.0, -1e-6] {
-        let s = c.solve_step(d, 1e-9, Some(P), 1e-9 * P, 20).unwrap();
+        let s = c.solve_step(d, 1e-9, Some(c.compression(P)), 1e-9 * P, 20).unwrap();
         assert_eq!((s.force_n, s.iterations, s.in_contact), (0.0, 0, false));
     }
     let e = c.solve_step(1e-3, 1e-6, None, 1e-12, 1).unwrap_err();
