@@ -10,8 +10,8 @@
 // received) and to its end and last chart drawn, whichever is later (NaN for a version that does
 // not log it), the Worker's
 // simulation and track report (ms); and, after each first run, the median of two roughness-only
-// what-ifs from Run to every chart updated, with the Sound power tab shown (as bench-page.mjs
-// times them). A measurement, not a check.
+// what-ifs from Run to the end of the last chart's drawing, with the Sound power tab shown (as
+// bench-page.mjs times them). A measurement, not a check.
 
 import { mkdtempSync, rmSync } from "node:fs";
 import { tmpdir } from "node:os";
@@ -65,7 +65,7 @@ for (let i = 0; i < LOADS; i++) {
     await page.click("#tab-sound");
     await settled(page);
     const offset = "#f-roughness-offset_db";
-    whatIfs[k].push(await timeWhatIf(page, offset, -2), await timeWhatIf(page, offset, 3));
+    for (const value of [-2, 3]) whatIfs[k].push((await timeWhatIf(page, offset, value)).drawn);
   }
 }
 const median = (xs) => {

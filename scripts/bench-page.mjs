@@ -6,7 +6,9 @@
 //                   click on Run would) to its end and its last chart drawn, whichever is later
 //   non-track what-if   roughness offset changed, Run → all charts updated (track reused), with
 //                   the Sound power tab shown (its charts, tables and the headline), and again
-//                   with the Contact force tab (three charts)
+//                   with the Contact force tab (three charts): to the end of the last chart's
+//                   drawing, and to the animation frame at which the benchmark saw it
+//                   (tests/e2e/helpers.mjs timeWhatIf)
 //   pad change      pad stiffness changed, Run → all charts updated (the track is rebuilt), with
 //                   the Sound power tab shown
 //   live slider     the roughness-offset slider dragged for 3 s at one move per frame, with the
@@ -37,7 +39,13 @@ const b = await open();
 const { page } = b;
 const state = (expr) => page.evaluate(`(() => { const s = window.rollnoise.state; return ${expr}; })()`);
 
-const whatIf = (id, value) => timeWhatIf(page, id, value);
+// A what-if's time to its charts drawn; the frame at which the benchmark saw them goes to `seen`.
+const seen = { roughness: [], roughnessForce: [], pad: [] };
+const whatIf = async (id, value, into) => {
+  const t = await timeWhatIf(page, id, value);
+  seen[into].push(t.seen);
+  return t.drawn;
+};
 
 const step = (what) => process.stderr.write(`bench-page: ${what} …\n`);
 step("first runs");
@@ -72,13 +80,13 @@ await showTab(page, "sound");
 const roughness = [];
 const pad = [];
 for (let i = 0; i < REPEAT; i++) {
-  roughness.push(await whatIf("#f-roughness-offset_db", i % 2 ? 3 : -2));
-  pad.push(await whatIf("#f-support-pad_stiffness_n_m", i % 2 ? 1000 : 800));
+  roughness.push(await whatIf("#f-roughness-offset_db", i % 2 ? 3 : -2, "roughness"));
+  pad.push(await whatIf("#f-support-pad_stiffness_n_m", i % 2 ? 1000 : 800, "pad"));
 }
 await showTab(page, "force");
 const roughnessForce = [];
 // (The loop above left -2 dB: each value here differs from the one before, or nothing would run.)
-for (let i = 0; i < REPEAT; i++) roughnessForce.push(await whatIf("#f-roughness-offset_db", i % 2 ? -2 : 3));
+for (let i = 0; i < REPEAT; i++) roughnessForce.push(await whatIf("#f-roughness-offset_db", i % 2 ? -2 : 3, "roughnessForce"));
 await showTab(page, "sound");
 
 // The live slider: one move per animation frame for 3 s, then released.
@@ -135,8 +143,11 @@ const lines = [
   row("  of which the Worker's track report", worker.track),
   row("  of which the Worker's simulation", worker.simulation),
   row("non-track what-if (roughness): Run → charts", roughness),
+  row("  the same, seen at the next frame", seen.roughness),
   row("  the same, Contact force tab (3 charts)", roughnessForce),
+  row("  the same, seen at the next frame", seen.roughnessForce),
   row("pad-stiffness change: Run → charts", pad),
+  row("  the same, seen at the next frame", seen.pad),
   row("live slider: headline updates", rates, "/s"),
   row("live slider: longest main-thread task", longest),
   row("sweep of 8 pad stiffnesses on the page", [sweepMs]),

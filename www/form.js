@@ -192,7 +192,10 @@ export function markFields(errors) {
     const input = $(id);
     if (e) input.setAttribute("aria-invalid", "true");
     else input.removeAttribute("aria-invalid");
-    $(`${id}-msg`).textContent = e ? e.message : "";
+    // Written only when it changes: a write, even of the same text, makes the page lay out again.
+    const msg = $(`${id}-msg`);
+    const text = e ? e.message : "";
+    if (msg.textContent !== text) msg.textContent = text;
     if (e) input.closest("details")?.setAttribute("open", "");
   }
   const general = errors.filter((e) => !e.key).map((e) => e.message);

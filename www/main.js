@@ -28,7 +28,7 @@ import { buildComponentMenus, chosen, withPreset, showProvenance } from "./compo
 import { buildRoughnessFile, showSummary } from "./roughfile.js";
 import * as listen from "./listen.js";
 
-window.rollnoise = { state, wasm: W.current, listen, get views() { return page.views; }, get scheduler() { return page.scheduler; }, get runner() { return page.runner; }, jobLog, get animation() { return page.animation; } };
+window.rollnoise = { state, wasm: W.current, listen, showResults, get views() { return page.views; }, get scheduler() { return page.scheduler; }, get runner() { return page.runner; }, jobLog, get animation() { return page.animation; } };
 
 // ---- Edits, presets, reset ----------------------------------------------------------------------
 /** After any edit: validate in place, mark changed fields and stale results, update the URL. */

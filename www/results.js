@@ -104,11 +104,39 @@ const DIFFERENCES = [
   ["lwa_time_db", "lwa_smooth_db", "(c) − (d): roughness over parametric excitation"],
 ];
 
-function table(caption, head, rows) {
-  return el("table", {},
-    el("caption", {}, caption),
-    el("thead", {}, el("tr", {}, ...head.map((h, i) => el("th", { scope: "col", className: i ? "n" : "" }, h)))),
-    el("tbody", {}, ...rows.map((r) => el("tr", {}, el("th", { scope: "row" }, r[0]), ...r.slice(1).map((c) => el("td", { className: "n" }, c))))));
+/** A table to show: its caption, column heads and rows of texts (the first cell of a row heads it). */
+const table = (caption, head, rows) => ({ caption, head, rows });
+
+/** What a table's cells are laid out as: the tables already shown are refilled if theirs is the same. */
+const shapeOf = ({ head, rows }) => `${head.length}:${rows.map((r) => r.length).join(",")}`;
+
+function tableNode(t) {
+  const node = el("table", {},
+    el("caption", {}, t.caption),
+    el("thead", {}, el("tr", {}, ...t.head.map((h, i) => el("th", { scope: "col", className: i ? "n" : "" }, h)))),
+    el("tbody", {}, ...t.rows.map((r) => el("tr", {}, el("th", { scope: "row" }, r[0]), ...r.slice(1).map((c) => el("td", { className: "n" }, c))))));
+  node.dataset.shape = shapeOf(t);
+  return node;
+}
+
+const setText = (node, text) => {
+  if (node.textContent !== text) node.textContent = text;
+};
+
+/**
+ * Show `tables` in `box`. Tables of the same shapes as those shown (a rerun's, as a slider moves)
+ * are refilled cell by cell, writing only the texts that changed; else they are built anew.
+ */
+function showTables(box, tables) {
+  const shown = [...box.children];
+  const same = shown.length === tables.length && shown.every((n, i) => n.tagName === "TABLE" && n.dataset.shape === shapeOf(tables[i]));
+  if (!same) return box.replaceChildren(...tables.map(tableNode));
+  tables.forEach((t, i) => {
+    const node = shown[i];
+    setText(node.caption, t.caption);
+    [...node.tHead.rows[0].cells].forEach((c, j) => setText(c, t.head[j]));
+    [...node.tBodies[0].rows].forEach((row, k) => [...row.cells].forEach((c, j) => setText(c, t.rows[k][j])));
+  });
 }
 
 /** The L_WA tables and the band tables into `box`: this run beside `previous` (the pinned baseline
@@ -151,7 +179,7 @@ export function renderTables(box, current, previous, name = "previous run") {
     const before = bandOf(f, "force_level_third_octave_db");
     bands.push([`${fmt(f)} Hz`, db(c), db(a), db(b), signed(c - a), signed(c - b), db(before), signed(c - before)]);
   });
-  box.replaceChildren(
+  showTables(box, [
     table("A-weighted sound power per wheel, 50 Hz – 5 kHz (dB(A) re 1 pW; per metre: dB(A) re 1 pW/m)", ["model", "this run", name, "Δ"], lw),
     table("Differences between the models (dB)", ["difference", "this run", name, "Δ"], diff),
     table("Contact force band by band, 800–1800 Hz (1/3 octave, dB re 1 N)",
@@ -159,7 +187,7 @@ export function renderTables(box, current, previous, name = "previous run") {
     table("Sound power per wheel band by band, rail and sleepers (1/3 octave, dB re 1 pW)",
       ["band", "(c) rail", "(c) sleepers", "(c) total", "(a) rail", "(a) sleepers", "(a) total", `(c) total, ${name}`, `Δ (c) total vs ${name}`], power),
     table("Pass-by of the train, rail + sleepers (dB(A) re 20 µPa; no wheel radiation)", ["level", "this run", name, "Δ"], passBy),
-  );
+  ]);
 }
 
 // ---- Warnings: caveats that travel with a result (`warnings: [{code, message}]` in the simulation

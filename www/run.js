@@ -15,7 +15,7 @@ import { setStatus, setError, startElapsed, stopElapsed, progressText, PART_LABE
 import { overBudget, clearBudget, holdForBudget } from "./budget.js";
 import { writeUrl, flushUrl } from "./url.js";
 import { appliedPresets } from "./components.js";
-import { importOf, refill } from "./roughfile.js";
+import { imported, importOf, refill } from "./roughfile.js";
 import { renderListen } from "./listen.js";
 
 /**
@@ -161,6 +161,7 @@ function afterRun() {
 
 /** A measured roughness file in use, filled for another speed: fill it again for the form's. */
 function refillImport() {
+  if (!imported.file) return; // no file read: nothing to fill (and no form to read for it)
   const read = readForm();
   if (!read.errors.length) refill(read.params, (p) => F.fillForm(p));
 }
@@ -208,9 +209,12 @@ export function showResults() {
   renderListen();
   $("wheel-provenance").textContent = state.current?.wheel?.provenance ?? "";
   page.animation?.setRun(state.current);
-  const { params } = readForm();
-  markChanged(params);
-  updateStale(checkForm().params ?? null);
+  const read = readForm();
+  markChanged(read.params);
+  // A form that holds the shown run's parameters is valid (they ran): only another one is checked.
+  const shown = state.current?.params;
+  const same = !read.errors.length && shown && P.sameParams(read.params, shown);
+  updateStale(same ? read.params : (checkForm().params ?? null));
   page.scheduler.schedule();
   setStatus(state.status, $("stage").textContent, $("progress").value);
 }

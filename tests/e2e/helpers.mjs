@@ -118,20 +118,27 @@ export async function showTab(page, id) {
 }
 
 /**
- * Change field `selector` to `value`, press Run, and time it to every visible chart drawn (ms), timed
- * in the page (the end is seen at the first animation frame after it, not at a driver's poll); then
- * wait until the page has settled. For the benchmarks (scripts/bench-page*.mjs), not a check.
+ * Change field `selector` to `value`, press Run, and time it in the page (ms): `drawn`, to the end of
+ * the last chart's drawing (or the run's end, if no chart changed), which the browser then paints
+ * in the same frame; and `seen`, to the first animation frame after which every visible chart is
+ * drawn (up to a frame later: a frame's callbacks run in the order they were asked for, so the
+ * frame that draws the charts has already run the poll). Then wait until the page has settled. For
+ * the benchmarks (scripts/bench-page*.mjs), not a check.
  */
 export async function timeWhatIf(page, selector, value) {
   await page.fill(selector, String(value));
   const ms = await page.evaluate(async () => {
     const r = window.rollnoise;
     const frame = () => new Promise((resolve) => requestAnimationFrame(resolve));
+    const draws = r.state.drawLog.length;
     const t0 = performance.now();
     document.getElementById("run").click();
     if (r.state.job === null) throw new Error(`the run did not start: ${document.getElementById("stage").textContent}`);
+    const job = r.jobLog.at(-1);
     while (!(r.state.job === null && r.scheduler.idle)) await frame();
-    return performance.now() - t0;
+    const seen = performance.now() - t0;
+    const drawn = Math.max(job.end, ...r.state.drawLog.slice(draws).map((d) => d.at)) - t0;
+    return { drawn, seen };
   });
   await settled(page);
   return ms;

@@ -175,6 +175,10 @@ test("CSV and PNG downloads", async () => {
 
 test("a what-if edit marks results stale, reuses the track, and shows ΔL_WA against the previous run", async () => {
   const before = await page.evaluate(() => window.rollnoise.state.current.simulation.lwa_time_db);
+  const tablesBefore = await page.evaluate(() => {
+    window.shownTable = document.querySelector("#sound-tables table");
+    return document.getElementById("sound-tables").innerHTML;
+  });
   await page.fill("#f-roughness-offset_db", "-7");
   await page.waitForFunction(() => document.body.dataset.stale === "true");
   assert.equal(await page.getAttribute("#field-f-roughness-offset_db", "class"), "field number changed");
@@ -201,6 +205,19 @@ test("a what-if edit marks results stale, reuses the track, and shows ΔL_WA aga
   assert.equal(r.delta, `${sign(r.now[0] - r.prev[0])} / ${sign(r.now[1] - r.prev[1])} dB`);
   assert.equal(r.stale, "false");
   assert.equal(r.hasReference, true, "the previous run is drawn faintly");
+  // The rerun's tables were refilled in place (the same elements), changed texts only, and they
+  // read exactly as tables built anew from the same runs.
+  const tables = await page.evaluate(() => {
+    const box = document.getElementById("sound-tables");
+    const refilled = box.innerHTML;
+    const kept = box.querySelector("table") === window.shownTable;
+    box.replaceChildren();
+    window.rollnoise.showResults();
+    return { refilled, kept, fresh: box.innerHTML };
+  });
+  assert.equal(tables.kept, true, "the tables are the ones shown before the rerun");
+  assert.notEqual(tables.refilled, tablesBefore, "the rerun changed the tables");
+  assert.equal(tables.refilled, tables.fresh, "refilled tables = tables built anew");
 
   // Hide the reference: the charts are drawn again without it.
   await showTab(page, "force");
