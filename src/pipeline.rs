@@ -13,6 +13,8 @@
 
 mod keys;
 
+pub use keys::{Sequences, SpectrumForm, WithSpectra};
+
 use crate::error::Error;
 use crate::frequency_domain::{frequency_domain, ContactResponse};
 use crate::json::{Level, Levels};

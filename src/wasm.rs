@@ -38,6 +38,30 @@ fn to_js<T: serde::Serialize>(value: &T) -> Result<JsValue, JsError> {
     value.serialize(&serde_wasm_bindgen::Serializer::json_compatible()).map_err(|e| JsError::new(&e.to_string()))
 }
 
+/// A simulation report's spectra as Float64Arrays (`SpectrumForm`): the page's reports. A spectrum
+/// of 2049 numbers then crosses into JS in one copy, not as 2049 values set one by one, and goes to
+/// the page (structured clone) as one block; everything else is as in the JSON form. (About 3 ms
+/// of a rerun in wasm, and as much again for the clone, both ways.)
+struct TypedArrays;
+
+impl crate::pipeline::SpectrumForm for TypedArrays {
+    fn entry<M: serde::ser::SerializeMap>(map: &mut M, key: &str, spectrum: &[f64]) -> Result<(), M::Error> {
+        /// A JS value that serde-wasm-bindgen's serializer passes through as it is.
+        struct Preserved(JsValue);
+        impl serde::Serialize for Preserved {
+            fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+                serde_wasm_bindgen::preserve::serialize(&self.0, s)
+            }
+        }
+        map.serialize_entry(key, &Preserved(js_sys::Float64Array::from(spectrum).into()))
+    }
+}
+
+/// `report` for the page: the JSON form, its spectra as Float64Arrays ([`TypedArrays`]).
+fn report_for_js<'a>(report: &'a crate::pipeline::SimulationReport) -> crate::pipeline::WithSpectra<'a, TypedArrays> {
+    crate::pipeline::WithSpectra(report, std::marker::PhantomData)
+}
+
 /// `target[key] = value` on a JS object.
 fn set(target: &JsValue, key: &str, value: &JsValue) -> Result<(), JsError> {
     js_sys::Reflect::set(target, &JsValue::from_str(key), value)
@@ -523,7 +547,8 @@ pub mod js {
             Ok(to_js(&WithTimings { report: &report, timings_s: &timings })?)
         }
 
-        /// Run the rolling simulation (see `pipeline::SimulationReport`, with `timings_s`);
+        /// Run the rolling simulation (see `pipeline::SimulationReport`, with `timings_s`; its
+        /// spectra, the arrays on `frequency_hz`, as Float64Arrays: `TypedArrays`);
         /// `progress(stage, fraction)` (a function, or null). Beside the report's keys, `listening`:
         /// the run's sound as signals to play (`listening_to_js`; not part of the report, the page
         /// keeps it out of exports), unless `listening` is false (undefined or null: true); then
@@ -539,7 +564,7 @@ pub mod js {
             *last = None;
             let (report, timings, history) = simulate_with_history(&p, &mut ws, &mut progress_fn(progress.as_ref()))
                 .map_err(|e| JsError::new(&e.to_string()))?;
-            let out = to_js(&WithTimings { report: &report, timings_s: &timings })?;
+            let out = to_js(&WithTimings { report: &report_for_js(&report), timings_s: &timings })?;
             if with_listening {
                 let signals = listening::from_workspace(&p, &ws, &report, &history);
                 set(&out, "listening", &listening_to_js(&signals)?)?;

@@ -763,6 +763,41 @@ fn a_kernel_built_in_parts_gives_the_same_simulation() {
     assert!(ws.kernel_request(p).unwrap().is_null(), "the kernel is cached after the run");
 }
 
+/// The page's simulation report (`simulate`) is the command line's JSON report, key by key, with
+/// its spectra (the arrays on `frequency_hz`) as Float64Arrays of the same numbers; written with
+/// the page's export replacer (www/io.js exportText) it is that JSON again.
+#[wasm_bindgen_test]
+fn the_page_report_is_the_json_report_with_its_spectra_as_float64_arrays() {
+    let mut p = rollnoise::params::Params::default();
+    p.simulation.duration_s = 0.05;
+    p.simulation.run_in_bays = 12;
+    let mut native_ws = rollnoise::workspace::Workspace::new();
+    let (native, _) = rollnoise::pipeline::simulate(&p, &mut native_ws, &mut |_, _| true).unwrap();
+    let want = js_sys::JSON::parse(&serde_json::to_string(&native).unwrap()).unwrap();
+    let js_params = js_sys::JSON::parse(&serde_json::to_string(&p).unwrap()).unwrap();
+    let page = Workspace::new().simulate(js_params, JsValue::NULL, JsValue::FALSE).map_err(error_message).unwrap();
+    let plain = js_sys::Function::new_with_args("k, v", "return v instanceof Float64Array ? Array.from(v) : v");
+    let text = |v: &JsValue| String::from(js_sys::JSON::stringify_with_replacer(v, &plain).unwrap());
+    let keys = js_sys::Object::keys(want.unchecked_ref::<js_sys::Object>());
+    let page_keys = js_sys::Object::keys(page.unchecked_ref::<js_sys::Object>());
+    assert_eq!(page_keys.length(), keys.length() + 1, "the report's keys and timings_s");
+    let mut typed = Vec::new();
+    for k in keys.iter() {
+        let k = k.as_string().unwrap();
+        let (w, g) = (get(&want, &k), get(&page, &k));
+        assert_eq!(text(&g), text(&w), "{k}");
+        if let Some(t) = g.dyn_ref::<js_sys::Float64Array>() {
+            assert_eq!(t.length() as usize, native.frequency_hz.len(), "{k}: a typed array that is no spectrum");
+            typed.push(k);
+        } else {
+            let spectrum =
+                js_sys::Array::is_array(&w) && js_sys::Array::from(&w).length() as usize == native.frequency_hz.len();
+            assert!(!spectrum, "{k}: a spectrum that is not a Float64Array");
+        }
+    }
+    assert!(typed.len() >= 20 && typed.contains(&"frequency_hz".to_string()), "{typed:?}");
+}
+
 /// A run without its listening signals (`simulate(params, progress, false)`: the page's, which get
 /// them afterwards from `listening(params)`, and a sweep's) gives the same report, without
 /// `listening`; `listening(params)` then gives the signals `simulate` would have given, and refuses
@@ -823,9 +858,11 @@ mod garbage {
         js_sys::Reflect::set(obj, &JsValue::from_str(k), &v).unwrap();
     }
 
-    /// A deep copy (through JSON, as a file would be).
+    /// A deep copy (through JSON, as a file would be: Float64Arrays as arrays, as the page's export
+    /// writes them, www/io.js exportText).
     fn copy(v: &JsValue) -> JsValue {
-        js_sys::JSON::parse(&js_sys::JSON::stringify(v).unwrap().as_string().unwrap()).unwrap()
+        let plain = js_sys::Function::new_with_args("k, v", "return v instanceof Float64Array ? Array.from(v) : v");
+        js_sys::JSON::parse(&js_sys::JSON::stringify_with_replacer(v, &plain).unwrap().as_string().unwrap()).unwrap()
     }
 
     fn f(x: f64) -> JsValue {

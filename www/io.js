@@ -34,11 +34,18 @@ export const exportDocument = (c, date = new Date()) => ({
   roughness_import: c.roughness_import ?? null,
 });
 
+/**
+ * The JSON text of export document `doc`. A simulation report from the Worker holds its spectra as
+ * Float64Arrays (src/wasm.rs TypedArrays), which are written as the arrays of numbers that the
+ * command line's JSON holds (JSON.stringify alone would write each as an object of indices).
+ */
+export const exportText = (doc) => JSON.stringify(doc, (_key, v) => (v instanceof Float64Array ? Array.from(v) : v));
+
 /** Download the current run as rollnoise-run.json. */
 export function exportRun() {
   const c = state.current;
   if (!c) return;
-  download("rollnoise-run.json", new Blob([JSON.stringify(exportDocument(c))], { type: "application/json" }));
+  download("rollnoise-run.json", new Blob([exportText(exportDocument(c))], { type: "application/json" }));
 }
 
 /** Why a file of `size` bytes named `name` is not read, or null. */

@@ -181,6 +181,13 @@ async function main() {
   const fromUrl = readUrl();
   F.fillForm(fromUrl.params ?? state.defaults);
   page.sweep?.refresh();
+  // Run (the form's default button, so Enter in a field clicks it too) runs at its click, and the
+  // click's default, the form's submission, is not made: Chromium collects every field of a form
+  // it submits (about 3 ms here) before the submit event. A submission by other means still runs.
+  $("run").addEventListener("click", (event) => {
+    event.preventDefault();
+    run();
+  });
   $("params").addEventListener("submit", (event) => {
     event.preventDefault();
     run();

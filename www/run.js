@@ -79,8 +79,9 @@ export async function run({ live = false } = {}) {
   const t0 = performance.now();
   beginRun(params, parts);
   // The Worker gets the run first; the page's own updates are made while it computes.
+  const progress = showProgress();
   const running = page.runner.run(params, parts, {
-    onProgress: (m) => setStatus("running", progressText(m), m.fraction),
+    onProgress: progress.show,
     onPart: (part, report) => {
       state.pending[part] = report;
       // The track part may come after the simulation (when a helper Worker computed it).
@@ -101,10 +102,34 @@ export async function run({ live = false } = {}) {
     state.listeningPending = false;
     failRun(e);
   } finally {
+    progress.stop();
     stopElapsed();
     flushUrl(); // the URL is the run's (a live run's write may have waited)
     afterRun();
   }
+}
+
+/**
+ * A run's progress messages ({part, stage, fraction}) shown at most once per animation frame, the
+ * latest of them: a short rerun sends one every few milliseconds, and each shown is a style, layout
+ * and paint of the status line. `stop()` at the run's end drops one not yet shown.
+ */
+function showProgress() {
+  let latest = null;
+  let frame = 0;
+  return {
+    show(m) {
+      latest = m;
+      frame ||= requestAnimationFrame(() => {
+        frame = 0;
+        setStatus("running", progressText(latest), latest.fraction);
+      });
+    },
+    stop() {
+      cancelAnimationFrame(frame);
+      frame = 0;
+    },
+  };
 }
 
 // ---- The run's signals to listen to, which the Worker sends after the run -----------------------

@@ -8,11 +8,13 @@ import { $ } from "./dom.js";
 /** Set state.status and show it: `stage` text, progress `fraction` (0 … 1, null: indeterminate). */
 export function setStatus(status, stage = "", fraction = null) {
   state.status = status;
-  document.body.dataset.status = status;
+  // Written only when they change: the status is on <body>, which the page's CSS selects on, and
+  // a run's progress comes many times a second.
+  if (document.body.dataset.status !== status) document.body.dataset.status = status;
   const bar = $("progress");
   if (fraction === null) bar.removeAttribute("value");
-  else bar.value = fraction;
-  $("stage").textContent = stage;
+  else if (bar.value !== fraction) bar.value = fraction;
+  if ($("stage").textContent !== stage) $("stage").textContent = stage;
   const busy = !!state.job;
   $("run").disabled = busy || status === "loading";
   $("run").setAttribute("aria-busy", String(busy));

@@ -183,14 +183,43 @@ impl Serialize for FieldValue<'_> {
     }
 }
 
-impl Serialize for SimulationReport {
+/// How the report's spectra are written: its PSDs and the other arrays on `frequency_hz` (the
+/// shared `frequency_hz`, `roughness_psd_m2_per_hz`, `esd1_mean_m3_per_n2`,
+/// `sleeper_displacement_mean_m2_per_n2`, `sleeper_radiation_efficiency`).
+pub trait SpectrumForm {
+    /// Write `spectrum` under `key`.
+    ///
+    /// # Errors
+    /// The serializer's.
+    fn entry<M: SerializeMap>(map: &mut M, key: &str, spectrum: &[f64]) -> Result<(), M::Error>;
+}
+
+/// Spectra as sequences of numbers: the JSON form (`impl Serialize for SimulationReport`).
+pub struct Sequences;
+
+impl SpectrumForm for Sequences {
+    fn entry<M: SerializeMap>(map: &mut M, key: &str, spectrum: &[f64]) -> Result<(), M::Error> {
+        map.serialize_entry(key, spectrum)
+    }
+}
+
+/// The report in its one key order, its spectra written as `F` says (the page's reports take them
+/// as typed arrays, src/wasm.rs), everything else as in the JSON form.
+pub struct WithSpectra<'a, F>(pub &'a SimulationReport, pub std::marker::PhantomData<F>);
+
+impl<F: SpectrumForm> Serialize for WithSpectra<'_, F> {
     fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let r = self.0;
         let entries = entries();
         let mut map = s.serialize_map(Some(entries.len()))?;
         for (key, entry) in &entries {
             match *entry {
-                Entry::Shared(k) => self.serialize_shared(k, &mut map)?,
-                Entry::Of(f, m) => match self.mechanisms[m].get(f) {
+                Entry::Shared(k) => match r.shared_spectrum(k) {
+                    Some(v) => F::entry(&mut map, k, v)?,
+                    None => r.serialize_shared(k, &mut map)?,
+                },
+                Entry::Of(f, m) => match r.mechanisms[m].get(f) {
+                    Some(FieldValue::Spectrum(v)) => F::entry(&mut map, key, v)?,
                     Some(v) => map.serialize_entry(key, &v)?,
                     None => return Err(ser::Error::custom(format!("{key}: mechanism {} has no value", m.key()))),
                 },
@@ -200,16 +229,27 @@ impl Serialize for SimulationReport {
     }
 }
 
+impl Serialize for SimulationReport {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        WithSpectra::<Sequences>(self, std::marker::PhantomData).serialize(s)
+    }
+}
+
 impl SimulationReport {
+    /// The shared arrays on `frequency_hz`, by key.
+    fn shared_spectrum(&self, key: &str) -> Option<&[f64]> {
+        Some(match key {
+            "frequency_hz" => &self.frequency_hz,
+            "roughness_psd_m2_per_hz" => &self.roughness_psd_m2_per_hz,
+            "esd1_mean_m3_per_n2" => &self.esd1_mean_m3_per_n2,
+            "sleeper_displacement_mean_m2_per_n2" => &self.sleeper_displacement_mean_m2_per_n2,
+            "sleeper_radiation_efficiency" => &self.sleeper_radiation_efficiency,
+            _ => return None,
+        })
+    }
+
     fn serialize_shared<M: SerializeMap>(&self, key: &'static str, map: &mut M) -> Result<(), M::Error> {
         match key {
-            "frequency_hz" => map.serialize_entry(key, &self.frequency_hz),
-            "roughness_psd_m2_per_hz" => map.serialize_entry(key, &self.roughness_psd_m2_per_hz),
-            "esd1_mean_m3_per_n2" => map.serialize_entry(key, &self.esd1_mean_m3_per_n2),
-            "sleeper_displacement_mean_m2_per_n2" => {
-                map.serialize_entry(key, &self.sleeper_displacement_mean_m2_per_n2)
-            }
-            "sleeper_radiation_efficiency" => map.serialize_entry(key, &self.sleeper_radiation_efficiency),
             "tsi_limit_80_kmh_db" => map.serialize_entry(key, &self.tsi_limit_80_kmh_db),
             "tsi_limit_250_kmh_db" => map.serialize_entry(key, &self.tsi_limit_250_kmh_db),
             "third_octave_hz" => map.serialize_entry(key, &self.third_octave_hz),
