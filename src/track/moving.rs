@@ -475,29 +475,38 @@ impl MovingIrfTable {
 
     fn compute_tail_fraction(&self, contact_compliance_m_per_n: f64) -> f64 {
         let dt = self.key.time_step_s;
+        let lags = self.weights.iter().map(Vec::len).max().unwrap_or(0);
+        // The phases e^{−i2πf mΔt} of a frequency, by the recurrence, once for all positions.
+        let mut phases = vec![C::new(0.0, 0.0); lags];
         let mut worst = 0.0f64;
         for band in -17..=7 {
             let centre = 1000.0 * 10f64.powf(band as f64 / 10.0);
             let freqs: Vec<f64> = (0..8).map(|i| centre * 10f64.powf((i as f64 + 0.5) / 80.0 - 0.05)).collect();
-            for w in &self.weights {
-                let start = 3 * w.len() / 4;
-                let (mut num, mut den) = (0.0, 0.0);
-                for &f in &freqs {
-                    let step = C::from_polar(1.0, -2.0 * PI * f * dt);
-                    let (mut head, mut tail) = (C::new(0.0, 0.0), C::new(0.0, 0.0));
-                    let mut ph = C::new(1.0, 0.0);
-                    for (m, &x) in w.iter().enumerate() {
-                        if m < start {
-                            head += x * ph;
-                        } else {
-                            tail += x * ph;
-                        }
-                        ph *= step;
-                    }
-                    num += tail.norm_sqr();
-                    den += (head + tail + contact_compliance_m_per_n).norm_sqr();
+            // Per position, the band's sums over its frequencies, in frequency order.
+            let mut num = vec![0.0f64; self.weights.len()];
+            let mut den = vec![0.0f64; self.weights.len()];
+            for &f in &freqs {
+                let step = C::from_polar(1.0, -2.0 * PI * f * dt);
+                let mut ph = C::new(1.0, 0.0);
+                for p in phases.iter_mut() {
+                    *p = ph;
+                    ph *= step;
                 }
-                worst = worst.max((num / den.max(1e-300)).sqrt());
+                for (q, w) in self.weights.iter().enumerate() {
+                    let start = 3 * w.len() / 4;
+                    let (mut head, mut tail) = (C::new(0.0, 0.0), C::new(0.0, 0.0));
+                    for (&x, &ph) in w[..start].iter().zip(&phases) {
+                        head += x * ph;
+                    }
+                    for (&x, &ph) in w[start..].iter().zip(&phases[start..]) {
+                        tail += x * ph;
+                    }
+                    num[q] += tail.norm_sqr();
+                    den[q] += (head + tail + contact_compliance_m_per_n).norm_sqr();
+                }
+            }
+            for (n, d) in num.iter().zip(&den) {
+                worst = worst.max((n / d.max(1e-300)).sqrt());
             }
         }
         worst

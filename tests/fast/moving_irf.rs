@@ -397,3 +397,48 @@ fn the_receptance_on_an_fft_grid_is_kept_for_its_grid_only() {
     let got = first[3][k];
     assert!((got - want).norm() <= 1e-9 * want.norm(), "bin {k}: {got} against {want}");
 }
+
+/// The tail fraction (docs/theory.md §8.3) is, to the bit, the sum written out: for each band's 8
+/// frequencies and each tabulated position, the weights times the phases `e^{−i2πf mΔt}` (by the
+/// same recurrence), split at 3M/4, for Table 1 and soft pads and two contact compliances.
+#[test]
+fn the_tail_fraction_is_the_sum_written_out() {
+    use num_complex::Complex64 as C;
+    let brute = |t: &MovingIrfTable, c_h: f64| -> f64 {
+        let dt = t.key.time_step_s;
+        let mut worst = 0.0f64;
+        for band in -17..=7 {
+            let centre = 1000.0 * 10f64.powf(band as f64 / 10.0);
+            for w in &t.weights {
+                let start = 3 * w.len() / 4;
+                let (mut num, mut den) = (0.0, 0.0);
+                for i in 0..8 {
+                    let f = centre * 10f64.powf((i as f64 + 0.5) / 80.0 - 0.05);
+                    let step = C::from_polar(1.0, -2.0 * std::f64::consts::PI * f * dt);
+                    let (mut head, mut tail, mut ph) = (C::new(0.0, 0.0), C::new(0.0, 0.0), C::new(1.0, 0.0));
+                    for (m, &x) in w.iter().enumerate() {
+                        if m < start {
+                            head += x * ph;
+                        } else {
+                            tail += x * ph;
+                        }
+                        ph *= step;
+                    }
+                    num += tail.norm_sqr();
+                    den += (head + tail + c_h).norm_sqr();
+                }
+                worst = worst.max((num / den.max(1e-300)).sqrt());
+            }
+        }
+        worst
+    };
+    for pad in [1e9, 1e8] {
+        let mut p = Params::default();
+        p.support.pad_stiffness_n_m = pad;
+        let t = build(&short_key(&p));
+        for c_h in [0.0, 1e-9] {
+            let (got, want) = (t.tail_fraction(c_h), brute(&t, c_h));
+            assert!(want > 0.0 && got.to_bits() == want.to_bits(), "pads {pad}, c_H {c_h}: {got} against {want}");
+        }
+    }
+}
