@@ -162,6 +162,10 @@ if (existsSync(cli)) {
     totals.push(out.timings_s.total * 1000);
   }
   lines.push(row("native CLI: default simulate, cold (kernels, ESD1, loop)", totals));
+  // The browser/native ratio of a run: the page's first run (its start to its end and its charts)
+  // over the CLI's cold default simulate, medians. The page's run also computes the track report
+  // (on a helper Worker, beside the simulation) and draws; the CLI's does neither.
+  lines.push(`page first run / CLI simulate                ${(median(firstRun) / median(totals)).toFixed(2).padStart(8)}`);
   const t = Date.now();
   execFileSync(cli, ["sweep", "--set-range", "support.pad_stiffness_n_m=1e8:2e9:8"], { maxBuffer: 1 << 28 });
   const cliSweep = Date.now() - t;
