@@ -115,6 +115,25 @@ export const kernelPart = (rid, key, start, end) => ({ type: "kernel-part", rid,
 export const kernelPartDone = (rid, part, message = null) => ({ type: "kernel-part-done", rid, part, message });
 export const trackReport = (rid, id, key, parts, stationary, params, grid) => ({ type: "track-report", rid, id, key, parts, stationary, params, grid });
 export const stationaryPart = (rid, key, start, end) => ({ type: "stationary-part", rid, key, start, end });
+/**
+ * Units `0 … n − 1` handed out to `k` Workers as they ask (www/worker.js shareUnits): Worker i starts
+ * on the i-th of the even shares and gets its units in order; when its share is used up it gets the
+ * last unit not yet handed out of the share with the most left. `take(i)` gives the unit, or null
+ * when every unit is out. `workers` is the number of shares (at most n).
+ */
+export function unitQueue(n, k) {
+  const runs = evenShares(n, k).map(([next, end]) => ({ next, end }));
+  const left = (r) => r.end - r.next;
+  return {
+    workers: runs.length,
+    take(i) {
+      if (left(runs[i]) > 0) return runs[i].next++;
+      const most = runs.reduce((a, r) => (left(r) > left(a) ? r : a), runs[i]);
+      return left(most) > 0 ? --most.end : null;
+    },
+  };
+}
+
 /** `0 … n − 1` cut into `k` contiguous [start, end) shares of nearly equal length, none empty. */
 export function evenShares(n, k) {
   const m = Math.max(1, Math.min(k, n));

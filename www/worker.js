@@ -70,31 +70,26 @@ function dropHelper(helper) {
 
 /**
  * If this Worker has helpers and the run needs a new moving kernel, build it in parts: its units of
- * work (frequency blocks, then blocks of its lag-0 tail) split evenly over the helpers and this
- * Worker (src/track/moving.rs KernelUnits, build_part, from_parts; the table put together is
- * bit-identical to one built here whole). A helper that has not answered when this Worker's share
- * and a grace period are over is not waited for (its part is computed here) and not asked again.
- * Then the stationary kernel likewise, in parts over its frequencies. Returns null if the kernel
- * was not built in parts, else {workers (that built it), key, parts, helper (one that answered),
- * stationary ({key, parts} or null)}.
+ * work (frequency blocks, then blocks of its lag-0 tail) shared out over the helpers and this
+ * Worker as they go (shareUnits; src/track/moving.rs KernelUnits, build_part, from_parts: the table
+ * put together is bit-identical to one built here whole). Then the stationary kernel, in parts over
+ * its frequencies split evenly. A helper that has not answered when this Worker's work and a grace
+ * period are over is not waited for (its part is computed here) and not asked again. Returns null if
+ * the kernel was not built in parts, else {workers (that built it), key, parts, helper (one that
+ * answered), stationary ({key, parts} or null)}.
  */
 async function buildKernelInParts(params, report) {
   if (!helpers.length) return null;
   const request = workspace.kernelRequest(params);
   if (!request) return null;
-  const ranges = msg.evenShares(request.units, helpers.length + 1);
-  const working = helpers.slice(0, ranges.length - 1);
-  const asked = ranges.slice(1).map(([a, b], i) => askHelper(working[i], (rid) => msg.kernelPart(rid, request.key, a, b)));
-  const t = performance.now();
+  const working = helpers.slice(0, Math.max(0, request.units - 1));
   const stage = "moving impulse response (in parts)";
   report(stage, 0);
-  const parts = [movingKernelPart(request.key, ranges[0][0], ranges[0][1], (_s, f) => report(stage, 0.8 * f))];
+  const moving = await shareUnits(request.key, request.units, working, (f) => report(stage, 0.8 * f));
   report(stage, 0.8);
-  const grace = Math.max(2000, 3 * (performance.now() - t));
-  const moving = await collectParts(asked, working, grace, (i) => movingKernelPart(request.key, ranges[i + 1][0], ranges[i + 1][1], null));
-  parts.push(...moving.parts);
-  workspace.offerMovingKernel(request.key, parts);
-  const kernel = { workers: ranges.length, key: request.key, parts, helper: moving.answered, stationary: null };
+  const grace = moving.grace;
+  workspace.offerMovingKernel(request.key, moving.parts);
+  const kernel = { workers: moving.workers, key: request.key, parts: moving.parts, helper: moving.answered, stationary: null };
   // Then its stationary kernel, split over its frequencies among the helpers still here
   // (src/track/moving.rs build_stationary_part; bit-identical to one built whole).
   const srequest = workspace.stationaryRequest(params);
@@ -112,6 +107,86 @@ async function buildKernelInParts(params, report) {
   // The helper for the track report: one that answered and is still asked.
   if (!helpers.includes(kernel.helper)) kernel.helper = null;
   return kernel;
+}
+
+/** A promise that settles in a task of its own, after the messages already here (the helpers' replies). */
+const nextTask = () =>
+  new Promise((resolve) => {
+    const channel = new MessageChannel();
+    channel.port1.onmessage = () => {
+      channel.port1.close();
+      resolve();
+    };
+    channel.port2.postMessage(null);
+  });
+
+/**
+ * The moving kernel's units of work 0 … n − 1 built one unit a call by this Worker and the helpers
+ * `working`. Each starts on an even, contiguous share of its own and builds it in order (the wasm
+ * carries the phase recurrences on from one unit to the next, so a share costs what one part of it
+ * would). One that runs out takes the last unit not yet begun of the share with the most left: the
+ * two cores are shared with the page and the browser, and in five pad changes on two Workers the
+ * even shares took 385/475, 361/389, 276/467, 365/337 and 301/249 ms. A helper has two units asked
+ * of it at a time, so that it never waits for this Worker, which reads replies only between its own
+ * units. A unit a helper fails is built here and the helper is not asked again. At the end, a
+ * helper that has not answered within the grace period (three times this Worker's own building, at
+ * least 2 s) is dropped and its units are built here. `onProgress(fraction)` as units come in.
+ * Returns {parts (in any order), answered (the first helper that gave a part), workers, grace}.
+ */
+async function shareUnits(key, n, working, onProgress) {
+  const queue = msg.unitQueue(n, working.length + 1);
+  const take = (i) => queue.take(i); // Worker i: 0 is this one, i ≥ 1 the helper working[i − 1]
+  const parts = [];
+  const here = []; // units a helper failed or did not answer: built here
+  const pending = []; // {helper, unit, reply}
+  const stopped = new Set();
+  let answered = null;
+  const got = () => onProgress(parts.length / n);
+  const feed = (i) => {
+    const helper = working[i - 1];
+    while (!stopped.has(helper) && pending.filter((p) => p.helper === helper).length < 2) {
+      const unit = take(i);
+      if (unit === null) return;
+      const entry = { helper, unit };
+      entry.reply = askHelper(helper, (rid) => msg.kernelPart(rid, key, unit, unit + 1)).then((reply) => {
+        if (!pending.includes(entry)) return; // given up on (late): built here already
+        pending.splice(pending.indexOf(entry), 1);
+        if (reply?.part instanceof Float64Array) {
+          parts.push(reply.part);
+          answered ??= helper;
+          got();
+          feed(i);
+        } else {
+          stopped.add(helper);
+          here.push(unit);
+        }
+      });
+      pending.push(entry);
+    }
+  };
+  for (let i = 1; i < queue.workers; i++) feed(i);
+  const t = performance.now();
+  for (let unit = here.pop() ?? take(0); unit !== null && unit !== undefined; unit = here.pop() ?? take(0)) {
+    parts.push(movingKernelPart(key, unit, unit + 1, null));
+    got();
+    await nextTask();
+  }
+  const grace = Math.max(2000, 3 * (performance.now() - t));
+  while (pending.length) {
+    const first = pending[0];
+    if ((await within(first.reply, grace)) !== "late") continue;
+    dropHelper(first.helper);
+    stopped.add(first.helper);
+    for (const p of pending.filter((x) => x.helper === first.helper)) {
+      pending.splice(pending.indexOf(p), 1);
+      here.push(p.unit);
+    }
+  }
+  for (const unit of here.splice(0)) {
+    parts.push(movingKernelPart(key, unit, unit + 1, null));
+    got();
+  }
+  return { parts, answered, workers: queue.workers, grace };
 }
 
 /**

@@ -878,12 +878,20 @@ fn accumulate_blocks(
         let (r, i) = phase_steps(neg + 1, -1.0);
         (r[1..].to_vec(), i[1..].to_vec())
     };
-    let (mut ph_re, mut ph_im) = (vec![1.0f64; span], vec![0.0f64; span]);
-    let (mut nph_re, mut nph_im) = (vec![1.0f64; neg], vec![0.0f64; neg]);
-    for _ in 0..begin {
-        advance(&mut ph_re, &mut ph_im, &step_re, &step_im);
-        advance(&mut nph_re, &mut nph_im, &nstep_re, &nstep_im);
-    }
+    // Where the last frequency blocks built on this thread ended, if this part carries on there
+    // (the page's Workers build the units of their share one call at a time); else from 0.
+    let [mut ph_re, mut ph_im, mut nph_re, mut nph_im] = match PHASES.take() {
+        Some(c) if c.next == begin && c.key == *key => c.phases,
+        _ => {
+            let (mut ph_re, mut ph_im) = (vec![1.0f64; span], vec![0.0f64; span]);
+            let (mut nph_re, mut nph_im) = (vec![1.0f64; neg], vec![0.0f64; neg]);
+            for _ in 0..begin {
+                advance(&mut ph_re, &mut ph_im, &step_re, &step_im);
+                advance(&mut nph_re, &mut nph_im, &nstep_re, &nstep_im);
+            }
+            [ph_re, ph_im, nph_re, nph_im]
+        }
+    };
     let mut free = vec![C::new(0.0, 0.0); lags + neg];
     // −K_s × partial-wave coefficients of the receiver at each step position, per wave p, and the
     // same times e^{i2πf jΔt} along the receiver steps j.
@@ -958,7 +966,24 @@ fn accumulate_blocks(
         }
         out.push(sums);
     }
+    PHASES.set(Some(PhaseCursor { key: key.clone(), next: end, phases: [ph_re, ph_im, nph_re, nph_im] }));
     Ok(out)
+}
+
+/// The phases of [`accumulate_blocks`] (`e^{iωjΔt}` and `e^{−iωkΔt}`, real and imaginary parts) at
+/// the frequency index `next` of `key`'s grid, where the last blocks built on a thread ended.
+struct PhaseCursor {
+    key: MovingIrfKey,
+    next: usize,
+    phases: [Vec<f64>; 4],
+}
+
+thread_local! {
+    /// A part that begins where the last one built on this thread ended carries on from its phases
+    /// instead of running the recurrences through every frequency before it again (for the last
+    /// unit of Table 1's kernel about 1600 steps of 1900 complex products). They are the numbers the
+    /// recurrence gives from 0, so the table is the same bits.
+    static PHASES: std::cell::RefCell<Option<PhaseCursor>> = const { std::cell::RefCell::new(None) };
 }
 
 // The per-frequency and per-position pieces of `accumulate_blocks` are functions of their own

@@ -212,6 +212,29 @@ fn a_kernel_built_in_parts_is_the_kernel_built_whole() {
         assert_eq!(assembled.noncausal_energy_fraction, whole.noncausal_energy_fraction);
         assert_eq!(assembled.max_floquet_samples, whole.max_floquet_samples);
     }
+    // One unit a call, as the page's Workers build their shares: in order (each call carries on
+    // from the phases where the one before ended), backwards (each starts the recurrences anew),
+    // and in order with another key's part in between (whose phases must not be taken).
+    let mut other_key = key.clone();
+    other_key.lags += 2;
+    for order in ["up", "down", "up, another key between"] {
+        let mut list: Vec<usize> = (0..n).collect();
+        if order == "down" {
+            list.reverse();
+        }
+        let parts: Vec<KernelPart> = list
+            .iter()
+            .map(|&u| {
+                if order.contains("another") && u == 5 {
+                    MovingIrfTable::build_part(&other_key, 5..6, &mut |_| true).unwrap();
+                }
+                MovingIrfTable::build_part(&key, u..u + 1, &mut |_| true).unwrap()
+            })
+            .collect();
+        let assembled = MovingIrfTable::from_parts(&key, parts).unwrap();
+        assert_eq!(assembled.weights, whole.weights, "one unit a call, {order}");
+        assert_eq!(assembled.lag0_tail, whole.lag0_tail, "one unit a call, {order}");
+    }
     let half = MovingIrfTable::build_part(&key, 0..n / 2, &mut |_| true).unwrap();
     assert!(MovingIrfTable::from_parts(&key, vec![half.clone()]).is_err(), "half the units");
     assert!(MovingIrfTable::from_parts(&key, vec![half.clone(), half.clone()]).is_err(), "twice the same half");

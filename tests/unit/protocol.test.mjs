@@ -84,3 +84,22 @@ test("messageOf: an Error's message, anything else as text", () => {
   assert.equal(msg.messageOf(undefined), "undefined");
   assert.equal(msg.messageOf(null), "null");
 });
+
+test("the unit queue hands out every unit once: each Worker its share in order, then the others' last units", () => {
+  for (const [n, k] of [[16, 2], [16, 3], [16, 4], [5, 8], [1, 2]]) {
+    const q = msg.unitQueue(n, k);
+    assert.equal(q.workers, Math.min(k, n));
+    const given = [];
+    // Worker 0 takes everything it can, the others one each in turn: all units once.
+    for (let u; (u = q.take(0)) !== null; ) given.push(u);
+    for (let i = 1; i < q.workers; i++) assert.equal(q.take(i), null, `${n}/${k}: nothing left for ${i}`);
+    assert.deepEqual([...given].sort((a, b) => a - b), Array.from({ length: n }, (_, i) => i), `${n}/${k}`);
+  }
+  // Two Workers on 16 units: each its own share in order; the one that is done takes the other's last.
+  const q = msg.unitQueue(16, 2);
+  assert.deepEqual([q.take(1), q.take(1)], [8, 9]);
+  const own = Array.from({ length: 8 }, () => q.take(0));
+  assert.deepEqual(own, [0, 1, 2, 3, 4, 5, 6, 7]);
+  assert.deepEqual([q.take(0), q.take(0), q.take(1), q.take(0)], [15, 14, 10, 13]);
+  assert.deepEqual([q.take(1), q.take(1), q.take(0)], [11, 12, null]);
+});
