@@ -3,6 +3,7 @@
 
 import { $, el } from "./dom.js";
 import { fmt } from "./charts.js";
+import { durationText } from "./status.js";
 import { differences, describeDifferences } from "./compare.js";
 
 const num = (v) => (typeof v === "number" && Number.isFinite(v) ? v : NaN);
@@ -26,7 +27,7 @@ export function renderHeadline(current, previous, runMs, name = "previous run") 
     s && p
       ? `${signed(num(s.lwa_time_db) - num(p.lwa_time_db))} / ${signed(num(s.lwa_freq_db) - num(p.lwa_freq_db))} dB`
       : "–";
-  $("h-runtime").textContent = Number.isFinite(runMs) ? `${(runMs / 1000).toFixed(1)} s` : "–";
+  $("h-runtime").textContent = Number.isFinite(runMs) ? durationText(runMs) : "–";
   renderPassBy(s, current?.params);
 }
 

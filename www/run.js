@@ -11,7 +11,7 @@ import { RunError } from "./runner.js";
 import { renderHeadline, renderTables, renderWarnings, renderComparison } from "./results.js";
 import { comparisonOf } from "./compare.js";
 import { state, page, setJob, beginRun, completeRun, dropRun } from "./state.js";
-import { setStatus, setError, startElapsed, stopElapsed, progressText, PART_LABELS } from "./status.js";
+import { setStatus, setError, startElapsed, stopElapsed, progressText, durationText, PART_LABELS } from "./status.js";
 import { overBudget, clearBudget, holdForBudget } from "./budget.js";
 import { writeUrl, flushUrl } from "./url.js";
 import { appliedPresets } from "./components.js";
@@ -195,7 +195,7 @@ function finishRun(params, timings, runMs) {
   const parts = completeRun(params, timings, runMs, { presets: appliedPresets(params), roughness_import: importOf(params) });
   showResults();
   const reused = parts.includes("track") ? "" : " (track reused)";
-  setStatus("done", `Done in ${(runMs / 1000).toFixed(1)} s${reused}.`, 1);
+  setStatus("done", `Done in ${durationText(runMs)}${reused}.`, 1);
   page.runner.warmSpare();
 }
 

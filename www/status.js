@@ -40,6 +40,9 @@ export const stopElapsed = () => clearInterval(elapsedTimer);
 
 export const PART_LABELS = { track: "track", wheel: "wheel", simulation: "rolling simulation" };
 
+/** A run's duration for the page: "48 ms" under a second (a rerun), else "1.2 s". */
+export const durationText = (ms) => (ms < 1000 ? `${Math.round(ms)} ms` : `${(ms / 1000).toFixed(1)} s`);
+
 /** The stage text of a progress message {part, stage, fraction}: "track: ESD1 … 40 %". */
 export const progressText = (m, prefix = "") =>
   `${prefix}${m.part ? `${PART_LABELS[m.part]}: ` : ""}${m.stage} … ${Math.round(m.fraction * 100)} %`;

@@ -39,7 +39,7 @@ test("the default run: every chart drawn, headline numbers shown, page responsiv
   assert.match(h["lwa-freq"], /^\d{2,3}\.\d dB\(A\)$/);
   assert.match(h["lwa-diff"], /^[+−]\d+\.\d dB$/);
   assert.equal(h.delta, "–", "no previous run yet");
-  assert.match(h.runtime, /^\d+\.\d s$/);
+  assert.match(h.runtime, /^(\d+ ms|\d+\.\d s)$/);
 
   // Every chart of every tab: drawn, sized by devicePixelRatio, with a caption.
   const drawn = [];

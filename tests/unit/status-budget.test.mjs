@@ -4,7 +4,7 @@
 
 import { test } from "node:test";
 import assert from "node:assert/strict";
-import { progressText, PART_LABELS } from "../../www/status.js";
+import { progressText, durationText, PART_LABELS } from "../../www/status.js";
 import { budgetVerdict, overBudget } from "../../www/budget.js";
 import { current } from "../../www/wasm.js";
 
@@ -51,4 +51,11 @@ test("overBudget asks the page's wasm instance, if it has costEstimate", () => {
   } finally {
     current.api = saved;
   }
+});
+
+test("a run's duration: milliseconds under a second (a rerun), else tenths of seconds", () => {
+  assert.equal(durationText(48.4), "48 ms");
+  assert.equal(durationText(999.4), "999 ms");
+  assert.equal(durationText(1000), "1.0 s");
+  assert.equal(durationText(2750), "2.8 s");
 });
