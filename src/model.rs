@@ -14,6 +14,17 @@ use crate::roughness::{RoughnessPsd, RoughnessSpectrumKind};
 use crate::track::Track;
 use crate::wheel::Wheel;
 
+/// The roughness PSD of `roughness` after its contact filter at wheel load `preload_n` (N), with the
+/// contact's half-length along the rail at that load (docs/theory.md §5.4).
+fn filtered_psd(
+    roughness: &crate::roughness::RoughnessParams,
+    contact: &HertzContact,
+    preload_n: f64,
+) -> Result<RoughnessPsd, Error> {
+    let half_length = contact.ellipse(preload_n).half_length_along_rail_m;
+    roughness.psd(preload_n, half_length).map_err(|e| Error::Setup(e.to_string()))
+}
+
 /// The validated components of one parameter set.
 #[derive(Clone, Debug)]
 pub struct Model {
@@ -48,8 +59,7 @@ impl Model {
         let roughness = if params.roughness.spectrum == RoughnessSpectrumKind::Smooth {
             None
         } else {
-            let half_length = contact.ellipse(params.wheel.preload_n).half_length_along_rail_m;
-            Some(params.roughness.psd(params.wheel.preload_n, half_length).map_err(|e| Error::Setup(e.to_string()))?)
+            Some(filtered_psd(&params.roughness, &contact, params.wheel.preload_n)?)
         };
         Ok(Model {
             track: Track::new(params),
@@ -119,8 +129,7 @@ impl Model {
         }
         let at_0_db = if r.spectrum == RoughnessSpectrumKind::Iso3095 {
             let unit = crate::roughness::RoughnessParams { offset_db: 0.0, ..r.clone() };
-            let half_length = self.contact.ellipse(self.wheel.preload_n).half_length_along_rail_m;
-            Some(unit.psd(self.wheel.preload_n, half_length).map_err(|e| Error::Setup(e.to_string()))?)
+            Some(filtered_psd(&unit, &self.contact, self.wheel.preload_n)?)
         } else {
             None
         };

@@ -124,6 +124,13 @@ fn levels(obj: &JsValue, key: &str) -> Vec<f64> {
     v
 }
 
+/// `v` as JSON text the way the page's export writes it (www/io.js exportText): Float64Arrays as
+/// arrays of numbers.
+fn export_json(v: &JsValue) -> String {
+    let plain = js_sys::Function::new_with_args("k, v", "return v instanceof Float64Array ? Array.from(v) : v");
+    String::from(js_sys::JSON::stringify_with_replacer(v, &plain).unwrap())
+}
+
 fn error_message(e: impl Into<JsValue>) -> String {
     let v: JsValue = e.into();
     js_sys::Error::from(v).message().into()
@@ -776,8 +783,6 @@ fn the_page_report_is_the_json_report_with_its_spectra_as_float64_arrays() {
     let want = js_sys::JSON::parse(&serde_json::to_string(&native).unwrap()).unwrap();
     let js_params = js_sys::JSON::parse(&serde_json::to_string(&p).unwrap()).unwrap();
     let page = Workspace::new().simulate(js_params, JsValue::NULL, JsValue::FALSE).map_err(error_message).unwrap();
-    let plain = js_sys::Function::new_with_args("k, v", "return v instanceof Float64Array ? Array.from(v) : v");
-    let text = |v: &JsValue| String::from(js_sys::JSON::stringify_with_replacer(v, &plain).unwrap());
     let keys = js_sys::Object::keys(want.unchecked_ref::<js_sys::Object>());
     let page_keys = js_sys::Object::keys(page.unchecked_ref::<js_sys::Object>());
     assert_eq!(page_keys.length(), keys.length() + 1, "the report's keys and timings_s");
@@ -785,7 +790,7 @@ fn the_page_report_is_the_json_report_with_its_spectra_as_float64_arrays() {
     for k in keys.iter() {
         let k = k.as_string().unwrap();
         let (w, g) = (get(&want, &k), get(&page, &k));
-        assert_eq!(text(&g), text(&w), "{k}");
+        assert_eq!(export_json(&g), export_json(&w), "{k}");
         if let Some(t) = g.dyn_ref::<js_sys::Float64Array>() {
             assert_eq!(t.length() as usize, native.frequency_hz.len(), "{k}: a typed array that is no spectrum");
             typed.push(k);
@@ -861,8 +866,7 @@ mod garbage {
     /// A deep copy (through JSON, as a file would be: Float64Arrays as arrays, as the page's export
     /// writes them, www/io.js exportText).
     fn copy(v: &JsValue) -> JsValue {
-        let plain = js_sys::Function::new_with_args("k, v", "return v instanceof Float64Array ? Array.from(v) : v");
-        js_sys::JSON::parse(&js_sys::JSON::stringify_with_replacer(v, &plain).unwrap().as_string().unwrap()).unwrap()
+        js_sys::JSON::parse(&super::export_json(v)).unwrap()
     }
 
     fn f(x: f64) -> JsValue {

@@ -2,6 +2,14 @@
 
 export const $ = (id) => document.getElementById(id);
 
+/**
+ * Set `node`'s text to `text` only if it differs: a write, even of the same text, makes the page
+ * lay out again (a run's progress and a rerun's tables write many a second).
+ */
+export function setText(node, text) {
+  if (node.textContent !== text) node.textContent = text;
+}
+
 /** el("p", {className: "x"}, "text", child, …): a new element with properties and children. */
 export function el(tag, props = {}, ...children) {
   const node = Object.assign(document.createElement(tag), props);

@@ -3,7 +3,7 @@
 
 import { validate } from "./wasm.js";
 import * as P from "./params.js";
-import { $, el, symbolNode } from "./dom.js";
+import { $, el, setText, symbolNode } from "./dom.js";
 import { messageOf } from "./protocol.js";
 import { recognise, showProvenance } from "./components.js";
 
@@ -192,10 +192,7 @@ export function markFields(errors) {
     const input = $(id);
     if (e) input.setAttribute("aria-invalid", "true");
     else input.removeAttribute("aria-invalid");
-    // Written only when it changes: a write, even of the same text, makes the page lay out again.
-    const msg = $(`${id}-msg`);
-    const text = e ? e.message : "";
-    if (msg.textContent !== text) msg.textContent = text;
+    setText($(`${id}-msg`), e ? e.message : "");
     if (e) input.closest("details")?.setAttribute("open", "");
   }
   const general = errors.filter((e) => !e.key).map((e) => e.message);

@@ -1,7 +1,7 @@
 // The numbers of a run: the headline strip and the sound-power tables (models (a)–(d) and their
 // differences; the contact force band by band, time − frequency domain, 800–1800 Hz).
 
-import { $, el } from "./dom.js";
+import { $, el, setText } from "./dom.js";
 import { fmt } from "./charts.js";
 import { durationText } from "./status.js";
 import { differences, describeDifferences } from "./compare.js";
@@ -119,10 +119,6 @@ function tableNode(t) {
   node.dataset.shape = shapeOf(t);
   return node;
 }
-
-const setText = (node, text) => {
-  if (node.textContent !== text) node.textContent = text;
-};
 
 /**
  * Show `tables` in `box`. Tables of the same shapes as those shown (a rerun's, as a slider moves)

@@ -3,7 +3,7 @@
 // charts.
 
 import { state } from "./state.js";
-import { $ } from "./dom.js";
+import { $, setText } from "./dom.js";
 
 /** Set state.status and show it: `stage` text, progress `fraction` (0 … 1, null: indeterminate). */
 export function setStatus(status, stage = "", fraction = null) {
@@ -14,7 +14,7 @@ export function setStatus(status, stage = "", fraction = null) {
   const bar = $("progress");
   if (fraction === null) bar.removeAttribute("value");
   else if (bar.value !== fraction) bar.value = fraction;
-  if ($("stage").textContent !== stage) $("stage").textContent = stage;
+  setText($("stage"), stage);
   const busy = !!state.job;
   $("run").disabled = busy || status === "loading";
   $("run").setAttribute("aria-busy", String(busy));

@@ -134,8 +134,7 @@ const nextTask = () =>
  * Returns {parts (in any order), answered (the first helper that gave a part), workers, grace}.
  */
 async function shareUnits(key, n, working, onProgress) {
-  const queue = msg.unitQueue(n, working.length + 1);
-  const take = (i) => queue.take(i); // Worker i: 0 is this one, i ≥ 1 the helper working[i − 1]
+  const queue = msg.unitQueue(n, working.length + 1); // Worker 0 is this one, i ≥ 1 working[i − 1]
   const parts = [];
   const here = []; // units a helper failed or did not answer: built here
   const pending = []; // {helper, unit, reply}
@@ -145,7 +144,7 @@ async function shareUnits(key, n, working, onProgress) {
   const feed = (i) => {
     const helper = working[i - 1];
     while (!stopped.has(helper) && pending.filter((p) => p.helper === helper).length < 2) {
-      const unit = take(i);
+      const unit = queue.take(i);
       if (unit === null) return;
       const entry = { helper, unit };
       entry.reply = askHelper(helper, (rid) => msg.kernelPart(rid, key, unit, unit + 1)).then((reply) => {
@@ -166,7 +165,7 @@ async function shareUnits(key, n, working, onProgress) {
   };
   for (let i = 1; i < queue.workers; i++) feed(i);
   const t = performance.now();
-  for (let unit = here.pop() ?? take(0); unit !== null && unit !== undefined; unit = here.pop() ?? take(0)) {
+  for (let unit = here.pop() ?? queue.take(0); unit !== null && unit !== undefined; unit = here.pop() ?? queue.take(0)) {
     parts.push(movingKernelPart(key, unit, unit + 1, null));
     got();
     await nextTask();
