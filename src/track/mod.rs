@@ -235,8 +235,13 @@ impl TrackAtFrequency {
     /// attenuated wave: `N ≥ 2 max_offset + ln(1/tol)/Re γ_min`; beyond `N_MAX` samples the table
     /// reports [`FloquetTable::accurate`] = false.
     pub fn samples_needed(&self, max_offset: usize) -> usize {
+        self.samples_for(self.floquet_poles().is_some(), max_offset)
+    }
+
+    /// [`Self::samples_needed`] once the Floquet poles are known (`regular`: they are subtracted).
+    fn samples_for(&self, regular: bool, max_offset: usize) -> usize {
         let base = 2.0 * (max_offset as f64 + 1.0);
-        let want = if self.floquet_poles().is_some() {
+        let want = if regular {
             base
         } else {
             let decay = self.propagation_constants()[0].re.max(1e-300);
@@ -250,8 +255,10 @@ impl TrackAtFrequency {
     /// [`FLOQUET_TOLERANCE`] for `|Δn| ≤ max_offset` (see the module docs) unless
     /// [`FloquetTable::accurate`] says otherwise.
     pub fn floquet(&self, max_offset: usize) -> FloquetTable {
-        let n = self.samples_needed(max_offset);
-        let mut t = FloquetTable::new(self, n.min(N_MAX));
+        // The poles once: both the number of samples and the table depend on them.
+        let poles = self.floquet_poles();
+        let n = self.samples_for(poles.is_some(), max_offset);
+        let mut t = FloquetTable::new(self, n.min(N_MAX), poles);
         t.accurate = n <= N_MAX;
         t
     }
@@ -331,7 +338,8 @@ pub struct FloquetTable {
 }
 
 impl FloquetTable {
-    fn new(at: &TrackAtFrequency, n: usize) -> FloquetTable {
+    /// The table of `n` θ samples; `floquet_poles` is [`TrackAtFrequency::floquet_poles`].
+    fn new(at: &TrackAtFrequency, n: usize, floquet_poles: Option<[C; 4]>) -> FloquetTable {
         let ifft = crate::numerics::fft_inverse(n);
         let ks = at.ks;
         let mut m = vec![vec![C::from(0.0); n]; 16];
@@ -341,7 +349,6 @@ impl FloquetTable {
         let psi = |q: usize, z: C| at.receiver_function(q, z);
         let phis: Vec<Vec<C>> = (0..4).map(|p| zs.iter().map(|&z| phi(p, z)).collect()).collect();
         let psis: Vec<Vec<C>> = (0..4).map(|q| zs.iter().map(|&z| psi(q, z)).collect()).collect();
-        let floquet_poles = at.floquet_poles();
         let d_prime: Vec<C> =
             floquet_poles.map_or(vec![], |ps| ps.iter().map(|&z| at.dispersion_derivative(z)).collect());
         for p in 0..4 {
@@ -460,6 +467,27 @@ impl FloquetTable {
         }
         self.at.free_beam(x - x0) - self.at.ks * sum
     }
+
+    /// The point receptances `G(x|x)` (m/N) at the positions `xs` (m): [`Self::green`]`(x, x)` for
+    /// each, the same bits, with the partial-wave coefficients of each position taken once (source
+    /// and receiver coincide) and the free beam's `G∞(0)` once for all.
+    pub fn point_greens(&self, xs: impl Iterator<Item = f64>) -> Vec<C> {
+        let free = self.at.free_beam(0.0);
+        xs.map(|x| {
+            let (_, s) = self.split(x);
+            let c = self.at.partial_coefficients(s);
+            let mut sum = C::from(0.0);
+            for (p, sp) in c.iter().enumerate() {
+                let mut inner = C::from(0.0);
+                for (q, r) in c.iter().enumerate() {
+                    inner += r * self.m[4 * p + q][0];
+                }
+                sum += sp * inner;
+            }
+            free - self.at.ks * sum
+        })
+        .collect()
+    }
 }
 
 /// Point receptance magnitudes at mid-span and above a sleeper (m/N) on a frequency grid: the first
@@ -515,6 +543,27 @@ mod tests {
         let want = (C::new(1.0, -1.0)) / (4.0 * 60.0 * cb);
         let got = I * a.omega * a.free_beam(0.0);
         assert!((got - want).norm() / want.norm() < 1e-12);
+    }
+
+    #[test]
+    fn point_greens_are_the_point_receptances_to_the_bit() {
+        let t = table1();
+        let l = t.spacing_m();
+        for f in [0.4, 30.0, 1110.0, 8000.0, 60_000.0] {
+            for offset in [0, 3] {
+                let table = t.at(f).floquet(offset);
+                let xs: Vec<f64> = (0..13).map(|q| q as f64 * l / 13.0 + if q == 12 { 2.0 * l } else { 0.0 }).collect();
+                let got = table.point_greens(xs.iter().copied());
+                for (x, g) in xs.iter().zip(got) {
+                    let want = table.green(*x, *x);
+                    assert_eq!(
+                        (g.re.to_bits(), g.im.to_bits()),
+                        (want.re.to_bits(), want.im.to_bits()),
+                        "f = {f}, x = {x}"
+                    );
+                }
+            }
+        }
     }
 
     #[test]

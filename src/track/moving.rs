@@ -765,12 +765,7 @@ fn stationary_greens(
             return Err(Error::Cancelled);
         }
         let table = key.track.at((i as f64 * df).max(0.02 * df)).floquet(0);
-        let g: Vec<C> = (0..q_count)
-            .map(|q| {
-                let x = q as f64 * l / q_count as f64;
-                table.green(x, x)
-            })
-            .collect();
+        let g = table.point_greens((0..q_count).map(|q| q as f64 * l / q_count as f64));
         out.push((g, table.samples()));
     }
     Ok(out)
@@ -898,6 +893,10 @@ fn accumulate_blocks(
     let mut rcv = vec![[C::new(0.0, 0.0); 4]; steps];
     let mut pj_re = vec![vec![0.0f64; span]; 4];
     let mut pj_im = vec![vec![0.0f64; span]; 4];
+    // For the probes' negative lags: the receiver waves in reverse step order and the free beam at
+    // the negative lags, real and imaginary parts apart, so that their loop runs over contiguous
+    // arrays.
+    let mut negative = NegativeLagWaves::new(steps, neg);
     let empty = || BlockSums {
         acc: vec![vec![0.0f64; lags]; q_count],
         lag0: vec![0.0f64; q_count],
@@ -923,6 +922,7 @@ fn accumulate_blocks(
             receiver_waves(&at, &ph_re, &ph_im, &mut rcv, &mut pj_re, &mut pj_im);
             free_beam_along(&at, dx, lags, &mut free);
             add_free_beam(&mut free_acc, &free, weight, &ph_re, &ph_im);
+            negative.fill(&rcv, &free[lags..]);
             for q in 0..q_count {
                 let src = at.partial_coefficients(q as f64 * l / q_count as f64);
                 let probe_slot = probe.iter().position(|&p| p == q);
@@ -949,8 +949,7 @@ fn accumulate_blocks(
                         w: &w,
                         lo,
                         start,
-                        rcv: &rcv,
-                        free: &free[lags..],
+                        waves: &negative,
                         weight,
                         nph_re: &nph_re,
                         nph_im: &nph_im,
@@ -1100,17 +1099,54 @@ fn add_lags_body(acc_q: &mut [f64], x: LagInputs) {
     }
 }
 
+/// The receiver waves and the free beam as the negative-lag loop reads them at one frequency: the
+/// receiver's −K_s × partial-wave coefficients in reverse step order (`rcv_re[p][S − 1 − s]` of
+/// local step s, so that a segment, whose local step falls by one per lag, reads forwards) and
+/// `G∞(−k vΔt)` of the negative lags k = 1, 2, …, real and imaginary parts apart.
+struct NegativeLagWaves {
+    rcv_re: [Vec<f64>; 4],
+    rcv_im: [Vec<f64>; 4],
+    free_re: Vec<f64>,
+    free_im: Vec<f64>,
+}
+
+impl NegativeLagWaves {
+    fn new(steps: usize, neg: usize) -> Self {
+        NegativeLagWaves {
+            rcv_re: std::array::from_fn(|_| vec![0.0; steps]),
+            rcv_im: std::array::from_fn(|_| vec![0.0; steps]),
+            free_re: vec![0.0; neg],
+            free_im: vec![0.0; neg],
+        }
+    }
+
+    /// From the receiver waves `rcv` (per local step) and the free beam at the negative lags `free`.
+    #[inline(never)]
+    fn fill(&mut self, rcv: &[[C; 4]], free: &[C]) {
+        let steps = rcv.len();
+        for (s, r) in rcv.iter().enumerate() {
+            for p in 0..4 {
+                self.rcv_re[p][steps - 1 - s] = r[p].re;
+                self.rcv_im[p][steps - 1 - s] = r[p].im;
+            }
+        }
+        for (k, g) in free.iter().enumerate() {
+            self.free_re[k] = g.re;
+            self.free_im[k] = g.im;
+        }
+    }
+}
+
 /// What the negative-lag loop of a probe position reads at one frequency: the source-folded
 /// transforms `w` of the receiver bays `lo …`, the position's first receiver step `start`, the
-/// receiver waves `rcv` (−K_s × partial-wave coefficients per local step), the free beam at the
-/// negative lags `free` (k = 1, 2, …), the frequency weight and the phases `e^{−iωkΔt}`.
+/// receiver waves and the free beam ([`NegativeLagWaves`]), the frequency weight and the phases
+/// `e^{−iωkΔt}`.
 #[derive(Clone, Copy)]
 struct NegativeLagInputs<'a> {
     w: &'a [[C; 4]],
     lo: i64,
     start: usize,
-    rcv: &'a [[C; 4]],
-    free: &'a [C],
+    waves: &'a NegativeLagWaves,
     weight: f64,
     nph_re: &'a [f64],
     nph_im: &'a [f64],
@@ -1119,25 +1155,33 @@ struct NegativeLagInputs<'a> {
 /// The negative lags k = 1 … of a probe position at one frequency (for the non-causal energy
 /// fraction): the receiver at step `j = start − k`, `acc[k−1] += weight · Re[(G∞(−k vΔt) + Σ_p
 /// r_p(j mod S) W_p(j div S)) e^{−iωkΔt}]`, one bay segment at a time (within a segment the bay,
-/// hence W, is fixed and the local step falls by one per lag).
+/// hence W, is fixed and the local step falls by one per lag). The sum is written out in real
+/// arithmetic, each operation the one a complex product and sum would do, in the same order.
 #[inline(never)]
 fn add_negative_lags(acc: &mut [f64], x: NegativeLagInputs) {
-    let NegativeLagInputs { w, lo, start, rcv, free, weight, nph_re, nph_im } = x;
-    let steps = rcv.len() as i64;
+    let NegativeLagInputs { w, lo, start, waves, weight, nph_re, nph_im } = x;
+    let steps = waves.rcv_re[0].len();
     let n = acc.len();
     let mut k = 0usize;
     while k < n {
         let j = start as i64 - (k as i64 + 1);
-        let (nx, top) = (j.div_euclid(steps), j.rem_euclid(steps) as usize);
+        let (nx, top) = (j.div_euclid(steps as i64), j.rem_euclid(steps as i64) as usize);
         let len = (top + 1).min(n - k);
         let wq = w[(nx - lo) as usize];
+        // Local step top − t is reversed index S − 1 − top + t.
+        let from = steps - 1 - top;
+        let rr: [&[f64]; 4] = std::array::from_fn(|p| &waves.rcv_re[p][from..from + len]);
+        let ri: [&[f64]; 4] = std::array::from_fn(|p| &waves.rcv_im[p][from..from + len]);
+        let (fr, fi) = (&waves.free_re[k..k + len], &waves.free_im[k..k + len]);
+        let (pr, pi) = (&nph_re[k..k + len], &nph_im[k..k + len]);
+        let a = &mut acc[k..k + len];
         for t in 0..len {
-            let (kk, r) = (k + t, &rcv[top - t]);
-            let mut g = free[kk];
+            let (mut gr, mut gi) = (fr[t], fi[t]);
             for p in 0..4 {
-                g += r[p] * wq[p];
+                gr += rr[p][t] * wq[p].re - ri[p][t] * wq[p].im;
+                gi += rr[p][t] * wq[p].im + ri[p][t] * wq[p].re;
             }
-            acc[kk] += weight * (g.re * nph_re[kk] - g.im * nph_im[kk]);
+            a[t] += weight * (gr * pr[t] - gi * pi[t]);
         }
         k += len;
     }
@@ -1232,9 +1276,9 @@ impl Lag0Tail {
             }
             let k_plus = hold_kernel_causal(f, dt);
             let table = key.track.at(f).floquet(0);
-            for (q, o) in out.iter_mut().enumerate() {
-                let x = q as f64 * l / q_count as f64;
-                *o += wgt * 2.0 * (table.green(x, x) * k_plus).re;
+            let greens = table.point_greens((0..q_count).map(|q| q as f64 * l / q_count as f64));
+            for (o, g) in out.iter_mut().zip(greens) {
+                *o += wgt * 2.0 * (g * k_plus).re;
             }
         }
         out
