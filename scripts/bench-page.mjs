@@ -15,10 +15,16 @@
 //                   Sound power tab shown:
 //                   headline updates per second, and the longest main-thread task meanwhile
 //   sweep           8 pad stiffnesses 100 … 2000 MN/m on the page's Workers, and the CLI's sweep
+//   stage table     the default run's stages (moving kernel with its lag-0 tail, stationary kernel,
+//                   time stepping, ESD1, spectra) on one thread each, cold caches: the wasm in a
+//                   Worker of this browser against the native CLI (`ROLLNOISE_THREADS=1`), each the
+//                   minimum of at least 5 runs (scripts/bench-stages.worker.js), and their ratio:
+//                   the browser/native ratio of the same work
 //
-// plus the Worker's own compute times, and, for scale, the native CLI's cold default `simulate` when a
-// release build is there (target/release/rollnoise). (Not a ratio: the page's first run splits the
-// same work into a track report and a simulation that reuses its kernels.)
+// plus the Worker's own compute times, and, for scale, the native CLI's cold default `simulate` (all
+// threads) and sweep when a release build is there (target/release/rollnoise), with the page/CLI
+// ratios of the first run (not the same work: the page's also computes the track report and draws)
+// and of the sweep (the same runs).
 // These are measurements, not checks: nothing here fails on a slow machine (tests/e2e/ checks what
 // the page does). Needs www/pkg (scripts/build-wasm.sh). Run: node scripts/bench-page.mjs [REPEAT]
 
@@ -135,6 +141,22 @@ await page.click("#sweep-run");
 await page.waitForFunction(() => /Sweep done/.test(document.getElementById("sweep-status").textContent), null, { timeout: 300_000 });
 const sweepMs = (await page.evaluate(() => performance.now())) - tSweep;
 
+// The default run's stages in a module Worker of its own (one wasm instance, one thread), each run
+// with a new Workspace (cold caches) in the same instance: the first pays the engine's compilation,
+// the minimum over REPEAT runs is the stage's cost.
+step("stage table");
+const wasmStages = await page.evaluate(async (repeat) => {
+  const w = new Worker(new URL("scripts/bench-stages.worker.js", location.href), { type: "module" });
+  const out = await new Promise((resolve) => {
+    w.onmessage = (e) => resolve(e.data);
+    w.onerror = (e) => resolve({ error: e.message || "the stage Worker did not load" });
+    w.postMessage(repeat);
+  });
+  w.terminate();
+  if (out.error) throw new Error(`stage table: ${out.error}`);
+  return out.runs;
+}, Math.max(REPEAT, 5));
+
 const lines = [
   `rollnoise page benchmark: headless Chromium, ${REPEAT} repetitions (medians)`,
   row("first run: load → all charts", first),
@@ -171,8 +193,46 @@ if (existsSync(cli)) {
   const cliSweep = Date.now() - t;
   lines.push(row("native CLI: the same sweep", [cliSweep]));
   lines.push(`page sweep / CLI sweep                       ${(sweepMs / cliSweep).toFixed(2).padStart(8)}`);
+  // The stage table: the same cold default run on one thread natively and in wasm.
+  const nativeStages = [];
+  for (let i = 0; i < Math.max(REPEAT, 5); i++) {
+    const out = execFileSync(cli, ["simulate"], { maxBuffer: 1 << 28, env: { ...process.env, ROLLNOISE_THREADS: "1" } });
+    nativeStages.push(JSON.parse(out.toString()).timings_s);
+  }
+  lines.push("", ...stageTable(nativeStages, wasmStages));
 } else {
   lines.push("(no target/release/rollnoise: `cargo build --release` for the browser/native ratio)");
 }
 console.log(lines.join("\n"));
 await b.close();
+
+/**
+ * The stage table of the default run: per stage the minimum over the runs (ms) natively and in
+ * wasm, and wasm/native. `native`, `wasm`: arrays of `timings_s` (SimulationTimings, s).
+ */
+function stageTable(native, wasm) {
+  const rest = (t) => t.track_tables - t.moving_kernel - t.stationary_kernel;
+  const stages = [
+    ["moving IRF table (incl. lag-0 tail)", (t) => t.moving_kernel],
+    ["stationary table", (t) => t.stationary_kernel],
+    ["kernel for the loop, tail check", rest],
+    ["roughness profile", (t) => t.roughness],
+    ["time stepping (2 runs)", (t) => t.time_stepping],
+    ["ESD1 table", (t) => t.esd1],
+    ["spectra, FD model, sound power", (t) => t.spectra],
+    ["simulate total", (t) => t.total],
+  ];
+  const min = (runs, f) => 1000 * Math.min(...runs.map(f));
+  const out = [
+    `stage of the default run, one thread, cold caches (min of ${Math.min(native.length, wasm.length)})`.padEnd(52) +
+      "native ms".padStart(10) + "wasm ms".padStart(10) + "wasm/native".padStart(13),
+  ];
+  for (const [name, f] of stages) {
+    const [n, w] = [min(native, f), min(wasm, f)];
+    out.push(`  ${name}`.padEnd(52) + n.toFixed(1).padStart(10) + w.toFixed(1).padStart(10) + (n > 0.5 ? (w / n).toFixed(2) : "—").padStart(13));
+  }
+  out.push(`  the first wasm run (the engine compiling)`.padEnd(52) + "".padStart(10) + (1000 * wasm[0].total).toFixed(1).padStart(10));
+  const ratio = min(wasm, (t) => t.total) / min(native, (t) => t.total);
+  out.push(`browser/native ratio (simulate total, one thread each)  ${ratio.toFixed(2)}`);
+  return out;
+}

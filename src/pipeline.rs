@@ -38,6 +38,13 @@ use serde::{Deserialize, Serialize};
 pub struct SimulationTimings {
     /// Building (or reusing: ~0) the moving and stationary rail kernels.
     pub track_tables: f64,
+    /// Of `track_tables`: the moving kernel with its lag-0 tail (0 if cached, or built by the page's
+    /// Workers and offered).
+    #[serde(default)]
+    pub moving_kernel: f64,
+    /// Of `track_tables`: the stationary kernel (0 if cached or offered).
+    #[serde(default)]
+    pub stationary_kernel: f64,
     pub roughness: f64,
     /// The time-stepping loop (rough and smooth runs).
     pub time_stepping: f64,
@@ -372,6 +379,7 @@ pub fn simulate_with_history(
     let (table, _) = workspace.kernel_tables(params, progress)?;
     timings.track_tables = crate::wall_clock_s() - t0;
     check_kernel_decayed(params, table)?;
+    [timings.moving_kernel, timings.stationary_kernel] = workspace.kernel_seconds();
 
     let t = crate::wall_clock_s();
     let (run_in, recorded) = model.step_counts();

@@ -107,6 +107,9 @@ pub struct Workspace {
     /// was made for with the offset left out ([`roughness_key`]), and its length in steps.
     roughness: Option<(Params, usize, Vec<f64>)>,
     builds: Builds,
+    /// Wall time (s) of the moving and the stationary kernel in the last [`Workspace::kernel_tables`]
+    /// (each 0 if it was cached or offered).
+    kernel_seconds: [f64; 2],
 }
 
 /// What [`crate::radiation::baffled_rectangle_efficiencies`] depends on: the frequencies (Hz), the
@@ -131,6 +134,13 @@ fn roughness_key(params: &Params) -> Params {
 impl Workspace {
     pub fn new() -> Workspace {
         Workspace::default()
+    }
+
+    /// Wall time (s) of the moving kernel (with its longer IRFs and tail checks) and of the
+    /// stationary kernel in the last [`Workspace::kernel_tables`]; 0 for one that was cached, or
+    /// offered by the page's Workers.
+    pub fn kernel_seconds(&self) -> [f64; 2] {
+        self.kernel_seconds
     }
 
     /// How many tables this workspace has built.
@@ -159,7 +169,9 @@ impl Workspace {
         progress: &mut dyn FnMut(&str, f64) -> bool,
     ) -> Result<(&MovingIrfTable, &MovingIrfTable), Error> {
         let wanted = tables_key(params);
+        self.kernel_seconds = [0.0; 2];
         if self.requested.as_ref() != Some(&wanted) || self.moving.is_none() || self.stationary.is_none() {
+            let t0 = crate::wall_clock_s();
             self.moving = None;
             self.stationary = None;
             self.requested = None;
@@ -182,6 +194,7 @@ impl Workspace {
                 table = MovingIrfTable::build(&longer, &mut |x| progress("moving impulse response (longer)", x))?;
                 self.builds.kernel_tables += 1;
             }
+            let t1 = crate::wall_clock_s();
             let skey = stationary_key(&table.key, g.irf_length_s);
             // Not oversampled (over = 1, e.g. Table 1 at 300 km/h), it is on the moving kernel's time
             // grid and takes that kernel's lag-0 tail instead of computing it again.
@@ -192,6 +205,7 @@ impl Workspace {
                 })?,
             };
             self.builds.kernel_tables += 1;
+            self.kernel_seconds = [t1 - t0, crate::wall_clock_s() - t1];
             self.rail_kernel = Some(RailKernel::new(&table));
             self.moving = Some(table);
             self.stationary = Some(stationary);

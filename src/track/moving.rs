@@ -1125,9 +1125,9 @@ impl NegativeLagWaves {
     fn fill(&mut self, rcv: &[[C; 4]], free: &[C]) {
         let steps = rcv.len();
         for (s, r) in rcv.iter().enumerate() {
-            for p in 0..4 {
-                self.rcv_re[p][steps - 1 - s] = r[p].re;
-                self.rcv_im[p][steps - 1 - s] = r[p].im;
+            for (p, wave) in r.iter().enumerate() {
+                self.rcv_re[p][steps - 1 - s] = wave.re;
+                self.rcv_im[p][steps - 1 - s] = wave.im;
             }
         }
         for (k, g) in free.iter().enumerate() {

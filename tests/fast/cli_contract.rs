@@ -121,7 +121,16 @@ fn simulate_json_keeps_its_keys_and_units() {
     assert_has_keys(
         "simulate.timings_s",
         &v["timings_s"],
-        &["esd1", "roughness", "spectra", "time_stepping", "total", "track_tables"],
+        &[
+            "esd1",
+            "moving_kernel",
+            "roughness",
+            "spectra",
+            "stationary_kernel",
+            "time_stepping",
+            "total",
+            "track_tables",
+        ],
     );
     assert_has_keys(
         "simulate.excerpt",

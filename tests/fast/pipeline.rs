@@ -237,23 +237,27 @@ fn roughness_and_wheel_changes_do_not_recompute_the_track() {
     p.simulation.duration_s = 0.1;
     let mut workspace = Workspace::new();
     assert_eq!(workspace.stale(&p), Stale { kernel_tables: true, esd1: true });
-    simulate(&p, &mut workspace, &mut |_, _| true).unwrap();
+    let (_, t) = simulate(&p, &mut workspace, &mut |_, _| true).unwrap();
     assert_eq!(
         workspace.builds(),
         Builds { kernel_tables: 2, esd1_tables: 1, smooth_runs: 1, roughness_profiles: 1 },
         "one moving, one stationary, one ESD1, one smooth-rail run, one roughness profile"
     );
+    // The stage timings: the two kernels are parts of the track tables, built here.
+    assert!(t.moving_kernel > 0.0 && t.stationary_kernel > 0.0, "{t:?}");
+    assert!(t.moving_kernel + t.stationary_kernel <= t.track_tables && t.track_tables <= t.total, "{t:?}");
     p.roughness.offset_db = -10.0;
     p.roughness.seed = 7;
     p.wheel.mass_kg = 700.0;
     p.wheel.rigid = true;
     assert_eq!(workspace.stale(&p), Stale { kernel_tables: false, esd1: false });
-    simulate(&p, &mut workspace, &mut |_, _| true).unwrap();
+    let (_, t) = simulate(&p, &mut workspace, &mut |_, _| true).unwrap();
     assert_eq!(
         workspace.builds(),
         Builds { kernel_tables: 2, esd1_tables: 1, smooth_runs: 2, roughness_profiles: 2 },
         "track tables were rebuilt"
     );
+    assert_eq!((t.moving_kernel, t.stationary_kernel), (0.0, 0.0), "kernels reused: {t:?}");
     p.support.pad_stiffness_n_m = 5e8;
     assert_eq!(workspace.stale(&p), Stale { kernel_tables: true, esd1: true });
     simulate(&p, &mut workspace, &mut |_, _| true).unwrap();
