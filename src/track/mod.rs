@@ -351,37 +351,41 @@ impl FloquetTable {
         let psis: Vec<Vec<C>> = (0..4).map(|q| zs.iter().map(|&z| psi(q, z)).collect()).collect();
         let d_prime: Vec<C> =
             floquet_poles.map_or(vec![], |ps| ps.iter().map(|&z| at.dispersion_derivative(z)).collect());
+        // Whether each Floquet pole is inside the unit circle, once for the 16 pairs.
+        let inside: Vec<bool> = floquet_poles.map_or(vec![], |ps| ps.iter().map(|z| z.norm() < 1.0).collect());
         for p in 0..4 {
             for q in 0..4 {
                 // Poles subtracted from the integrand and transformed analytically, (z_p, residue):
                 // the uncancelled free-beam pole of (j+, j−) at z = a_j, residue a_j/(K_s c_j), and of
                 // (j−, j+) at z = 1/a_j, residue −1/(a_j K_s c_j) (module docs); and, in the regular
                 // case, the four Floquet poles of 1/D, residue Φ_p Ψ_q / D'.
-                let mut poles: Vec<(C, C)> = Vec::with_capacity(5);
+                // (z_p, residue, |z_p| < 1)
+                let mut poles: Vec<(C, C, bool)> = Vec::with_capacity(5);
                 if p / 2 == q / 2 && p != q {
                     let j = p / 2;
                     let a = at.a[j];
-                    poles.push(if p % 2 == 0 { (a, a / (ks * at.c[j])) } else { (1.0 / a, -1.0 / (a * ks * at.c[j])) });
+                    let (zp, r) =
+                        if p % 2 == 0 { (a, a / (ks * at.c[j])) } else { (1.0 / a, -1.0 / (a * ks * at.c[j])) };
+                    poles.push((zp, r, zp.norm() < 1.0));
                 }
                 if let Some(ps) = floquet_poles {
-                    for (zp, dp) in ps.iter().zip(&d_prime) {
-                        poles.push((*zp, phi(p, *zp) * psi(q, *zp) / dp));
+                    for ((zp, dp), inside) in ps.iter().zip(&d_prime).zip(&inside) {
+                        poles.push((*zp, phi(p, *zp) * psi(q, *zp) / dp, *inside));
                     }
                 }
                 let buf = &mut m[4 * p + q];
                 let scale = 1.0 / n as f64;
                 for kk in 0..n {
                     let mut v = phis[p][kk] * psis[q][kk] * inv_d[kk];
-                    for &(zp, r) in &poles {
+                    for &(zp, r, _) in &poles {
                         v -= r / (zs[kk] - zp);
                     }
                     buf[kk] = v * scale;
                 }
                 ifft.process(buf);
-                for &(zp, r) in &poles {
+                for &(zp, r, inside) in &poles {
                     // Inverse bay transform of r/(z − zp): r zp^{Δn−1} for Δn ≥ 1 if |zp| < 1;
                     // −r zp^{Δn−1} for Δn ≤ 0 if |zp| > 1.
-                    let inside = zp.norm() < 1.0;
                     let half = (n / 2) as i64;
                     if inside {
                         let mut pw = C::from(1.0); // zp^{Δn−1}, Δn = 1, 2, …
