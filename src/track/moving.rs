@@ -887,7 +887,7 @@ fn accumulate_blocks(
             [ph_re, ph_im, nph_re, nph_im]
         }
     };
-    let mut free = vec![C::new(0.0, 0.0); lags + neg];
+    let mut free = vec![C::new(0.0, 0.0); lags];
     // −K_s × partial-wave coefficients of the receiver at each step position, per wave p, and the
     // same times e^{i2πf jΔt} along the receiver steps j.
     let mut rcv = vec![[C::new(0.0, 0.0); 4]; steps];
@@ -920,9 +920,9 @@ fn accumulate_blocks(
             let table = at.floquet(max_offset);
             sums.max_samples = sums.max_samples.max(table.samples());
             receiver_waves(&at, &ph_re, &ph_im, &mut rcv, &mut pj_re, &mut pj_im);
-            free_beam_along(&at, dx, lags, &mut free);
+            free_beam_along(&at, dx, &mut free);
             add_free_beam(&mut free_acc, &free, weight, &ph_re, &ph_im);
-            negative.fill(&rcv, &free[lags..]);
+            negative.fill(&rcv, &free);
             for q in 0..q_count {
                 let src = at.partial_coefficients(q as f64 * l / q_count as f64);
                 let probe_slot = probe.iter().position(|&p| p == q);
@@ -1120,7 +1120,8 @@ impl NegativeLagWaves {
         }
     }
 
-    /// From the receiver waves `rcv` (per local step) and the free beam at the negative lags `free`.
+    /// From the receiver waves `rcv` (per local step) and the free beam `free` at the lags m = 0, 1,
+    /// … ([`free_beam_along`]): `G∞` is even, so lag −k takes lag k's value (the last one beyond).
     #[inline(never)]
     fn fill(&mut self, rcv: &[[C; 4]], free: &[C]) {
         let steps = rcv.len();
@@ -1130,7 +1131,8 @@ impl NegativeLagWaves {
                 self.rcv_im[p][steps - 1 - s] = wave.im;
             }
         }
-        for (k, g) in free.iter().enumerate() {
+        for k in 0..self.free_re.len() {
+            let g = free[(k + 1).min(free.len() - 1)];
             self.free_re[k] = g.re;
             self.free_im[k] = g.im;
         }
@@ -1305,17 +1307,13 @@ impl Lag0Tail {
     }
 }
 
-/// `G∞(m·dx)` for m = 0 … lags−1 by recurrence of the wave factors, mirrored into the negative-lag
-/// slots (`G∞` is even).
-fn free_beam_along(at: &super::TrackAtFrequency, dx: f64, lags: usize, out: &mut [C]) {
+/// `G∞(m·dx)` for m = 0 … `out.len()` − 1 by recurrence of the wave factors.
+fn free_beam_along(at: &super::TrackAtFrequency, dx: f64, out: &mut [C]) {
     let step = [(-at.kappa[0] * dx).exp(), (-at.kappa[1] * dx).exp()];
     let mut e = [C::new(1.0, 0.0); 2];
-    for o in out.iter_mut().take(lags) {
+    for o in out.iter_mut() {
         *o = at.c[0] * e[0] + at.c[1] * e[1];
         e[0] *= step[0];
         e[1] *= step[1];
-    }
-    for k in 0..out.len() - lags {
-        out[lags + k] = out[(k + 1).min(lags - 1)];
     }
 }
