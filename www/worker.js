@@ -165,7 +165,7 @@ async function shareUnits(key, n, working, onProgress) {
   };
   for (let i = 1; i < queue.workers; i++) feed(i);
   const t = performance.now();
-  for (let unit = here.pop() ?? queue.take(0); unit !== null && unit !== undefined; unit = here.pop() ?? queue.take(0)) {
+  for (let unit = here.pop() ?? queue.take(0); unit !== null; unit = here.pop() ?? queue.take(0)) {
     parts.push(movingKernelPart(key, unit, unit + 1, null));
     got();
     await nextTask();
