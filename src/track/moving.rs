@@ -1006,12 +1006,19 @@ fn receiver_waves(
         let c = at.partial_coefficients(sidx as f64 * at.l / steps as f64);
         *r = std::array::from_fn(|p| -at.ks * c[p]);
     }
-    for j in 0..ph_re.len() {
-        let e = C::new(ph_re[j], ph_im[j]);
-        for p in 0..4 {
-            let v = rcv[j % steps][p] * e;
-            pj_re[p][j] = v.re;
-            pj_im[p][j] = v.im;
+    // `rcv[j mod S][p] · e^{iωjΔt}`, the complex product written out, one bay of steps at a time
+    // and one wave at a time, so that the loop runs over contiguous arrays.
+    let span = ph_re.len();
+    for p in 0..4 {
+        let (r_re, r_im): (Vec<f64>, Vec<f64>) = rcv.iter().map(|r| (r[p].re, r[p].im)).unzip();
+        for start in (0..span).step_by(steps) {
+            let len = steps.min(span - start);
+            let (er, ei) = (&ph_re[start..start + len], &ph_im[start..start + len]);
+            let (out_re, out_im) = (&mut pj_re[p][start..start + len], &mut pj_im[p][start..start + len]);
+            for s in 0..len {
+                out_re[s] = r_re[s] * er[s] - r_im[s] * ei[s];
+                out_im[s] = r_re[s] * ei[s] + r_im[s] * er[s];
+            }
         }
     }
 }
