@@ -258,7 +258,7 @@ impl TrackAtFrequency {
         // The poles once: both the number of samples and the table depend on them.
         let poles = self.floquet_poles();
         let n = self.samples_for(poles.is_some(), max_offset);
-        let mut t = FloquetTable::new(self, n.min(N_MAX), poles);
+        let mut t = FloquetTable::new(self, n.min(N_MAX), poles, max_offset);
         t.accurate = n <= N_MAX;
         t
     }
@@ -324,12 +324,15 @@ fn roots_of_unity(n: usize) -> std::rc::Rc<[C]> {
     })
 }
 
-/// The 16 bay-index transforms `M_pq(Δn)` at one frequency (module docs), for all
-/// `Δn ∈ [−N/2, N/2)`, stored in FFT order.
+/// The 16 bay-index transforms `M_pq(Δn)` at one frequency (module docs), for the bay offsets
+/// `|Δn| ≤ max_offset` it was built for (`max_offset < N/2`, or the table is not
+/// [`FloquetTable::accurate`]), stored in FFT order of its N samples.
 #[derive(Clone, Debug)]
 pub struct FloquetTable {
     at: TrackAtFrequency,
     n: usize,
+    /// The largest bay offset `|Δn|` the table is built for ([`TrackAtFrequency::floquet`]).
+    max_offset: usize,
     /// `m[4p + q][Δn mod N]`.
     m: Vec<Vec<C>>,
     /// False if the least-attenuated wave needed more than `N_MAX` samples (degenerate Floquet
@@ -338,8 +341,10 @@ pub struct FloquetTable {
 }
 
 impl FloquetTable {
-    /// The table of `n` θ samples; `floquet_poles` is [`TrackAtFrequency::floquet_poles`].
-    fn new(at: &TrackAtFrequency, n: usize, floquet_poles: Option<[C; 4]>) -> FloquetTable {
+    /// The table of `n` θ samples for the bay offsets `|Δn| ≤ max_offset`; `floquet_poles` is
+    /// [`TrackAtFrequency::floquet_poles`]. The poles' analytic transforms are added at those offsets
+    /// only: the entries beyond hold the remainder's transform alone, and are never read.
+    fn new(at: &TrackAtFrequency, n: usize, floquet_poles: Option<[C; 4]>, max_offset: usize) -> FloquetTable {
         let ifft = crate::numerics::fft_inverse(n);
         let ks = at.ks;
         let mut m = vec![vec![C::from(0.0); n]; 16];
@@ -387,16 +392,18 @@ impl FloquetTable {
                     // Inverse bay transform of r/(z − zp): r zp^{Δn−1} for Δn ≥ 1 if |zp| < 1;
                     // −r zp^{Δn−1} for Δn ≤ 0 if |zp| > 1.
                     let half = (n / 2) as i64;
+                    // The offsets up to `max_offset` (and never beyond the table's N/2).
+                    let last = half.min(max_offset as i64);
                     if inside {
                         let mut pw = C::from(1.0); // zp^{Δn−1}, Δn = 1, 2, …
-                        for dn in 1..half {
+                        for dn in 1..(last + 1).min(half) {
                             buf[dn as usize] += r * pw;
                             pw *= zp;
                         }
                     } else {
                         let inv = 1.0 / zp;
                         let mut pw = inv; // zp^{Δn−1}, Δn = 0, −1, …
-                        for dn in 0..=half {
+                        for dn in 0..=last {
                             let idx = (-dn).rem_euclid(n as i64) as usize;
                             buf[idx] -= r * pw;
                             pw *= inv;
@@ -405,7 +412,7 @@ impl FloquetTable {
                 }
             }
         }
-        FloquetTable { at: at.clone(), n, m, accurate: true }
+        FloquetTable { at: at.clone(), n, max_offset, m, accurate: true }
     }
 
     /// Whether the stated tolerance is met (false only in degenerate, almost undamped cases).
@@ -423,8 +430,14 @@ impl FloquetTable {
         &self.at
     }
 
-    /// `M_pq(Δn)` for `|Δn| < N/2`.
+    /// Whether the table holds bay offset `dn`: `|Δn| ≤` the offset it was built for.
+    fn holds(&self, dn: i64) -> bool {
+        dn.unsigned_abs() <= self.max_offset as u64
+    }
+
+    /// `M_pq(Δn)` for `|Δn| ≤ max_offset`.
     fn transform(&self, pq: usize, dn: i64) -> C {
+        debug_assert!(self.holds(dn), "bay offset {dn} beyond the table's {}", self.max_offset);
         let idx = dn.rem_euclid(self.n as i64) as usize;
         self.m[pq][idx]
     }
@@ -433,6 +446,11 @@ impl FloquetTable {
     /// partial-wave coefficients of the source's local position. Then
     /// `G(x|x0) = G∞(x−x0) − K_s Σ_q rcv_q(s) W_q(Δn)`.
     pub(crate) fn folded_source(&self, src: &[C; 4], lo: i64, hi: i64) -> Vec<[C; 4]> {
+        debug_assert!(
+            self.holds(lo) && self.holds(hi),
+            "bay offsets {lo} … {hi} beyond the table's {}",
+            self.max_offset
+        );
         (lo..=hi)
             .map(|dn| {
                 let idx = dn.rem_euclid(self.n as i64) as usize; // as in `transform`, once per Δn

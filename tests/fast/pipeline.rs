@@ -142,7 +142,9 @@ fn esd1_and_support_sum_in_closed_form_equal_brute_force_sums_of_the_receptance(
             // Bays until |G|² has decayed by 1e-14 (the closed form sums all of them).
             let decay = at.propagation_constants()[0].re.max(1e-12);
             let bays = ((1e14f64).ln() / (2.0 * decay)).ceil().clamp(8.0, 40_000.0) as i64;
-            let table = at.floquet(bays as usize);
+            // One bay more than the sums reach: the support at −bays·L may fall, by the rounding
+            // of its bay index, on the far end of bay −bays − 1.
+            let table = at.floquet(bays as usize + 1);
             for (&x0, &got) in x0s.iter().zip(&got) {
                 let g2 = |x: f64| table.green(x, x0).norm_sqr();
                 let mut brute = integrate(&g2, 0.0, x0) + integrate(&g2, x0, l);
