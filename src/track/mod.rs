@@ -391,19 +391,18 @@ impl FloquetTable {
                 for &(zp, r, inside) in &poles {
                     // Inverse bay transform of r/(z − zp): r zp^{Δn−1} for Δn ≥ 1 if |zp| < 1;
                     // −r zp^{Δn−1} for Δn ≤ 0 if |zp| > 1.
-                    let half = (n / 2) as i64;
-                    // The offsets up to `max_offset` (and never beyond the table's N/2).
-                    let last = half.min(max_offset as i64);
+                    // At the offsets up to `max_offset` only (within the table's N/2).
+                    let (half, max) = ((n / 2) as i64, max_offset as i64);
                     if inside {
                         let mut pw = C::from(1.0); // zp^{Δn−1}, Δn = 1, 2, …
-                        for dn in 1..(last + 1).min(half) {
+                        for dn in 1..=max.min(half - 1) {
                             buf[dn as usize] += r * pw;
                             pw *= zp;
                         }
                     } else {
                         let inv = 1.0 / zp;
                         let mut pw = inv; // zp^{Δn−1}, Δn = 0, −1, …
-                        for dn in 0..=last {
+                        for dn in 0..=max.min(half) {
                             let idx = (-dn).rem_euclid(n as i64) as usize;
                             buf[idx] -= r * pw;
                             pw *= inv;
