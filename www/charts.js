@@ -273,7 +273,11 @@ export class ChartView {
  */
 export const FRAME_BUDGET_MS = 12;
 
-/** Draw dirty visible views, as many per animation frame as fit its budget; `onDrawn(view, ms)` after each. */
+/**
+ * Draw dirty visible views, as many per animation frame as fit its budget; `onDrawn(view, ms)` after
+ * each. `now()` draws at once (within the same budget, the rest at the next frame): for data that
+ * just arrived, whose charts then need not wait up to a frame for an animation frame to be drawn in.
+ */
 export class Scheduler {
   constructor(views, { onDrawn, onError } = {}) {
     this.views = views;
@@ -295,8 +299,19 @@ export class Scheduler {
     return !this.pending && !this.views.some((v) => v.visible && v.dirty);
   }
 
+  /** Draw the dirty visible views now, as many as fit the frame budget; the rest at the next frame. */
+  now() {
+    this.#draw();
+    if (this.views.some((v) => v.visible && v.dirty)) this.schedule();
+  }
+
   #frame() {
     this.pending = false;
+    this.#draw();
+    if (this.views.some((v) => v.visible && v.dirty)) this.schedule();
+  }
+
+  #draw() {
     const start = performance.now();
     let view;
     while (performance.now() - start < FRAME_BUDGET_MS && (view = this.views.find((v) => v.visible && v.dirty))) {
@@ -308,6 +323,5 @@ export class Scheduler {
         this.onError?.(view, e);
       }
     }
-    if (this.views.some((v) => v.visible && v.dirty)) this.schedule();
   }
 }

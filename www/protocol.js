@@ -25,14 +25,21 @@
 //   {type: "progress", id, part, stage, fraction}   zero or more times
 //       part: the part being computed; stage: the wasm's stage text ("moving impulse response", …);
 //       fraction: 0 … 1 of the whole run (the parts weighted by PART_WEIGHTS).
-//   {type: "part", id, part, report, ms}            once per part, as soon as it is computed
+//   {type: "part", id, part, report, ms, done}      once per part, as soon as it is computed
 //       report: the wasm report object (TrackReport, WheelReport or SimulationReport; SI units);
-//       ms: its compute time in the worker (wall clock).
+//       ms: its compute time in the worker (wall clock);
+//       done: null, or, on the run's last part, the run's `timings` as "done" below: the run ends
+//             with this message and no "done" follows. (One message, not two: the page's main
+//             thread serves its rendering before the next message, so a separate "done" after a
+//             part that is drawn came a frame or more later.)
 //   then exactly one of
 //   {type: "done", id, timings}
+//       after the last part unless that part carried `done` (it does not when the track part
+//       comes from a helper Worker: the compute Worker learns only afterwards whether it did);
 //       timings: {wasm_load_ms, track_ms, wheel_ms, simulation_ms, compute_ms}
 //                (wasm_load_ms is 0 once the worker's wasm is loaded; *_ms of skipped parts absent).
-//   after "done", for a run with "simulation" and listening true:
+//   after the run's end ("done", or the part that carried it), for a run with "simulation" and
+//   listening true:
 //   {type: "listening", id, listening}
 //       listening: the run's sound as signals to play (wasm Workspace.listening, docs/theory.md
 //               §7.7: {sample_rate_hz, duration_s, band_lo_hz, band_hi_hz, played_nominal_hz,
@@ -105,7 +112,7 @@ export const TRACK_GRID = Object.freeze({ fmin_hz: 20, fmax_hz: 5000, points: 40
 export const init = (module) => ({ type: "init", module });
 export const run = (id, params, parts, grid = TRACK_GRID, listening = true) => ({ type: "run", id, params, parts, grid, listening });
 export const progress = (id, part, stage, fraction) => ({ type: "progress", id, part, stage, fraction });
-export const part = (id, name, report, ms) => ({ type: "part", id, part: name, report, ms });
+export const part = (id, name, report, ms, done = null) => ({ type: "part", id, part: name, report, ms, done });
 export const listening = (id, signals) => ({ type: "listening", id, listening: signals });
 /** The transferable buffers of a simulation's `listening` signals (www/listen.js), for postMessage. */
 export const listeningBuffers = (listening) =>

@@ -86,7 +86,7 @@ export async function run({ live = false } = {}) {
       state.pending[part] = report;
       // The track part may come after the simulation (when a helper Worker computed it).
       if (part === "track") renderHeadline({ ...state.current, track: report, simulation: state.pending.simulation ?? state.current?.simulation }, null, NaN);
-      page.scheduler.schedule();
+      page.scheduler.now();
     },
   });
   setError("");
@@ -240,7 +240,7 @@ export function showResults() {
   const shown = state.current?.params;
   const same = !read.errors.length && shown && P.sameParams(read.params, shown);
   updateStale(same ? read.params : (checkForm().params ?? null));
-  page.scheduler.schedule();
+  page.scheduler.now();
   setStatus(state.status, $("stage").textContent, $("progress").value);
 }
 

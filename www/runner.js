@@ -131,7 +131,8 @@ export class ComputeWorker {
     else if (m.type === "part") {
       job.handlers.onPart?.(m.part, m.report, m.ms);
       if (m.part === "track") job.track = true;
-      if (job.done && job.track) this.#finish((j) => j.resolve({ timings: j.done, id: j.id }));
+      if (m.done) this.#done(job, m.done); // the run's last part: its end (protocol.js)
+      else if (job.done && job.track) this.#finish((j) => j.resolve({ timings: j.done, id: j.id }));
     } else if (m.type === "done") this.#done(job, m.timings);
     else if (m.type === "error") {
       if (m.fatal) this.#crash(trapMessage(m.message));

@@ -255,7 +255,8 @@ async function handleRun({ id, params, parts, grid, listening: withListening }) 
     trackAsked = { reply: trackOnHelper(kernel, id, params, grid), helper: kernel.helper, t: performance.now() };
     todo = todo.filter((p) => p !== "track");
   }
-  const compute = (part) => {
+  // `last`: the part ends the run, and its message carries the run's timings (protocol.js).
+  const compute = (part, last) => {
     const weight = msg.PART_WEIGHTS[part];
     const report = (stage, fraction) =>
       postMessage(msg.progress(id, part, stage, (done + weight * Math.min(1, Math.max(0, fraction))) / total));
@@ -268,10 +269,12 @@ async function handleRun({ id, params, parts, grid, listening: withListening }) 
       throw Object.assign(new Error(msg.messageOf(e)), { part, fatal: fatal(e), detail: e?.detail ?? null });
     }
     timings[`${part}_ms`] = performance.now() - t;
-    postMessage(msg.part(id, part, result, timings[`${part}_ms`]));
+    if (last) timings.compute_ms = performance.now() - t0;
+    postMessage(msg.part(id, part, result, timings[`${part}_ms`], last ? timings : null));
     done += weight;
   };
-  for (const part of todo) compute(part);
+  todo.forEach((part, i) => compute(part, !trackAsked && i === todo.length - 1));
+  let ended = !trackAsked && todo.length > 0;
   if (trackAsked) {
     postMessage(msg.progress(id, "track", "track report (on a helper Worker)", done / total));
     const got = await within(trackAsked.reply, Math.max(2000, 3 * (performance.now() - trackAsked.t)));
@@ -281,11 +284,14 @@ async function handleRun({ id, params, parts, grid, listening: withListening }) 
       timings.track_ms = got.ms;
       timings.track_on_helper = true;
     } else {
-      compute("track");
+      compute("track", true);
+      ended = true;
     }
   }
-  timings.compute_ms = performance.now() - t0;
-  postMessage(msg.done(id, timings));
+  if (!ended) {
+    timings.compute_ms = performance.now() - t0;
+    postMessage(msg.done(id, timings));
+  }
   // Then the simulation's signals to listen to, beside the report (transferred), never in it.
   if (withListening !== false && todo.includes("simulation")) {
     let listening;

@@ -60,7 +60,9 @@ test("main → worker messages", () => {
 test("worker → main messages", () => {
   assert.deepEqual(msg.progress(3, "track", "ESD1", 0.25), { type: "progress", id: 3, part: "track", stage: "ESD1", fraction: 0.25 });
   const report = { lwa_time_db: 101.5 };
-  assert.deepEqual(msg.part(3, "simulation", report, 12.5), { type: "part", id: 3, part: "simulation", report, ms: 12.5 });
+  assert.deepEqual(msg.part(3, "simulation", report, 12.5), { type: "part", id: 3, part: "simulation", report, ms: 12.5, done: null });
+  const timings = { simulation_ms: 12.5, compute_ms: 13 };
+  assert.equal(msg.part(3, "simulation", report, 12.5, timings).done, timings, "the run's last part carries its end");
   const samples = new Float32Array(8);
   const listening = { sample_rate_hz: 17800, signals: { time: { samples }, freq: { samples: new Float32Array(8) } } };
   assert.deepEqual(msg.listening(3, listening), { type: "listening", id: 3, listening });
