@@ -28,14 +28,13 @@
 //   {type: "part", id, part, report, ms, done}      once per part, as soon as it is computed
 //       report: the wasm report object (TrackReport, WheelReport or SimulationReport; SI units);
 //       ms: its compute time in the worker (wall clock);
-//       done: null, or, on the run's last part, the run's `timings` as "done" below: the run ends
-//             with this message and no "done" follows. (One message, not two: the page's main
-//             thread serves its rendering before the next message, so a separate "done" after a
-//             part that is drawn came a frame or more later.)
-//   then exactly one of
+//       done: null, or, on the compute Worker's last part, the run's `timings` as "done" below:
+//             the run ends with this message and no "done" follows, unless they say
+//             track_on_helper (below). (One message, not two: the page's main thread serves its
+//             rendering before its next message, so a separate "done" after a part that is drawn
+//             came a frame or more later.)
+//   then, unless the last part carried `done` without track_on_helper, exactly one of
 //   {type: "done", id, timings}
-//       after the last part unless that part carried `done` (it does not when the track part
-//       comes from a helper Worker: the compute Worker learns only afterwards whether it did);
 //       timings: {wasm_load_ms, track_ms, wheel_ms, simulation_ms, compute_ms}
 //                (wasm_load_ms is 0 once the worker's wasm is loaded; *_ms of skipped parts absent).
 //   after the run's end ("done", or the part that carried it), for a run with "simulation" and
@@ -89,8 +88,10 @@
 //   helper → compute (port) {type: "track-report-done", rid, ok, ms, message}
 //       ok: the helper posted the track part to the page; else message says why (the compute
 //           Worker then computes it itself, as it does if the helper has not answered in time).
-//       The compute Worker's "done" then says track_on_helper: true, and the page waits for that
-//       part before it ends the run.
+//       The compute Worker's last part then carries `done` timings that say track_on_helper: true
+//       (the page ends the run when the helper's part is here too), and a "done" follows once the
+//       helper has answered: with its track_ms, or, if the compute Worker computed the track part
+//       itself after all, after that part and without track_on_helper.
 //   A compute Worker with helpers builds a new moving kernel in parts before the run's first
 //   track or simulation part; its `done` timings then carry kernel_workers (Workers that built it)
 //   and kernel_parts_ms. The result is bit-identical to one Worker's.

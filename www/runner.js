@@ -92,17 +92,26 @@ export class ComputeWorker {
   }
 
   /**
-   * The Worker's `done`. If a helper posted the track part (`track_on_helper`), the run ends when
-   * that part is here too: it was posted before the helper told this Worker, but through another
-   * Worker, so it may come after `done`. If it is not here within TRACK_WAIT_MS, the run fails
-   * rather than end with the track report of the run before.
+   * The run's timings, from the compute Worker's last part or its `done`. If a helper computes the
+   * track part (`track_on_helper`), the run ends when that part is here too. The last part's timings
+   * come first (`confirmed` false), while the helper may still be computing; the `done` that
+   * follows confirms that the helper posted its part, before it told the compute Worker, but
+   * through another Worker, so it may still be on its way. If it is not here within TRACK_WAIT_MS
+   * of that, the run fails rather than end with the track report of the run before.
    */
-  #done(job, timings) {
-    if (!timings?.track_on_helper || job.track) return this.#finish((j) => j.resolve({ timings, id: j.id }));
+  #done(job, timings, { confirmed = true } = {}) {
+    if (!timings?.track_on_helper || job.track) return this.#finish((j) => j.resolve({ timings: this.#timings(j, timings), id: j.id }));
     job.done = timings;
+    if (!confirmed) return; // the last part's timings: the compute Worker's "done" follows
     setTimeout(() => {
       if (this.job === job) this.#finish((j) => j.reject(new RunError("failed", "the track report from the helper Worker did not arrive", { part: "track" })));
     }, TRACK_WAIT_MS);
+  }
+
+  /** The run's timings, with the track part's as it came (from a helper, or this Worker). */
+  #timings(job, timings) {
+    if (!job.track) return timings;
+    return { ...timings, track_ms: job.track.ms, track_on_helper: job.track.helper };
   }
 
   #finish(settle) {
@@ -119,10 +128,10 @@ export class ComputeWorker {
 
   /** A run's part that a helper Worker posted to the page (its track report), taken as this Worker's. */
   deliver(m) {
-    if (m?.type === "part") this.#onMessage(m);
+    if (m?.type === "part") this.#onMessage(m, true);
   }
 
-  #onMessage(m) {
+  #onMessage(m, fromHelper = false) {
     // A run's signals to listen to come after its `done`, when the run has ended here.
     if (m?.type === "listening") return this.onListening?.(m);
     const job = this.job;
@@ -130,9 +139,11 @@ export class ComputeWorker {
     if (m.type === "progress") job.handlers.onProgress?.(m);
     else if (m.type === "part") {
       job.handlers.onPart?.(m.part, m.report, m.ms);
-      if (m.part === "track") job.track = true;
-      if (m.done) this.#done(job, m.done); // the run's last part: its end (protocol.js)
-      else if (job.done && job.track) this.#finish((j) => j.resolve({ timings: j.done, id: j.id }));
+      if (m.part === "track") job.track = { ms: m.ms, helper: fromHelper };
+      // The compute Worker's last part carries the run's timings (protocol.js): with the track part
+      // from a helper still to come, the run ends when that is here.
+      if (m.done) this.#done(job, m.done, { confirmed: !m.done.track_on_helper });
+      else if (job.done && job.track) this.#finish((j) => j.resolve({ timings: this.#timings(j, j.done), id: j.id }));
     } else if (m.type === "done") this.#done(job, m.timings);
     else if (m.type === "error") {
       if (m.fatal) this.#crash(trapMessage(m.message));

@@ -255,7 +255,9 @@ async function handleRun({ id, params, parts, grid, listening: withListening }) 
     trackAsked = { reply: trackOnHelper(kernel, id, params, grid), helper: kernel.helper, t: performance.now() };
     todo = todo.filter((p) => p !== "track");
   }
-  // `last`: the part ends the run, and its message carries the run's timings (protocol.js).
+  // `last`: the compute Worker's last part, whose message carries the run's timings (protocol.js);
+  // with the track part on a helper, they say so (track_on_helper), and the run ends on the page
+  // when that part is there too.
   const compute = (part, last) => {
     const weight = msg.PART_WEIGHTS[part];
     const report = (stage, fraction) =>
@@ -269,12 +271,14 @@ async function handleRun({ id, params, parts, grid, listening: withListening }) 
       throw Object.assign(new Error(msg.messageOf(e)), { part, fatal: fatal(e), detail: e?.detail ?? null });
     }
     timings[`${part}_ms`] = performance.now() - t;
-    if (last) timings.compute_ms = performance.now() - t0;
-    postMessage(msg.part(id, part, result, timings[`${part}_ms`], last ? timings : null));
+    if (last) {
+      timings.compute_ms = performance.now() - t0;
+      if (trackAsked) timings.track_on_helper = true;
+    }
+    postMessage(msg.part(id, part, result, timings[`${part}_ms`], last ? { ...timings } : null));
     done += weight;
   };
-  todo.forEach((part, i) => compute(part, !trackAsked && i === todo.length - 1));
-  let ended = !trackAsked && todo.length > 0;
+  todo.forEach((part, i) => compute(part, i === todo.length - 1));
   if (trackAsked) {
     postMessage(msg.progress(id, "track", "track report (on a helper Worker)", done / total));
     const got = await within(trackAsked.reply, Math.max(2000, 3 * (performance.now() - trackAsked.t)));
@@ -282,13 +286,14 @@ async function handleRun({ id, params, parts, grid, listening: withListening }) 
     if (got?.ok) {
       // The helper posted the track part to the page (the page waits for it before the run ends).
       timings.track_ms = got.ms;
-      timings.track_on_helper = true;
     } else {
-      compute("track", true);
-      ended = true;
+      delete timings.track_on_helper;
+      compute("track", false);
     }
-  }
-  if (!ended) {
+    // The run's end confirmed: from here the page waits for the helper's part only a little.
+    timings.compute_ms = performance.now() - t0;
+    postMessage(msg.done(id, timings));
+  } else if (!todo.length) {
     timings.compute_ms = performance.now() - t0;
     postMessage(msg.done(id, timings));
   }

@@ -1,0 +1,99 @@
+// Unit tests of how the page's side of a compute Worker (www/runner.js ComputeWorker) ends a run
+// from the Worker's messages (www/protocol.js): the last part that carries the run's timings ends
+// it; with the track part on a helper Worker it ends when that part is here too, whichever comes
+// first, with the track part's own time. A stand-in Worker records what the page posts and plays
+// the Worker's replies. Run: node --test tests/unit/
+
+import { test } from "node:test";
+import assert from "node:assert/strict";
+import * as msg from "../../www/protocol.js";
+
+class FakeWorker {
+  constructor() {
+    this.posted = [];
+    this.onmessage = null;
+  }
+  postMessage(m) {
+    this.posted.push(m);
+  }
+  addEventListener() {}
+  terminate() {}
+  /** A message from the Worker to the page. */
+  reply(m) {
+    this.onmessage({ data: m });
+  }
+}
+globalThis.Worker = FakeWorker;
+const { ComputeWorker, RunError } = await import("../../www/runner.js");
+
+/** A run of `parts` started on a fresh ComputeWorker: {w (its FakeWorker), id, result, parts}. */
+function start(parts) {
+  const cw = new ComputeWorker(null);
+  const got = [];
+  const result = cw.run({}, parts, { onPart: (part, report) => got.push([part, report]) });
+  const id = cw.worker.posted.at(-1).id;
+  let settled = null;
+  result.then((r) => (settled = { r }), (e) => (settled = { e }));
+  const flush = () => new Promise((resolve) => setTimeout(resolve, 0));
+  return { cw, w: cw.worker, id, got, flush, get settled() { return settled; } };
+}
+
+test("the last part carrying the timings ends the run: no done follows", async () => {
+  const run = start(["simulation"]);
+  run.w.reply(msg.progress(run.id, "simulation", "rolling", 0.5));
+  const timings = { simulation_ms: 20, compute_ms: 21 };
+  run.w.reply(msg.part(run.id, "simulation", { lwa_time_db: 101 }, 20, timings));
+  await run.flush();
+  assert.deepEqual(run.got, [["simulation", { lwa_time_db: 101 }]]);
+  assert.deepEqual(run.settled.r, { timings, id: run.id });
+  assert.equal(run.cw.busy, false, "the Worker takes the next run");
+});
+
+test("a part without timings does not end the run; a done after it does", async () => {
+  const run = start(["wheel", "simulation"]);
+  run.w.reply(msg.part(run.id, "wheel", { modes: [] }, 1));
+  await run.flush();
+  assert.equal(run.settled, null);
+  run.w.reply(msg.done(run.id, { compute_ms: 5 }));
+  await run.flush();
+  assert.deepEqual(run.settled.r.timings, { compute_ms: 5 });
+});
+
+test("track part on a helper: the run ends when both are here, in either order, with the helper's time", async () => {
+  for (const helperFirst of [true, false]) {
+    const run = start(["track", "simulation"]);
+    const timings = { simulation_ms: 90, compute_ms: 350, track_on_helper: true };
+    const helperPart = msg.part(run.id, "track", { fpp: 1 }, 87);
+    if (helperFirst) run.cw.deliver(helperPart);
+    run.w.reply(msg.part(run.id, "simulation", { lwa_time_db: 100 }, 90, timings));
+    await run.flush();
+    assert.equal(run.settled === null, !helperFirst, "without the track part the run goes on");
+    if (!helperFirst) run.cw.deliver(helperPart);
+    await run.flush();
+    assert.deepEqual(run.settled.r.timings, { ...timings, track_ms: 87, track_on_helper: true });
+    // The compute Worker's confirming done, after the run ended here: nothing more happens.
+    run.w.reply(msg.done(run.id, { ...timings, track_ms: 87 }));
+    assert.equal(run.cw.busy, false);
+    assert.equal(run.got.length, 2);
+  }
+});
+
+test("track part on a helper that failed: the compute Worker's own track part ends the run", async () => {
+  const run = start(["track", "simulation"]);
+  run.w.reply(msg.part(run.id, "simulation", { lwa_time_db: 100 }, 90, { simulation_ms: 90, track_on_helper: true }));
+  run.w.reply(msg.part(run.id, "track", { fpp: 1 }, 120));
+  await run.flush();
+  assert.deepEqual(run.settled.r.timings, { simulation_ms: 90, track_ms: 120, track_on_helper: false });
+});
+
+test("an error ends the run as failed; a part of another run is ignored", async () => {
+  const run = start(["simulation"]);
+  run.w.reply(msg.part(run.id + 1, "simulation", {}, 1, { compute_ms: 1 }));
+  await run.flush();
+  assert.equal(run.settled, null);
+  run.w.reply(msg.error(run.id, "simulation", "loss of contact for the whole run"));
+  await run.flush();
+  assert.ok(run.settled.e instanceof RunError);
+  assert.equal(run.settled.e.kind, "failed");
+  assert.equal(run.settled.e.part, "simulation");
+});
