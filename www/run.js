@@ -109,25 +109,33 @@ export async function run({ live = false } = {}) {
   }
 }
 
+/** How often a run's progress is shown at most (ms): ten times a second. */
+const PROGRESS_MS = 100;
+
 /**
- * A run's progress messages ({part, stage, fraction}) shown at most once per animation frame, the
- * latest of them: a short rerun sends one every few milliseconds, and each shown is a style, layout
- * and paint of the status line. `stop()` at the run's end drops one not yet shown.
+ * A run's progress messages ({part, stage, fraction}) shown at most every PROGRESS_MS, the latest of
+ * them (the first at once; `view(m)` gives the stage text and the bar's fraction): a run sends one every few milliseconds, and each shown is a repaint of
+ * the page (its status line is in the document's one layer), which takes the cores the Workers
+ * compute on (shown at every animation frame, a pad change painted about 60 times, 3 ms each, and
+ * the raster and compositing after). `stop()` at the run's end drops one not yet shown.
  */
-function showProgress() {
+function showProgress(view = (m) => [progressText(m), m.fraction]) {
   let latest = null;
-  let frame = 0;
+  let timer = 0;
+  let shownAt = -Infinity;
+  const shown = () => {
+    timer = 0;
+    shownAt = performance.now();
+    setStatus("running", ...view(latest));
+  };
   return {
     show(m) {
       latest = m;
-      frame ||= requestAnimationFrame(() => {
-        frame = 0;
-        setStatus("running", progressText(latest), latest.fraction);
-      });
+      timer ||= setTimeout(shown, Math.max(0, shownAt + PROGRESS_MS - performance.now()));
     },
     stop() {
-      cancelAnimationFrame(frame);
-      frame = 0;
+      clearTimeout(timer);
+      timer = 0;
     },
   };
 }
@@ -266,11 +274,13 @@ export async function runFig7() {
       const prefix = `Fig. 7, ${r.label} (${i + 1}/3): `;
       setStatus("running", `${prefix}starting …`, i / 3);
       // The comparison plots force levels: no signals to play.
-      const handlers = {
-        onProgress: (m) => setStatus("running", progressText(m, prefix), (i + m.fraction) / 3),
-        onPart: (_p, report) => reports.push(report),
-      };
-      await page.runner.run(params, ["simulation"], handlers, { listening: false });
+      const progress = showProgress((m) => [progressText(m, prefix), (i + m.fraction) / 3]);
+      const handlers = { onProgress: progress.show, onPart: (_p, report) => reports.push(report) };
+      try {
+        await page.runner.run(params, ["simulation"], handlers, { listening: false });
+      } finally {
+        progress.stop();
+      }
     }
     state.fig7 = fig7Chart(base, reports);
     setJob(null);

@@ -206,11 +206,16 @@ export function buildSweep(box, { module, readBase, onChange, checkCost = null }
     status.textContent = text(0);
     progress.value = 0;
     let last = 0;
-    state.timer = setInterval(() => (status.textContent = text(last)), 200);
+    // The bar and the text follow the runs five times a second, not at every progress message
+    // (hundreds a second): each change is a repaint, and the page's rendering takes the cores
+    // the sweep's Workers compute on.
+    state.timer = setInterval(() => {
+      status.textContent = text(last);
+      progress.value = last;
+    }, 200);
     state.running = runPool(module, plan.jobs, WORKERS, {
       onProgress: (f) => {
         last = f;
-        progress.value = f;
       },
       onResult: (i, report, ms) => {
         state.results[i] = { report, ms };
@@ -226,6 +231,7 @@ export function buildSweep(box, { module, readBase, onChange, checkCost = null }
       if (!state.running) return;
       state.ms = performance.now() - t0;
       const failed = state.results.filter((r) => r?.error).length;
+      progress.value = 1;
       finish(`Sweep done: ${plan.values.length} values in ${(state.ms / 1000).toFixed(1)} s${failed ? `, ${failed} failed` : ""}.`);
     });
   });

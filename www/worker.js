@@ -219,8 +219,27 @@ function trackOnHelper(kernel, id, params, grid) {
   return askHelper(kernel.helper, ask, transfer);
 }
 
+/** How often a run's progress is posted at most (ms), within a stage: the page shows it ten times a second. */
+const PROGRESS_POST_MS = 40;
+
+/**
+ * A run's progress poster: `(part, stage, fraction)` posts a progress message if the stage is new or
+ * PROGRESS_POST_MS have passed since the last one (the wasm reports every few milliseconds, and each
+ * message is a task on the page's main thread).
+ */
+function progressPoster(id) {
+  let last = { stage: null, at: -Infinity };
+  return (part, stage, fraction) => {
+    const now = performance.now();
+    if (stage === last.stage && now - last.at < PROGRESS_POST_MS) return;
+    last = { stage, at: now };
+    postMessage(msg.progress(id, part, stage, fraction));
+  };
+}
+
 async function handleRun({ id, params, parts, grid, listening: withListening }) {
-  postMessage(msg.progress(id, null, "loading wasm", 0));
+  const progress = progressPoster(id);
+  progress(null, "loading wasm", 0);
   await (ready ?? load(WASM_URL));
   const timings = { wasm_load_ms: loadMs };
   loadMs = 0;
@@ -236,7 +255,7 @@ async function handleRun({ id, params, parts, grid, listening: withListening }) 
     const t = performance.now();
     try {
       kernel = await buildKernelInParts(params, (stage, fraction) =>
-        postMessage(msg.progress(id, kernelPart, stage, (weight * Math.min(1, Math.max(0, fraction))) / total)),
+        progress(kernelPart, stage, (weight * Math.min(1, Math.max(0, fraction))) / total),
       );
     } catch (e) {
       // A trap leaves this instance unusable; anything else only means the kernel is not built in
@@ -261,7 +280,7 @@ async function handleRun({ id, params, parts, grid, listening: withListening }) 
   const compute = (part, last) => {
     const weight = msg.PART_WEIGHTS[part];
     const report = (stage, fraction) =>
-      postMessage(msg.progress(id, part, stage, (done + weight * Math.min(1, Math.max(0, fraction))) / total));
+      progress(part, stage, (done + weight * Math.min(1, Math.max(0, fraction))) / total);
     const t = performance.now();
     report(part === "wheel" ? "wheel" : "starting", 0);
     let result;
@@ -280,7 +299,7 @@ async function handleRun({ id, params, parts, grid, listening: withListening }) 
   };
   todo.forEach((part, i) => compute(part, i === todo.length - 1));
   if (trackAsked) {
-    postMessage(msg.progress(id, "track", "track report (on a helper Worker)", done / total));
+    progress("track", "track report (on a helper Worker)", done / total);
     const got = await within(trackAsked.reply, Math.max(2000, 3 * (performance.now() - trackAsked.t)));
     if (got === "late") dropHelper(trackAsked.helper);
     if (got?.ok) {
