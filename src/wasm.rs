@@ -16,9 +16,11 @@ use crate::listening::{self, ListeningSignals};
 use crate::params::Params;
 use crate::pipeline::simulate_with_history;
 use crate::roughness::{ImportOptions, LengthUnit};
+use crate::track::energy::{Esd1Part, Esd1Table};
 use crate::track::log_grid;
 use crate::track::moving::{KernelPart, KernelUnits, MovingIrfTable, StationaryPart};
 use crate::track::report::track_report;
+use crate::workspace::ESD1_MAX_FREQUENCY_HZ;
 use plotters::prelude::*;
 use plotters_canvas::CanvasBackend;
 use std::cell::RefCell;
@@ -390,6 +392,11 @@ fn key_from_js(func: &str, v: &JsValue) -> Result<crate::track::moving::MovingIr
         .map_err(|e| JsError::new(&format!("{func}: key is not a kernel key from kernelRequest: {e}")))
 }
 
+fn track_from_js(func: &str, v: &JsValue) -> Result<crate::track::Track, JsError> {
+    serde_json::from_value(json_of(func, "key", v)?)
+        .map_err(|e| JsError::new(&format!("{func}: key is not a track key from esd1Request: {e}")))
+}
+
 /// Argument `name` of `func` as a whole number `0 … max`.
 fn whole_number(func: &str, name: &str, v: &JsValue, max: usize) -> Result<usize, JsError> {
     v.as_f64()
@@ -656,6 +663,33 @@ pub mod js {
             self.cache()?.offer_stationary_table(&key, parts).map_err(|e| JsError::new(&format!("{f}: {e}")))
         }
 
+        /// The ESD1 table a run of `params` would build here, as `{key, frequencies}` (build it in
+        /// parts over the frequencies `0 … frequencies − 1` with `esd1Part` and offer it with
+        /// `offerEsd1`), or null if it is cached.
+        #[wasm_bindgen(js_name = esd1Request)]
+        pub fn esd1_request(&self, params: JsValue) -> Result<JsValue, JsValue> {
+            let p = params_from_js("esd1Request", &params)?;
+            let ws = self.cache()?;
+            Ok(match ws.esd1_track_to_build(&p) {
+                None => JsValue::NULL,
+                Some(track) => {
+                    let frequencies = Esd1Table::frequencies(&track, ESD1_MAX_FREQUENCY_HZ).len();
+                    to_js(&serde_json::json!({ "key": track, "frequencies": frequencies }))?
+                }
+            })
+        }
+
+        /// Put together the ESD1 table of `key` (from `esd1Request`) from `parts`, an array of the
+        /// `esd1Part` results that cover its frequencies once each, and hold it for the runs of
+        /// that track. The table is the one built here, number for number.
+        #[wasm_bindgen(js_name = offerEsd1)]
+        pub fn offer_esd1(&self, key: JsValue, parts: js_sys::Array) -> Result<(), JsError> {
+            let f = "offerEsd1";
+            let track = track_from_js(f, &key)?;
+            let parts = parts_from_js(f, &parts, "Float64Arrays from esd1Part", Esd1Part::from_flat)?;
+            self.cache()?.offer_esd1(&track, &parts).map_err(|e| JsError::new(&format!("{f}: {e}")))
+        }
+
         /// How many tables this workspace has built: `{kernel_tables, esd1_tables}`.
         pub fn builds(&self) -> Result<JsValue, JsError> {
             let ws = self.cache()?;
@@ -696,6 +730,21 @@ pub mod js {
         let (start, end) = (whole_number(f, "start", &start, n)?, whole_number(f, "end", &end, n)?);
         let part = MovingIrfTable::build_stationary_part(&key, start..end, &mut |_| true)
             .map_err(|e| JsError::new(&format!("{f}: {e}")))?;
+        Ok(js_sys::Float64Array::from(&part.to_flat()[..]))
+    }
+
+    /// The part of the ESD1 table of `key` (from `Workspace.esd1Request`) made of its frequencies
+    /// `first`, `first + stride`, …, as a Float64Array for `Workspace.offerEsd1` (on another Worker).
+    #[wasm_bindgen(js_name = esd1Part)]
+    pub fn esd1_part(key: JsValue, first: JsValue, stride: JsValue) -> Result<js_sys::Float64Array, JsError> {
+        let f = "esd1Part";
+        let track = track_from_js(f, &key)?;
+        let n = Esd1Table::frequencies(&track, ESD1_MAX_FREQUENCY_HZ).len();
+        let (first, stride) = (whole_number(f, "first", &first, n)?, whole_number(f, "stride", &stride, n)?);
+        if stride == 0 {
+            return Err(JsError::new(&format!("{f}: stride must be a whole number 1 … {n}")));
+        }
+        let part = Esd1Table::build_part(&track, ESD1_MAX_FREQUENCY_HZ, first, stride);
         Ok(js_sys::Float64Array::from(&part.to_flat()[..]))
     }
 
@@ -1163,6 +1212,6 @@ pub fn import_roughness(
 }
 
 pub use js::{
-    check_report, cost_estimate, defaults, deflection_table_js, line_chart_csv, moving_kernel_part, parts_to_recompute,
-    stationary_kernel_part, validate, wheel_report_js, Workspace,
+    check_report, cost_estimate, defaults, deflection_table_js, esd1_part, line_chart_csv, moving_kernel_part,
+    parts_to_recompute, stationary_kernel_part, validate, wheel_report_js, Workspace,
 };

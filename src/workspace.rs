@@ -16,7 +16,7 @@ use crate::error::Error;
 use crate::model::Model;
 use crate::params::Params;
 use crate::simulation::{History, RailKernel};
-use crate::track::energy::Esd1Table;
+use crate::track::energy::{Esd1Part, Esd1Table};
 use crate::track::moving::{MovingIrfKey, MovingIrfTable, StationaryPart};
 use crate::track::Track;
 use serde::{Deserialize, Serialize};
@@ -255,6 +255,25 @@ impl Workspace {
     /// a table from parts is bit-identical to one built whole).
     pub fn offer_moving_table(&mut self, table: MovingIrfTable) {
         self.offered = Some(table);
+    }
+
+    /// The track whose ESD1 table a run of `params` (valid) would build here, or `None` if it is
+    /// cached. The page builds it in parts on several Workers ([`Esd1Table::build_part`]) and
+    /// offers it ([`Workspace::offer_esd1`]).
+    pub fn esd1_track_to_build(&self, params: &Params) -> Option<Track> {
+        self.stale(params).esd1.then(|| Track::new(params))
+    }
+
+    /// Hold the ESD1 table of `track` up to [`ESD1_MAX_FREQUENCY_HZ`] put together from `parts`
+    /// built elsewhere ([`Esd1Table::from_parts`]: the same numbers as a build here), for the runs
+    /// of that track.
+    ///
+    /// # Errors
+    /// [`Error::Setup`] if the parts do not make the table.
+    pub fn offer_esd1(&mut self, track: &Track, parts: &[Esd1Part]) -> Result<(), Error> {
+        self.esd1 = Some(Esd1Table::from_parts(track, ESD1_MAX_FREQUENCY_HZ, parts)?);
+        self.builds.esd1_tables += 1;
+        Ok(())
     }
 
     /// The bay-averaged ESD1 table of `track` up to [`ESD1_MAX_FREQUENCY_HZ`], reusing the cached

@@ -721,13 +721,14 @@ fn workspace_reuses_its_tables_and_says_what_is_stale() {
 }
 
 /// The page's kernel helpers: the moving kernel built in parts (`movingKernelPart` on other Workers,
-/// each a range of its units of work, put together by `offerMovingKernel`) and then its stationary
-/// kernel (`stationaryRequest`, `stationaryKernelPart`, `offerStationaryKernel`) give the
+/// each a range of its units of work, put together by `offerMovingKernel`), then its stationary
+/// kernel (`stationaryRequest`, `stationaryKernelPart`, `offerStationaryKernel`) and the track's
+/// ESD1 table (`esd1Request`, `esd1Part` of interleaved frequencies, `offerEsd1`) give the
 /// simulation a Workspace that built them whole gives, to the last bit; parts that do not cover the
 /// units or the frequencies are refused.
 #[wasm_bindgen_test]
 fn a_kernel_built_in_parts_gives_the_same_simulation() {
-    use rollnoise::wasm::{moving_kernel_part, stationary_kernel_part};
+    use rollnoise::wasm::{esd1_part, moving_kernel_part, stationary_kernel_part};
     let p = short_params();
     let without_timings = |report: JsValue| {
         js_sys::Reflect::delete_property(&report.clone().into(), &JsValue::from_str("timings_s")).unwrap();
@@ -763,9 +764,26 @@ fn a_kernel_built_in_parts_gives_the_same_simulation() {
     let refused = ws.offer_stationary_kernel(skey.clone(), half).map_err(error_message).unwrap_err();
     assert!(refused.contains("frequencies"), "{refused}");
     ws.offer_stationary_kernel(skey, sparts).map_err(error_message).unwrap();
+    // The track's ESD1 table, in three interleaved parts of its frequencies.
+    let erequest = ws.esd1_request(p.clone()).map_err(error_message).unwrap();
+    let ekey = get(&erequest, "key");
+    assert!(number(&erequest, "frequencies") > 400.0, "{:?}", number(&erequest, "frequencies"));
+    let eparts = js_sys::Array::new();
+    for first in [2.0, 0.0, 1.0] {
+        eparts.push(&esd1_part(ekey.clone(), first.into(), 3.0.into()).map_err(error_message).unwrap());
+    }
+    let two = js_sys::Array::of2(&eparts.get(0), &eparts.get(1));
+    let refused = ws.offer_esd1(ekey.clone(), two).map_err(error_message).unwrap_err();
+    assert!(refused.contains("miss frequency"), "{refused}");
+    let twice = js_sys::Array::of3(&eparts.get(0), &eparts.get(1), &eparts.get(1));
+    let refused = ws.offer_esd1(ekey.clone(), twice).map_err(error_message).unwrap_err();
+    assert!(refused.contains("twice"), "{refused}");
+    ws.offer_esd1(ekey, eparts).map_err(error_message).unwrap();
+    assert!(ws.esd1_request(p.clone()).unwrap().is_null(), "the offered ESD1 table is the track's");
     let got =
         without_timings(ws.simulate(p.clone(), JsValue::NULL, JsValue::UNDEFINED).map_err(error_message).unwrap());
     assert_eq!(got, want);
+    assert_eq!(number(&ws.builds().unwrap(), "esd1_tables"), 1.0, "the run took the offered ESD1 table");
     assert!(ws.stationary_request(p.clone()).unwrap().is_null(), "nothing offered any more");
     assert!(ws.kernel_request(p).unwrap().is_null(), "the kernel is cached after the run");
 }

@@ -77,6 +77,11 @@
 //            offered); start, end: the frequencies start … end − 1 of its grid to build (wasm
 //            stationaryKernelPart). The reply is a "kernel-part-done" as above, its part for wasm
 //            Workspace.offerStationaryKernel.
+//   compute → helper (port) {type: "esd1-part", rid, key, first, stride}
+//       key: the `key` of wasm Workspace.esd1Request(params) (asked with the stationary part);
+//            first, stride: the frequencies first, first + stride, … of its grid to build (wasm
+//            esd1Part). The reply is a "kernel-part-done" as above, its part for wasm
+//            Workspace.offerEsd1.
 //   compute → helper (port) {type: "track-report", rid, id, key, parts, stationary, params, grid}
 //       After a kernel built in parts, for a run that asks for both "track" and "simulation": the
 //       run's id, the kernel (its parts, transferred), its stationary kernel ({key, parts} or null)
@@ -93,8 +98,9 @@
 //       helper has answered: with its track_ms, or, if the compute Worker computed the track part
 //       itself after all, after that part and without track_on_helper.
 //   A compute Worker with helpers builds a new moving kernel in parts before the run's first
-//   track or simulation part; its `done` timings then carry kernel_workers (Workers that built it)
-//   and kernel_parts_ms. The result is bit-identical to one Worker's.
+//   track or simulation part, then its stationary kernel and the track's ESD1 table; its `done`
+//   timings then carry kernel_workers (Workers that built it) and kernel_parts_ms (all three). The
+//   result is bit-identical to one Worker's.
 //
 // A worker handles runs one after another. To stop a run at once the page terminates the Worker
 // (wasm cannot be interrupted) and starts a fresh one; the fresh one's cache is empty.
@@ -123,6 +129,7 @@ export const kernelPart = (rid, key, start, end) => ({ type: "kernel-part", rid,
 export const kernelPartDone = (rid, part, message = null) => ({ type: "kernel-part-done", rid, part, message });
 export const trackReport = (rid, id, key, parts, stationary, params, grid) => ({ type: "track-report", rid, id, key, parts, stationary, params, grid });
 export const stationaryPart = (rid, key, start, end) => ({ type: "stationary-part", rid, key, start, end });
+export const esd1Part = (rid, key, first, stride) => ({ type: "esd1-part", rid, key, first, stride });
 /**
  * Units `0 … n − 1` handed out to `k` Workers as they ask (www/worker.js shareUnits): Worker i starts
  * on the i-th of the even shares and gets its units in order; when its share is used up it gets the

@@ -2,7 +2,7 @@
 // Started by runner.js as `new Worker(new URL("./worker.js", import.meta.url), {type: "module"})`.
 // It computes only; drawing needs `window` (plotters-canvas) and happens on the main thread.
 
-import init, { Workspace, movingKernelPart, stationaryKernelPart, validate, wheelReport } from "./pkg/rollnoise.js";
+import init, { Workspace, esd1Part, movingKernelPart, stationaryKernelPart, validate, wheelReport } from "./pkg/rollnoise.js";
 import * as msg from "./protocol.js";
 
 let ready = null; // Promise of the loaded wasm
@@ -73,7 +73,7 @@ function dropHelper(helper) {
  * work (frequency blocks, then blocks of its lag-0 tail) shared out over the helpers and this
  * Worker as they go (shareUnits; src/track/moving.rs KernelUnits, build_part, from_parts: the table
  * put together is bit-identical to one built here whole). Then the stationary kernel, in parts over
- * its frequencies split evenly. A helper that has not answered when this Worker's work and a grace
+ * its frequencies split evenly, and the track's ESD1 table, its frequencies interleaved. A helper that has not answered when this Worker's work and a grace
  * period are over is not waited for (its part is computed here) and not asked again. Returns null if
  * the kernel was not built in parts, else {workers (that built it), key, parts, helper (one that
  * answered), stationary ({key, parts} or null)}.
@@ -91,18 +91,33 @@ async function buildKernelInParts(params, report) {
   workspace.offerMovingKernel(request.key, moving.parts);
   const kernel = { workers: moving.workers, key: request.key, parts: moving.parts, helper: moving.answered, stationary: null };
   // Then its stationary kernel, split over its frequencies among the helpers still here
-  // (src/track/moving.rs build_stationary_part; bit-identical to one built whole).
+  // (src/track/moving.rs build_stationary_part; bit-identical to one built whole), and the
+  // track's ESD1 table, its frequencies interleaved (src/track/energy.rs Esd1Table::build_part;
+  // each frequency's numbers are computed alone, so the table is the one built whole). A helper
+  // is asked for both at once, so that it goes on from one to the other.
   const srequest = workspace.stationaryRequest(params);
+  const erequest = workspace.esd1Request(params);
   const sworking = working.filter((h) => helpers.includes(h));
-  if (srequest && sworking.length) {
-    const sranges = msg.evenShares(srequest.frequencies, sworking.length + 1);
+  if ((srequest || erequest) && sworking.length) {
+    const k = sworking.length + 1;
+    const sranges = srequest ? msg.evenShares(srequest.frequencies, k) : [];
     const sasked = sranges.slice(1).map(([a, b], i) => askHelper(sworking[i], (rid) => msg.stationaryPart(rid, srequest.key, a, b)));
-    report("causal stationary receptance (in parts)", 0.9);
-    const sparts = [stationaryKernelPart(srequest.key, sranges[0][0], sranges[0][1])];
-    const stationary = await collectParts(sasked, sworking, grace, (i) => stationaryKernelPart(srequest.key, sranges[i + 1][0], sranges[i + 1][1]));
-    sparts.push(...stationary.parts);
-    workspace.offerStationaryKernel(srequest.key, sparts);
-    kernel.stationary = { key: srequest.key, parts: sparts };
+    const easked = erequest ? sworking.map((h, i) => askHelper(h, (rid) => msg.esd1Part(rid, erequest.key, i + 1, k))) : [];
+    if (srequest) {
+      report("causal stationary receptance (in parts)", 0.9);
+      const sparts = [stationaryKernelPart(srequest.key, sranges[0][0], sranges[0][1])];
+      const stationary = await collectParts(sasked, sworking, grace, (i) => stationaryKernelPart(srequest.key, sranges[i + 1][0], sranges[i + 1][1]));
+      sparts.push(...stationary.parts);
+      workspace.offerStationaryKernel(srequest.key, sparts);
+      kernel.stationary = { key: srequest.key, parts: sparts };
+    }
+    if (erequest) {
+      report("ESD1 (in parts)", 0.95);
+      const eparts = [esd1Part(erequest.key, 0, k)];
+      const esd1 = await collectParts(easked, sworking, grace, (i) => esd1Part(erequest.key, i + 1, k));
+      eparts.push(...esd1.parts);
+      workspace.offerEsd1(erequest.key, eparts);
+    }
   }
   // The helper for the track report: one that answered and is still asked.
   if (!helpers.includes(kernel.helper)) kernel.helper = null;
@@ -369,7 +384,9 @@ self.onmessage = (event) => {
             const part =
               ask?.type === "stationary-part"
                 ? stationaryKernelPart(ask.key, ask.start, ask.end)
-                : movingKernelPart(ask.key, ask.start, ask.end, null);
+                : ask?.type === "esd1-part"
+                  ? esd1Part(ask.key, ask.first, ask.stride)
+                  : movingKernelPart(ask.key, ask.start, ask.end, null);
             m.port.postMessage(msg.kernelPartDone(ask.rid, part), [part.buffer]);
           }
         } catch (err) {

@@ -227,6 +227,14 @@ pub struct Esd1Table {
 
 impl Esd1Table {
     pub fn build(track: &Track, fmax_hz: f64) -> Esd1Table {
+        let f = Self::frequencies(track, fmax_hz);
+        // Frequencies are independent: split over the threads, in order (the same table for any number).
+        let e = crate::parallel::map(f.len(), &|i| track.energies_mean(f[i], 8));
+        Self::from_energies(track, f, &e)
+    }
+
+    /// The table's frequencies (Hz) for `track` up to `fmax_hz` (see the type's docs).
+    pub fn frequencies(track: &Track, fmax_hz: f64) -> Vec<f64> {
         let mut f = log_grid(10.0, fmax_hz.max(20.0), 480);
         // ESD1 peaks sharply at the pinned–pinned frequencies n² f_pp: 160 more points across
         // 0.85–1.2 of each below fmax.
@@ -241,14 +249,57 @@ impl Esd1Table {
         // Points within rounding of each other (a refinement range ending at fmax) would make the
         // interpolation divide 0/0: keep one of each cluster.
         f.dedup_by(|b, a| (*b - *a).abs() <= 1e-9 * a.abs());
-        // Frequencies are independent: split over the threads, in order (the same table for any number).
-        let e = crate::parallel::map(f.len(), &|i| track.energies_mean(f[i], 8));
+        f
+    }
+
+    fn from_energies(track: &Track, frequency_hz: Vec<f64>, e: &[Energies]) -> Esd1Table {
         Esd1Table {
             track: track.clone(),
-            frequency_hz: f,
+            frequency_hz,
             esd1_m3_per_n2: e.iter().map(|e| e.esd1_m3_per_n2).collect(),
             support_sum_m2_per_n2: e.iter().map(|e| e.support_sum_m2_per_n2).collect(),
         }
+    }
+
+    /// The part of the table of `track` up to `fmax_hz` made of its frequencies `first`, `first +
+    /// stride`, … (interleaved, as the threads of [`Esd1Table::build`] share them: the cost falls with
+    /// frequency), for [`Esd1Table::from_parts`] on another Worker.
+    pub fn build_part(track: &Track, fmax_hz: f64, first: usize, stride: usize) -> Esd1Part {
+        let f = Self::frequencies(track, fmax_hz);
+        let stride = stride.max(1);
+        Esd1Part {
+            first,
+            stride,
+            energies: (first..f.len()).step_by(stride).map(|i| track.energies_mean(f[i], 8)).collect(),
+        }
+    }
+
+    /// The table of `track` up to `fmax_hz` put together from `parts` ([`Esd1Table::build_part`])
+    /// that cover its frequencies once each: the same numbers as [`Esd1Table::build`], each
+    /// frequency's computed alone.
+    ///
+    /// # Errors
+    /// [`crate::Error::Setup`] if the parts miss a frequency, give one twice, or reach beyond the grid.
+    pub fn from_parts(track: &Track, fmax_hz: f64, parts: &[Esd1Part]) -> Result<Esd1Table, crate::Error> {
+        let f = Self::frequencies(track, fmax_hz);
+        let mut e: Vec<Option<Energies>> = vec![None; f.len()];
+        for part in parts {
+            for (k, x) in part.energies.iter().enumerate() {
+                let i = part.first + k * part.stride;
+                let slot = e.get_mut(i).ok_or_else(|| {
+                    crate::Error::Setup(format!("an ESD1 part reaches beyond the table's {} frequencies", f.len()))
+                })?;
+                if slot.replace(*x).is_some() {
+                    return Err(crate::Error::Setup(format!("ESD1 parts give frequency {i} twice")));
+                }
+            }
+        }
+        let e: Vec<Energies> = e
+            .into_iter()
+            .enumerate()
+            .map(|(i, x)| x.ok_or_else(|| crate::Error::Setup(format!("the ESD1 parts miss frequency {i}"))))
+            .collect::<Result<_, _>>()?;
+        Ok(Self::from_energies(track, f, &e))
     }
 
     /// The upper frequency of the table (Hz).
@@ -270,6 +321,42 @@ impl Esd1Table {
     }
 }
 
+/// What the frequencies `first`, `first + stride`, … of an ESD1 table contribute to it
+/// ([`Esd1Table::build_part`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Esd1Part {
+    pub first: usize,
+    pub stride: usize,
+    energies: Vec<Energies>,
+}
+
+impl Esd1Part {
+    /// `[first, stride, (ESD1, support sum) per frequency…]`.
+    pub fn to_flat(&self) -> Vec<f64> {
+        let mut out = Vec::with_capacity(2 + 2 * self.energies.len());
+        out.extend([self.first as f64, self.stride as f64]);
+        for e in &self.energies {
+            out.extend([e.esd1_m3_per_n2, e.support_sum_m2_per_n2]);
+        }
+        out
+    }
+
+    /// The inverse of [`Self::to_flat`].
+    ///
+    /// # Errors
+    /// [`crate::Error::Setup`] if the numbers are not the flat form of a part.
+    pub fn from_flat(v: &[f64]) -> Result<Esd1Part, crate::Error> {
+        let bad = || crate::Error::Setup(format!("not an ESD1 part ({} numbers)", v.len()));
+        let [first, stride] = super::moving::flat_header(v).ok_or_else(bad)?;
+        if stride == 0 || !v.len().is_multiple_of(2) {
+            return Err(bad());
+        }
+        let energies =
+            v[2..].chunks_exact(2).map(|c| Energies { esd1_m3_per_n2: c[0], support_sum_m2_per_n2: c[1] }).collect();
+        Ok(Esd1Part { first, stride, energies })
+    }
+}
+
 /// `v(f)` from samples `v` on the increasing grid `g` (Hz) by linear interpolation of ln v in ln f:
 /// `v[0]` at and below the first point, extrapolated beyond the last.
 fn log_log_interpolate(g: &[f64], v: &[f64], f: f64) -> f64 {
@@ -285,6 +372,29 @@ fn log_log_interpolate(g: &[f64], v: &[f64], f: f64) -> f64 {
 mod tests {
     use super::*;
     use crate::params::Params;
+
+    /// The table put together from interleaved parts, in any order, is the table built whole,
+    /// number for number; parts that miss a frequency, give one twice or reach beyond the grid are
+    /// refused, and a part survives its flat form.
+    #[test]
+    fn an_esd1_table_from_parts_is_the_table_built_whole() {
+        let track = Track::new(&Params::default());
+        let fmax = 2_000.0;
+        let whole = Esd1Table::build(&track, fmax);
+        let parts: Vec<Esd1Part> = [2, 0, 1].map(|first| Esd1Table::build_part(&track, fmax, first, 3)).to_vec();
+        for p in &parts {
+            assert_eq!(&Esd1Part::from_flat(&p.to_flat()).unwrap(), p);
+        }
+        assert_eq!(Esd1Table::from_parts(&track, fmax, &parts).unwrap(), whole);
+        let err = |parts: &[Esd1Part]| Esd1Table::from_parts(&track, fmax, parts).unwrap_err().to_string();
+        assert!(err(&parts[..2]).contains("miss frequency 1"), "{}", err(&parts[..2]));
+        assert!(err(&[parts[0].clone(), parts[1].clone(), parts[2].clone(), parts[0].clone()]).contains("twice"));
+        let n = Esd1Table::frequencies(&track, fmax).len();
+        let beyond = Esd1Part::from_flat(&[n as f64 - 1.0, 1.0, 1.0, 1.0, 2.0, 2.0]).unwrap();
+        assert!(err(&[beyond]).contains("beyond"));
+        assert!(Esd1Part::from_flat(&[0.0, 0.0]).is_err(), "a stride of 0");
+        assert!(Esd1Part::from_flat(&[0.0, 1.0, 1.0]).is_err(), "half a frequency");
+    }
 
     /// The bay-by-bay sum (used where the Floquet poles nearly coincide) and the closed-form
     /// geometric series agree where both apply: H and T(0) within 1e-9 of H's largest entry, on

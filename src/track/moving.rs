@@ -725,7 +725,7 @@ fn flat_count(x: f64) -> Option<usize> {
 }
 
 /// The first `N` numbers of a part's flat form as counts, or `None`.
-fn flat_header<const N: usize>(v: &[f64]) -> Option<[usize; N]> {
+pub(super) fn flat_header<const N: usize>(v: &[f64]) -> Option<[usize; N]> {
     let head = v.get(..N)?;
     let mut out = [0; N];
     for (o, &x) in out.iter_mut().zip(head) {
