@@ -14,7 +14,9 @@
 //   live slider     the roughness-offset slider dragged for 3 s at one move per frame, with the
 //                   Sound power tab shown:
 //                   headline updates per second, and the longest main-thread task meanwhile
-//   sweep           8 pad stiffnesses 100 … 2000 MN/m on the page's Workers, and the CLI's sweep
+//   sweep           8 pad stiffnesses 100 … 2000 MN/m on the page's Workers, three times, and the
+//                   CLI's sweep before and after each: each page sweep over the mean of the two
+//                   CLI sweeps beside it, the median of those ratios
 //   stage table     the default run's stages (moving kernel with its lag-0 tail, stationary kernel,
 //                   time stepping, ESD1, spectra) on one thread each, cold caches: the wasm in a
 //                   Worker of this browser against the native CLI (`ROLLNOISE_THREADS=1`), each the
@@ -129,17 +131,34 @@ for (let i = 0; i < Math.min(REPEAT, 3); i++) {
 }
 await settled(page);
 
-// The sweep of 8 pad stiffnesses (100 … 2000 MN/m, the CLI's `rollnoise bench` sweep), once.
+// The sweep of 8 pad stiffnesses (100 … 2000 MN/m, the CLI's `rollnoise bench` sweep), SWEEPS
+// times on the page, and, with a release build here, the CLI's sweep before and after each: the
+// machine's speed drifts within seconds, so each page sweep is set against the CLI sweeps on
+// either side of it (their mean), and the ratio reported is the median of those.
 step("sweep");
+const cli = join(ROOT, "target/release/rollnoise");
+const hasCli = existsSync(cli);
+const SWEEPS = 3;
+const cliSweep = () => {
+  const t = Date.now();
+  execFileSync(cli, ["sweep", "--set-range", "support.pad_stiffness_n_m=1e8:2e9:8"], { maxBuffer: 1 << 28 });
+  return Date.now() - t;
+};
 await showTab(page, "sweep");
 await page.selectOption("#sweep-key", "support.pad_stiffness_n_m");
 await page.fill("#sweep-lo", "100");
 await page.fill("#sweep-hi", "2000");
 await page.fill("#sweep-n", "8");
-const tSweep = await page.evaluate(() => performance.now());
-await page.click("#sweep-run");
-await page.waitForFunction(() => /Sweep done/.test(document.getElementById("sweep-status").textContent), null, { timeout: 300_000 });
-const sweepMs = (await page.evaluate(() => performance.now())) - tSweep;
+const sweeps = [];
+const cliSweeps = hasCli ? [cliSweep()] : [];
+for (let i = 0; i < SWEEPS; i++) {
+  const tSweep = await page.evaluate(() => performance.now());
+  await page.click("#sweep-run");
+  await page.waitForFunction(() => /Sweep done/.test(document.getElementById("sweep-status").textContent), null, { timeout: 300_000 });
+  sweeps.push((await page.evaluate(() => performance.now())) - tSweep);
+  if (hasCli) cliSweeps.push(cliSweep());
+}
+const sweepRatios = hasCli ? sweeps.map((ms, i) => ms / ((cliSweeps[i] + cliSweeps[i + 1]) / 2)) : [];
 
 // The default run's stages in a module Worker of its own (one wasm instance, one thread), each run
 // with a new Workspace (cold caches) in the same instance: the first pays the engine's compilation,
@@ -172,12 +191,11 @@ const lines = [
   row("  the same, seen at the next frame", seen.pad),
   row("live slider: headline updates", rates, "/s"),
   row("live slider: longest main-thread task", longest),
-  row("sweep of 8 pad stiffnesses on the page", [sweepMs]),
+  row("sweep of 8 pad stiffnesses on the page", sweeps),
 ];
 
 // The native CLI on the same default run, if a release build is there.
-const cli = join(ROOT, "target/release/rollnoise");
-if (existsSync(cli)) {
+if (hasCli) {
   const totals = [];
   for (let i = 0; i < REPEAT; i++) {
     const out = JSON.parse(execFileSync(cli, ["simulate"], { maxBuffer: 1 << 28 }).toString());
@@ -188,11 +206,8 @@ if (existsSync(cli)) {
   // over the CLI's cold default simulate, medians. The page's run also computes the track report
   // (on a helper Worker, beside the simulation) and draws; the CLI's does neither.
   lines.push(`page first run / CLI simulate                ${(median(firstRun) / median(totals)).toFixed(2).padStart(8)}`);
-  const t = Date.now();
-  execFileSync(cli, ["sweep", "--set-range", "support.pad_stiffness_n_m=1e8:2e9:8"], { maxBuffer: 1 << 28 });
-  const cliSweep = Date.now() - t;
-  lines.push(row("native CLI: the same sweep", [cliSweep]));
-  lines.push(`page sweep / CLI sweep                       ${(sweepMs / cliSweep).toFixed(2).padStart(8)}`);
+  lines.push(row("native CLI: the same sweep (before and after each)", cliSweeps));
+  lines.push(`page sweep / CLI sweeps beside it (median)   ${median(sweepRatios).toFixed(2).padStart(8)}   (${sweepRatios.map((r) => r.toFixed(2)).join(", ")})`);
   // The stage table: the same cold default run on one thread natively and in wasm.
   const nativeStages = [];
   for (let i = 0; i < Math.max(REPEAT, 5); i++) {

@@ -68,7 +68,8 @@ impl Track {
             let per_band = 8;
             for k in 0..per_band {
                 let f = fc * 10f64.powf((k as f64 + 0.5) / per_band as f64 / 10.0 - 0.05);
-                let table = self.at(f).floquet(max_offset);
+                // Read up to 67 bays from the load: the remainder from 32 θ samples, not 256.
+                let table = self.at(f).floquet_far(max_offset);
                 for (a, &d) in a2.iter_mut().zip(&xs) {
                     *a += table.green(x0 + d, x0).norm_sqr();
                 }

@@ -263,6 +263,24 @@ impl TrackAtFrequency {
         t
     }
 
+    /// [`Self::floquet`] for tables read at offsets far from the load (the EN 15461 decay rate's, up
+    /// to 67 bays): with the Floquet poles subtracted the remainder of the integrand is a constant
+    /// (docs/theory.md §1.6), so it is taken from `N_MIN` θ samples whatever `max_offset` is, and
+    /// the analytic pole terms carry every offset; [`Self::floquet`] samples it at `N ≥ 2
+    /// max_offset + 2` points (256 for 67 bays). The transforms are the same but for the remainder's
+    /// round-off, which a table of N samples spreads over its offsets and this one leaves out. Where
+    /// the Floquet poles are left in the integrand (nearly coinciding poles) it is [`Self::floquet`].
+    pub fn floquet_far(&self, max_offset: usize) -> FloquetTable {
+        let poles = self.floquet_poles();
+        if poles.is_none() {
+            return self.floquet(max_offset);
+        }
+        let n = self.samples_for(true, max_offset);
+        let mut t = FloquetTable::with_samples(self, n.min(N_MAX), poles, max_offset, N_MIN.min(n));
+        t.accurate = n <= N_MAX;
+        t
+    }
+
     /// Source function `Φ_p(z)` of the bay transform (module docs); p = 2j + (0 for '+', 1 for '−').
     pub(crate) fn source_function(&self, p: usize, z: C) -> C {
         let a = self.a[p / 2];
@@ -345,10 +363,25 @@ impl FloquetTable {
     /// [`TrackAtFrequency::floquet_poles`]. The poles' analytic transforms are added at those offsets
     /// only: the entries beyond hold the remainder's transform alone, and are never read.
     fn new(at: &TrackAtFrequency, n: usize, floquet_poles: Option<[C; 4]>, max_offset: usize) -> FloquetTable {
-        let ifft = crate::numerics::fft_inverse(n);
+        Self::with_samples(at, n, floquet_poles, max_offset, n)
+    }
+
+    /// [`Self::new`] with the remainder of the integrand sampled at `samples` θ points: `n` (every
+    /// offset resolved in the samples), or fewer in the regular case ([`TrackAtFrequency::floquet_far`]:
+    /// the remainder is a constant, kept at Δn = 0 only). The transforms are stored on `n` offsets.
+    fn with_samples(
+        at: &TrackAtFrequency,
+        n: usize,
+        floquet_poles: Option<[C; 4]>,
+        max_offset: usize,
+        samples: usize,
+    ) -> FloquetTable {
+        debug_assert!(samples == n || (samples < n && floquet_poles.is_some()));
+        let ifft = crate::numerics::fft_inverse(samples);
         let ks = at.ks;
         let mut m = vec![vec![C::from(0.0); n]; 16];
-        let zs = roots_of_unity(n);
+        let mut remainder = vec![C::from(0.0); if samples < n { samples } else { 0 }];
+        let zs = roots_of_unity(samples);
         let inv_d: Vec<C> = zs.iter().map(|&z| 1.0 / at.dispersion(z)).collect();
         let phi = |p: usize, z: C| at.source_function(p, z);
         let psi = |q: usize, z: C| at.receiver_function(q, z);
@@ -379,15 +412,20 @@ impl FloquetTable {
                     }
                 }
                 let buf = &mut m[4 * p + q];
-                let scale = 1.0 / n as f64;
-                for kk in 0..n {
+                let samples_buf = if samples < n { &mut remainder[..] } else { &mut buf[..] };
+                let scale = 1.0 / samples as f64;
+                for kk in 0..samples {
                     let mut v = phis[p][kk] * psis[q][kk] * inv_d[kk];
                     for &(zp, r, _) in &poles {
                         v -= r / (zs[kk] - zp);
                     }
-                    buf[kk] = v * scale;
+                    samples_buf[kk] = v * scale;
                 }
-                ifft.process(buf);
+                ifft.process(samples_buf);
+                if samples < n {
+                    // The constant remainder (its transform at Δn = 0); the rest is round-off.
+                    buf[0] = remainder[0];
+                }
                 for &(zp, r, inside) in &poles {
                     // Inverse bay transform of r/(z − zp): r zp^{Δn−1} for Δn ≥ 1 if |zp| < 1;
                     // −r zp^{Δn−1} for Δn ≤ 0 if |zp| > 1.
@@ -582,6 +620,32 @@ mod tests {
                         (want.re.to_bits(), want.im.to_bits()),
                         "f = {f}, x = {x}"
                     );
+                }
+            }
+        }
+    }
+
+    /// A far table (the remainder from 32 θ samples, the pole terms at every offset) gives the
+    /// receptances of the table that samples the remainder at every offset it holds (256 points for
+    /// 67 bays) to round-off of the load point's (at most 1.2e-12 of it here): from the load to 66
+    /// bays away, at frequencies in pass and stop bands, on soft and stiff pads. (Pole terms added
+    /// only within 16 bays fail it.)
+    #[test]
+    fn far_tables_give_the_receptances_of_fully_sampled_ones() {
+        for pad in [1e9, 1e8, 3e9] {
+            let mut p = Params::default();
+            p.support.pad_stiffness_n_m = pad;
+            let t = Track::new(&p);
+            let l = t.spacing_m();
+            for f in [20.0, 150.0, 800.0, 1110.0, 3000.0, 8000.0] {
+                let at = t.at(f);
+                let (full, far) = (at.floquet(67), at.floquet_far(67));
+                assert_eq!((full.samples(), far.samples()), (256, 256), "both hold the offsets up to 67");
+                let x0 = 0.5 * l;
+                let scale = full.green(x0, x0).norm();
+                for d in [0.0, 0.25, 1.0, 3.5, 10.0, 30.0, 66.0] {
+                    let (a, b) = (full.green(x0 + d * l, x0), far.green(x0 + d * l, x0));
+                    assert!((a - b).norm() <= 1e-11 * scale, "pads {pad}, f = {f}, {d} bays: {a} vs {b}");
                 }
             }
         }
