@@ -8,7 +8,7 @@
 //
 // `Runner` keeps one Worker for the page's runs plus one warm spare, so that Cancel swaps in a
 // ready Worker (no script fetch, works offline), and helper Workers that build shares of a new
-// moving kernel for them (protocol.js). `runPool` spreads many runs over several Workers.
+// moving kernel for them (protocol.js). `Pool` spreads many runs over several Workers.
 
 import * as msg from "./protocol.js";
 
@@ -249,45 +249,69 @@ export class Runner {
 }
 
 /**
- * Run `jobs` (an array of params) on up to `workers` fresh Workers, simulation only (without its
- * signals to play). Calls
- * `onResult(index, report, ms)` and `onError(index, RunError)` per job and `onProgress(fraction)`.
- * Returns {promise, cancel}; `cancel()` terminates every Worker at once.
+ * Workers for many runs at once (a sweep), simulation only (without its signals to play), kept
+ * between them: `warm()` starts them ahead (when the sweep's form is shown), so that a sweep's first
+ * runs do not wait for new Workers to load and instantiate the wasm, and a sweep after another
+ * finds Workers whose wasm memory has already grown. `cancel()` of a run terminates them all (wasm
+ * cannot be interrupted); the next `warm()` or run starts fresh ones.
  */
-export function runPool(module, jobs, workers, { onResult, onError, onProgress } = {}) {
-  const pool = Array.from({ length: Math.max(1, Math.min(workers, jobs.length)) }, () => new ComputeWorker(module));
-  const fractions = new Array(jobs.length).fill(0);
-  let next = 0;
-  let cancelled = false;
-  const report = () => onProgress?.(fractions.reduce((a, b) => a + b, 0) / jobs.length);
-  async function drain(slot) {
-    while (!cancelled && next < jobs.length) {
-      const i = next++;
-      if (pool[slot].dead) pool[slot] = new ComputeWorker(module);
-      try {
-        const handlers = {
-          onProgress: (m) => {
-            fractions[i] = m.fraction;
-            report();
-          },
-          onPart: (_part, r, ms) => onResult?.(i, r, ms),
-        };
-        // A sweep plots levels: no signals to play.
-        await pool[slot].run(jobs[i], ["simulation"], handlers, { listening: false });
-      } catch (e) {
-        if (cancelled) return;
-        onError?.(i, e);
-      }
-      fractions[i] = 1;
-      report();
-    }
+export class Pool {
+  constructor(module, size) {
+    this.module = module;
+    this.size = Math.max(1, size);
+    this.workers = [];
   }
-  const promise = Promise.all(pool.map((_, slot) => drain(slot))).finally(() => pool.forEach((w) => w.terminate()));
-  return {
-    promise,
-    cancel() {
-      cancelled = true;
-      pool.forEach((w) => w.terminate());
-    },
-  };
+
+  /** Start the Workers that are not running. */
+  warm() {
+    this.workers = this.workers.filter((w) => !w.dead);
+    while (this.workers.length < this.size) this.workers.push(new ComputeWorker(this.module));
+  }
+
+  /**
+   * Run `jobs` (an array of params) on the Workers, each taking the next job when it is done. Calls
+   * `onResult(index, report, ms)` and `onError(index, RunError)` per job and `onProgress(fraction)`.
+   * Returns {promise, cancel}; `cancel()` terminates every Worker at once.
+   */
+  run(jobs, { onResult, onError, onProgress } = {}) {
+    this.warm();
+    const pool = this.workers.slice(0, Math.max(1, Math.min(this.size, jobs.length)));
+    const fractions = new Array(jobs.length).fill(0);
+    let next = 0;
+    let cancelled = false;
+    const report = () => onProgress?.(fractions.reduce((a, b) => a + b, 0) / jobs.length);
+    const drain = async (slot) => {
+      while (!cancelled && next < jobs.length) {
+        const i = next++;
+        if (pool[slot].dead) pool[slot] = new ComputeWorker(this.module);
+        try {
+          const handlers = {
+            onProgress: (m) => {
+              fractions[i] = m.fraction;
+              report();
+            },
+            onPart: (_part, r, ms) => onResult?.(i, r, ms),
+          };
+          // A sweep plots levels: no signals to play.
+          await pool[slot].run(jobs[i], ["simulation"], handlers, { listening: false });
+        } catch (e) {
+          if (cancelled) return;
+          onError?.(i, e);
+        }
+        fractions[i] = 1;
+        report();
+      }
+    };
+    const promise = Promise.all(pool.map((_, slot) => drain(slot))).then(() => {
+      // A Worker replaced after a crash stays for the next run.
+      for (const w of pool) if (!this.workers.includes(w) && !w.dead) this.workers.push(w);
+    });
+    return {
+      promise,
+      cancel: () => {
+        cancelled = true;
+        pool.forEach((w) => w.terminate());
+      },
+    };
+  }
 }

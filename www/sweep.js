@@ -1,11 +1,11 @@
 // The sweep: one numeric parameter from lo to hi in n steps (linear or log), simulated in parallel
-// in several Workers (runner.runPool), and L_WA of each model plotted against the parameter (a chart
+// in several Workers (runner.js Pool, started when the sweep's form is shown), and L_WA of each model plotted against the parameter (a chart
 // in the shape of the wasm LineChart, src/charts/line.rs, drawn by wasm drawLineChart).
 
 import { sweepRange, validate } from "./wasm.js";
 import { el } from "./dom.js";
 import { ChartView, fmt } from "./charts.js";
-import { runPool } from "./runner.js";
+import { Pool } from "./runner.js";
 import { SWEEPABLE, fieldByKey, getPath, setPath, clean, toDisplay } from "./params.js";
 import { messageOf } from "./protocol.js";
 
@@ -50,12 +50,14 @@ export function sweepChart(f, values, results, log) {
 /**
  * Build the sweep form and chart into `box`. `readBase(mark)` returns {params} (the form's current,
  * valid parameters) or {error} (marking the invalid fields if `mark`). Returns {view, state,
- * refresh} (refresh: fill from/to around the form's value); `onChange()` after the chart changes.
+ * refresh, warm} (refresh: fill from/to around the form's value; warm: start the sweep's Workers,
+ * when the form is shown); `onChange()` after the chart changes.
  * `checkCost(params)` returns null for a run within the browser's budget, else {text} to show: a
  * sweep with such a value is not started.
  */
 export function buildSweep(box, { module, readBase, onChange, checkCost = null }) {
   const state = { running: null, key: null, values: [], results: [], error: null, chart: null, ms: 0 };
+  const pool = new Pool(module, WORKERS);
   const loUnit = el("span", { className: "unit" });
   const hiUnit = el("span", { className: "unit" });
   const field = (labelText, input, unit = null) =>
@@ -213,7 +215,7 @@ export function buildSweep(box, { module, readBase, onChange, checkCost = null }
       status.textContent = text(last);
       progress.value = last;
     }, 200);
-    state.running = runPool(module, plan.jobs, WORKERS, {
+    state.running = pool.run(plan.jobs, {
       onProgress: (f) => {
         last = f;
       },
@@ -242,5 +244,5 @@ export function buildSweep(box, { module, readBase, onChange, checkCost = null }
     finish("Sweep cancelled; the values computed so far are shown.");
   });
   box.dataset.sweep = "idle";
-  return { view, state, refresh: setUnits };
+  return { view, state, refresh: setUnits, warm: () => pool.warm() };
 }

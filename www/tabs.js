@@ -97,6 +97,9 @@ export function selectTab(id, focus = false) {
   }
   if (focus) $(`tab-${id}`).focus();
   if (id === "rolling") page.animation?.redraw();
+  // The sweep's Workers load while the person fills in its form (not beside a run, whose Workers
+  // need the cores; a sweep started before then starts them itself).
+  if (id === "sweep" && !state.job && state.current) page.sweep?.warm();
   if (location.hash !== `#${id}`) history.replaceState(null, "", `${location.pathname}${location.search}#${id}`);
   page.scheduler?.schedule();
 }

@@ -240,7 +240,11 @@ test("a sweep runs in parallel Workers and plots L_WA against the parameter", as
   await page.screenshot({ path: join(TARGET, "screenshot-sweep.png") });
   console.log(`e2e timings: sweep of 3 values (0.2 s each) in ${ms} ms`);
 
-  // A sweep can be cancelled.
+  // A sweep can be cancelled. (Of pad stiffnesses: the sweep's Workers kept their tracks, so a
+  // sweep of roughness offsets again would be over before the click.)
+  await page.selectOption("#sweep-key", "support.pad_stiffness_n_m");
+  await page.fill("#sweep-lo", "200");
+  await page.fill("#sweep-hi", "2000");
   await page.fill("#sweep-n", "4");
   await page.click("#sweep-run");
   await page.waitForFunction(() => document.querySelector("[data-sweep]").dataset.sweep === "running");

@@ -8,23 +8,28 @@ import { test } from "node:test";
 import assert from "node:assert/strict";
 import * as msg from "../../www/protocol.js";
 
+const started = [];
 class FakeWorker {
   constructor() {
     this.posted = [];
     this.onmessage = null;
+    this.terminated = false;
+    started.push(this);
   }
   postMessage(m) {
     this.posted.push(m);
   }
   addEventListener() {}
-  terminate() {}
+  terminate() {
+    this.terminated = true;
+  }
   /** A message from the Worker to the page. */
   reply(m) {
     this.onmessage({ data: m });
   }
 }
 globalThis.Worker = FakeWorker;
-const { ComputeWorker, RunError } = await import("../../www/runner.js");
+const { ComputeWorker, Pool, RunError } = await import("../../www/runner.js");
 
 /** A run of `parts` started on a fresh ComputeWorker: {w (its FakeWorker), id, result, parts}. */
 function start(parts) {
@@ -96,4 +101,40 @@ test("an error ends the run as failed; a part of another run is ignored", async 
   assert.ok(run.settled.e instanceof RunError);
   assert.equal(run.settled.e.kind, "failed");
   assert.equal(run.settled.e.part, "simulation");
+});
+
+test("a pool keeps its Workers between runs, gives each the next job, and a cancel stops them all", async () => {
+  started.length = 0;
+  const pool = new Pool(null, 2);
+  pool.warm();
+  assert.equal(started.length, 2, "warm starts the Workers ahead");
+  pool.warm();
+  assert.equal(started.length, 2, "and only those not running");
+  const results = [];
+  const reply = () => {
+    // Each Worker answers the run it was given last, with the job's value as its report.
+    for (const w of started) {
+      const m = w.posted.at(-1);
+      if (m?.type === "run" && !m.answered) {
+        m.answered = true;
+        w.reply(msg.part(m.id, "simulation", { value: m.params.value }, 1, { compute_ms: 1 }));
+      }
+    }
+  };
+  const jobs = [1, 2, 3, 4, 5].map((value) => ({ value }));
+  const run = pool.run(jobs, { onResult: (i, report) => results.push([i, report.value]) });
+  for (let k = 0; k < 5; k++) {
+    reply();
+    await new Promise((resolve) => setTimeout(resolve, 0));
+  }
+  await run.promise;
+  assert.deepEqual(results.sort((a, b) => a[0] - b[0]), [[0, 1], [1, 2], [2, 3], [3, 4], [4, 5]]);
+  assert.equal(started.length, 2, "the same two Workers ran all five jobs");
+  assert.ok(started.every((w) => w.posted.filter((m) => m.type === "run").every((m) => m.listening === false)), "no signals to play");
+  const second = pool.run(jobs, {});
+  second.cancel();
+  await second.promise;
+  assert.ok(started.every((w) => w.terminated), "a cancel terminates every Worker");
+  pool.warm();
+  assert.equal(started.length, 4, "the next warm starts fresh ones");
 });
