@@ -200,7 +200,7 @@ impl Workspace {
             // grid and takes that kernel's lag-0 tail instead of computing it again.
             let stationary = match self.offered_stationary.take() {
                 Some(t) if t.key == skey => t,
-                _ => MovingIrfTable::build_reusing_tail(&skey, Some(&table.lag0_tail), &mut |x| {
+                _ => MovingIrfTable::build_stationary_beside(&skey, &table, &mut |x| {
                     progress("causal stationary receptance", x)
                 })?,
             };
@@ -226,8 +226,9 @@ impl Workspace {
     }
 
     /// The key of the stationary kernel that a run of `params` (valid) would build next here, if its
-    /// moving kernel is the one offered ([`Workspace::offer_moving_table`]) and needs no longer IRF,
-    /// or `None`. The page builds it in parts on several Workers
+    /// moving kernel is the one offered ([`Workspace::offer_moving_table`]), needs no longer IRF and
+    /// does not hold the stationary kernel's point receptances (it does on its own grid:
+    /// [`MovingIrfTable::point_receptances_for`], and the rest is one FFT per position), or `None`. The page builds it in parts on several Workers
     /// ([`MovingIrfTable::build_stationary_part`]) and offers it
     /// ([`Workspace::offer_stationary_table`]), which takes the moving kernel's lag-0 tail where it
     /// fits, as a build here would.
@@ -235,7 +236,10 @@ impl Workspace {
         let (wanted, auto) = tables_key(params);
         let table = self.offered.as_ref().filter(|t| t.key == wanted)?;
         let longer = auto && table.tail_fraction(DECAY_CHECK_CONTACT_COMPLIANCE_M_PER_N) > MAX_TAIL_FRACTION;
-        (!longer).then(|| stationary_key(&wanted, params.grid().irf_length_s))
+        let skey = stationary_key(&wanted, params.grid().irf_length_s);
+        // On the moving kernel's own grid the stationary kernel takes its point receptances
+        // (MovingIrfTable::build_stationary_beside): nothing is left worth building in parts.
+        (!longer && table.point_receptances_for(&skey).is_none()).then_some(skey)
     }
 
     /// Hold the stationary kernel of `key` ([`Workspace::stationary_key_to_build`]) put together from

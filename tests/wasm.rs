@@ -725,11 +725,22 @@ fn workspace_reuses_its_tables_and_says_what_is_stale() {
 /// kernel (`stationaryRequest`, `stationaryKernelPart`, `offerStationaryKernel`) and the track's
 /// ESD1 table (`esd1Request`, `esd1Part` of interleaved frequencies, `offerEsd1`) give the
 /// simulation a Workspace that built them whole gives, to the last bit; parts that do not cover the
-/// units or the frequencies are refused.
+/// units or the frequencies are refused. (On 96 steps a bay, Δt = 75 µs, the stationary kernel is
+/// oversampled; on the default grid it takes the moving kernel's point receptances, and
+/// `stationaryRequest` has nothing to ask.)
 #[wasm_bindgen_test]
 fn a_kernel_built_in_parts_gives_the_same_simulation() {
     use rollnoise::wasm::{esd1_part, moving_kernel_part, stationary_kernel_part};
+    let same_grid = Workspace::new();
+    let d = short_params();
+    let request = same_grid.kernel_request(d.clone()).map_err(error_message).unwrap();
+    let (key, units) = (get(&request, "key"), number(&request, "units"));
+    let all = moving_kernel_part(key.clone(), 0.0.into(), units.into(), JsValue::NULL).map_err(error_message).unwrap();
+    same_grid.offer_moving_kernel(key, js_sys::Array::of1(&all)).map_err(error_message).unwrap();
+    assert!(same_grid.stationary_request(d).unwrap().is_null(), "on the moving kernel's own grid");
+
     let p = short_params();
+    set(&get(&p, "simulation"), "steps_per_bay", JsValue::from_f64(96.0));
     let without_timings = |report: JsValue| {
         js_sys::Reflect::delete_property(&report.clone().into(), &JsValue::from_str("timings_s")).unwrap();
         String::from(js_sys::JSON::stringify(&report).unwrap())

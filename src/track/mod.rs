@@ -356,6 +356,8 @@ pub struct FloquetTable {
     /// False if the least-attenuated wave needed more than `N_MAX` samples (degenerate Floquet
     /// poles and almost no attenuation): results then miss the stated tolerance.
     accurate: bool,
+    /// Whether the Floquet poles were subtracted (the regular case).
+    regular: bool,
 }
 
 impl FloquetTable {
@@ -449,7 +451,7 @@ impl FloquetTable {
                 }
             }
         }
-        FloquetTable { at: at.clone(), n, max_offset, m, accurate: true }
+        FloquetTable { at: at.clone(), n, max_offset, m, accurate: true, regular: floquet_poles.is_some() }
     }
 
     /// Whether the stated tolerance is met (false only in degenerate, almost undamped cases).
@@ -534,18 +536,32 @@ impl FloquetTable {
         let free = self.at.free_beam(0.0);
         xs.map(|x| {
             let (_, s) = self.split(x);
-            let c = self.at.partial_coefficients(s);
-            let mut sum = C::from(0.0);
-            for (p, sp) in c.iter().enumerate() {
-                let mut inner = C::from(0.0);
-                for (q, r) in c.iter().enumerate() {
-                    inner += r * self.m[4 * p + q][0];
-                }
-                sum += sp * inner;
-            }
-            free - self.at.ks * sum
+            self.point_green(free, &self.at.partial_coefficients(s))
         })
         .collect()
+    }
+
+    /// The point receptance `G(x|x)` (m/N) of a position whose partial-wave coefficients are `c`
+    /// ([`TrackAtFrequency::partial_coefficients`] of its local position), `free` = `G∞(0)`: the
+    /// sum of [`Self::point_greens`].
+    pub(crate) fn point_green(&self, free: C, c: &[C; 4]) -> C {
+        let mut sum = C::from(0.0);
+        for (p, sp) in c.iter().enumerate() {
+            let mut inner = C::from(0.0);
+            for (q, r) in c.iter().enumerate() {
+                inner += r * self.m[4 * p + q][0];
+            }
+            sum += sp * inner;
+        }
+        free - self.at.ks * sum
+    }
+
+    /// Whether this table's transforms at Δn = 0 are those of the point table at its frequency
+    /// (`floquet(0)`), to the bit: it has the same number of θ samples (in the regular case 32 for
+    /// up to 15 bays), and its entries at Δn = 0 take the same pole terms. Then its
+    /// [`Self::point_greens`] are the point table's.
+    pub fn holds_point_table(&self) -> bool {
+        self.n == self.at.samples_for(self.regular, 0).min(N_MAX)
     }
 }
 

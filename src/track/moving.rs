@@ -58,6 +58,11 @@ pub struct MovingIrfKey {
     pub time_step_s: f64,
 }
 
+/// The point receptances `G(ξ_q|ξ_q; f_i)` (m/N) at every load position of one frequency and the θ
+/// samples of their Floquet table, where a moving table's build found them
+/// ([`MovingIrfTable::point_receptances_for`]); `None` where it did not.
+pub type PointReceptances = Option<(Vec<C>, usize)>;
+
 /// The causal FOH kernel of the moving rail at `positions_per_bay` load positions.
 #[derive(Clone, Debug)]
 pub struct MovingIrfTable {
@@ -72,6 +77,11 @@ pub struct MovingIrfTable {
     /// The part of the lag-0 weights above `1/Δt` ([`Lag0Tail`]), kept so that a table on the same
     /// time grid (the stationary kernel when it is not oversampled) reuses it.
     pub lag0_tail: Lag0Tail,
+    /// A moving table's point receptances `G(ξ_q|ξ_q; f_i)` and θ samples at the frequencies
+    /// `0 … transform_points − 1` of its grid where it has them ([`BlockSums`]), kept so that the
+    /// stationary kernel on the same grid takes them ([`MovingIrfTable::point_receptances_for`]);
+    /// empty for a stationary table.
+    point_receptances: Vec<PointReceptances>,
     /// [`MovingIrfTable::tail_fraction`] once computed, with the compliance it was computed for.
     tail_cache: std::sync::OnceLock<(f64, f64)>,
     /// The bay-averaged kernel once [`MovingIrfTable::mean_receptance`] needed it.
@@ -166,7 +176,7 @@ impl MovingIrfTable {
     ) -> Result<MovingIrfTable, Error> {
         check_key(key)?;
         if key.speed_m_s == 0.0 {
-            return Self::build_stationary(key, Lag0Tail::given_or_computed(tail, key), progress);
+            return Self::build_stationary(key, Lag0Tail::given_or_computed(tail, key), None, progress);
         }
         let units = KernelUnits::of(key);
         let reused = tail.filter(|t| t.fits(key));
@@ -258,33 +268,78 @@ impl MovingIrfTable {
         for ((w, a0), t) in acc.iter_mut().zip(&lag0).zip(&tail.weights) {
             w[0] = a0 + t;
         }
+        let point_receptances = blocks.into_iter().flat_map(|b| b.points).collect();
         Ok(MovingIrfTable {
             key: key.clone(),
             weights: acc,
             noncausal_energy_fraction: frac,
             max_floquet_samples: max_samples,
             lag0_tail: tail,
+            point_receptances,
             tail_cache: Default::default(),
             mean_weights: Default::default(),
             fft_grid: Default::default(),
         })
     }
 
+    /// The stationary table of `key` (v = 0) of the moving table `moving`'s track: its lag-0 tail
+    /// taken from `moving` where it fits ([`Lag0Tail::fits`]), and, on `moving`'s own frequency
+    /// grid (the stationary kernel not oversampled), the point receptances that `moving`'s build
+    /// found ([`Self::point_receptances_for`]); the rest computed. The table is bit-identical to
+    /// [`Self::build`]'s.
+    ///
+    /// # Errors
+    /// As [`Self::build`]; [`Error::Setup`] for v > 0.
+    pub fn build_stationary_beside(
+        key: &MovingIrfKey,
+        moving: &MovingIrfTable,
+        progress: &mut dyn FnMut(f64) -> bool,
+    ) -> Result<MovingIrfTable, Error> {
+        check_key(key)?;
+        if key.speed_m_s != 0.0 {
+            return Err(Error::Setup("a stationary table needs the speed 0".into()));
+        }
+        let tail = Lag0Tail::given_or_computed(Some(&moving.lag0_tail), key);
+        Self::build_stationary(key, tail, moving.point_receptances_for(key), progress)
+    }
+
+    /// The point receptances `G(ξ_q|ξ_q; f_i)` and θ samples that this moving table's build found
+    /// at the frequencies of the stationary table of `key` (where its Floquet table held the point
+    /// table: [`super::FloquetTable::holds_point_table`]), if `key` is on this table's frequency
+    /// grid: the same track, positions, time step and transform grid (the stationary kernel not
+    /// oversampled, docs/theory.md §8.4). Those frequencies' tables and sums are then the ones a
+    /// stationary build would make.
+    pub fn point_receptances_for(&self, key: &MovingIrfKey) -> Option<&[PointReceptances]> {
+        let k = &self.key;
+        let same_grid = key.speed_m_s == 0.0
+            && key.track == k.track
+            && key.positions_per_bay == k.positions_per_bay
+            && key.time_step_s == k.time_step_s
+            && key.frequency_step_hz == k.frequency_step_hz
+            && key.transform_points() == k.transform_points();
+        (same_grid && self.point_receptances.len() == key.transform_points()).then_some(&self.point_receptances[..])
+    }
+
     /// The stationary kernel (v = 0): the receiver stays at the load, so each position's weights are
-    /// one inverse FFT over the frequency grid of `G(ξ_q|ξ_q; f) Δt sinc²(fΔt)`. The frequencies are
+    /// one inverse FFT over the frequency grid of `G(ξ_q|ξ_q; f) Δt sinc²(fΔt)`, with the point
+    /// receptances of the frequencies that `known` holds taken from there. The frequencies are
     /// split over [`crate::parallel::threads`] threads; the sums over them run in frequency order
     /// afterwards, so the table is the same for any number of threads.
     fn build_stationary(
         key: &MovingIrfKey,
         tail: Lag0Tail,
+        known: Option<&[PointReceptances]>,
         progress: &mut dyn FnMut(f64) -> bool,
     ) -> Result<MovingIrfTable, Error> {
         let ranges = crate::parallel::split(key.transform_points(), crate::parallel::threads());
-        let per_frequency: Vec<(Vec<C>, usize)> =
-            crate::parallel::run_parts(&ranges, &|range, progress| stationary_greens(key, range, progress), progress)?
-                .into_iter()
-                .flatten()
-                .collect();
+        let per_frequency: Vec<(Vec<C>, usize)> = crate::parallel::run_parts(
+            &ranges,
+            &|range, progress| stationary_greens(key, range, known, progress),
+            progress,
+        )?
+        .into_iter()
+        .flatten()
+        .collect();
         progress(1.0);
         Ok(Self::assemble_stationary(key, &per_frequency, tail))
     }
@@ -309,7 +364,7 @@ impl MovingIrfTable {
                 key.speed_m_s
             )));
         }
-        let greens = stationary_greens(key, frequencies.clone(), progress)?;
+        let greens = stationary_greens(key, frequencies.clone(), None, progress)?;
         Ok(StationaryPart { frequencies, greens })
     }
 
@@ -389,6 +444,7 @@ impl MovingIrfTable {
             noncausal_energy_fraction: frac,
             max_floquet_samples: max_samples,
             lag0_tail: tail,
+            point_receptances: Vec::new(),
             tail_cache: Default::default(),
             mean_weights: Default::default(),
             fft_grid: Default::default(),
@@ -636,7 +692,8 @@ pub struct KernelPart {
 
 impl KernelPart {
     /// `[start, end, positions, lags, frequency blocks, tail blocks, (max_samples, lag0…, negative
-    /// lags at the two probes…, rows…) per frequency block…, (one per position) per tail block…]`.
+    /// lags at the two probes…, rows…, frequencies, (θ samples or 0 for none, (re, im) per position)
+    /// per frequency…) per frequency block…, (one per position) per tail block…]`.
     pub fn to_flat(&self) -> Vec<f64> {
         let q = self.blocks.first().map_or(self.tail.first().map_or(0, Vec::len), |b| b.lag0.len());
         let lags = self.blocks.first().map_or(0, |b| b.negative[0].len());
@@ -653,6 +710,19 @@ impl KernelPart {
             out.extend(&b.lag0);
             out.extend(b.negative.iter().flatten());
             out.extend(b.acc.iter().flatten());
+            out.push(b.points.len() as f64);
+            for point in &b.points {
+                match point {
+                    Some((g, samples)) => {
+                        out.push(*samples as f64);
+                        out.extend(g.iter().flat_map(|c| [c.re, c.im]));
+                    }
+                    None => {
+                        out.push(0.0);
+                        out.extend(std::iter::repeat_n(0.0, 2 * q));
+                    }
+                }
+            }
         }
         out.extend(self.tail.iter().flatten());
         out
@@ -665,21 +735,36 @@ impl KernelPart {
     pub fn from_flat(v: &[f64]) -> Result<KernelPart, Error> {
         let bad = || Error::Setup(format!("not a kernel part ({} numbers)", v.len()));
         let [start, end, q, lags, nb, nt] = flat_header(v).ok_or_else(bad)?;
-        let block_len = 1 + q + 2 * lags + q * lags;
-        if end < start || v.len() != 6 + nb * block_len + nt * q {
+        if end < start {
             return Err(bad());
         }
+        let mut at = 6;
+        let mut take = |n: usize| -> Result<&[f64], Error> {
+            let x = v.get(at..at + n).ok_or_else(bad)?;
+            at += n;
+            Ok(x)
+        };
         let rows = |x: &[f64], n: usize| x.chunks_exact(n.max(1)).map(<[f64]>::to_vec).collect::<Vec<_>>();
-        let mut blocks = Vec::with_capacity(nb);
-        for b in v[6..6 + nb * block_len].chunks_exact(block_len.max(1)).take(nb) {
-            let max_samples = flat_count(b[0]).ok_or_else(bad)?;
-            let lag0 = b[1..1 + q].to_vec();
-            let neg = &b[1 + q..1 + q + 2 * lags];
+        let mut blocks = Vec::with_capacity(nb.min(v.len()));
+        for _ in 0..nb {
+            let max_samples = flat_count(take(1)?[0]).ok_or_else(bad)?;
+            let lag0 = take(q)?.to_vec();
+            let neg = take(2 * lags)?;
             let negative = [neg[..lags].to_vec(), neg[lags..].to_vec()];
-            let acc = if lags == 0 { vec![Vec::new(); q] } else { rows(&b[1 + q + 2 * lags..], lags) };
-            blocks.push(BlockSums { acc, lag0, negative, max_samples });
+            let acc = if lags == 0 { vec![Vec::new(); q] } else { rows(take(q * lags)?, lags) };
+            let frequencies = flat_count(take(1)?[0]).ok_or_else(bad)?;
+            let mut points = Vec::with_capacity(frequencies.min(v.len()));
+            for _ in 0..frequencies {
+                let samples = flat_count(take(1)?[0]).ok_or_else(bad)?;
+                let g: Vec<C> = take(2 * q)?.chunks_exact(2).map(|c| C::new(c[0], c[1])).collect();
+                points.push((samples > 0).then_some((g, samples)));
+            }
+            blocks.push(BlockSums { acc, lag0, negative, max_samples, points });
         }
-        let tail = if q == 0 { vec![Vec::new(); nt] } else { rows(&v[6 + nb * block_len..], q) };
+        let tail = if q == 0 { vec![Vec::new(); nt] } else { rows(take(nt * q)?, q) };
+        if at != v.len() {
+            return Err(bad());
+        }
         Ok(KernelPart { units: start..end, blocks, tail })
     }
 
@@ -690,11 +775,13 @@ impl KernelPart {
         self.units.end <= all.count()
             && self.blocks.len() == self.units.end.min(b) - self.units.start.min(b)
             && self.tail.len() == self.units.end.max(b) - self.units.start.max(b)
-            && self.blocks.iter().all(|s| {
+            && self.blocks.iter().zip(&all.moving[self.units.start.min(b)..]).all(|(s, frequencies)| {
                 s.lag0.len() == q
                     && s.acc.len() == q
                     && s.acc.iter().all(|r| r.len() == lags)
                     && s.negative.iter().all(|r| r.len() == lags)
+                    && s.points.len() == frequencies.len()
+                    && s.points.iter().flatten().all(|(g, _)| g.len() == q)
             })
             && self.tail.iter().all(|t| t.len() == q)
     }
@@ -754,6 +841,7 @@ fn contiguous_cover(
 fn stationary_greens(
     key: &MovingIrfKey,
     range: std::ops::Range<usize>,
+    known: Option<&[PointReceptances]>,
     progress: &mut dyn FnMut(f64) -> bool,
 ) -> Result<Vec<(Vec<C>, usize)>, Error> {
     let l = key.track.spacing_m();
@@ -763,6 +851,10 @@ fn stationary_greens(
     for i in range.clone() {
         if (i - range.start).is_multiple_of(64) && !progress((i - range.start) as f64 / range.len() as f64) {
             return Err(Error::Cancelled);
+        }
+        if let Some(Some(point)) = known.and_then(|k| k.get(i)) {
+            out.push(point.clone());
+            continue;
         }
         let table = key.track.at((i as f64 * df).max(0.02 * df)).floquet(0);
         let g = table.point_greens((0..q_count).map(|q| q as f64 * l / q_count as f64));
@@ -825,6 +917,11 @@ struct BlockSums {
     lag0: Vec<f64>,
     negative: [Vec<f64>; 2],
     max_samples: usize,
+    /// Per frequency of the block, the point receptances `G(ξ_q|ξ_q; f_i)` at every position and
+    /// the θ samples, where the frequency's Floquet table holds the point table
+    /// ([`super::FloquetTable::holds_point_table`]): what the stationary kernel on this grid needs
+    /// ([`MovingIrfTable::point_receptances_for`]).
+    points: Vec<PointReceptances>,
 }
 
 /// The frequency sums of [`MovingIrfTable::build`] over the contiguous frequency blocks `blocks`
@@ -902,6 +999,7 @@ fn accumulate_blocks(
         lag0: vec![0.0f64; q_count],
         negative: [vec![0.0f64; neg], vec![0.0f64; neg]],
         max_samples: 0,
+        points: Vec::new(),
     };
     let mut out = Vec::with_capacity(blocks.len());
     for block in blocks {
@@ -923,8 +1021,15 @@ fn accumulate_blocks(
             free_beam_along(&at, dx, &mut free);
             add_free_beam(&mut free_acc, &free, weight, &ph_re, &ph_im);
             negative.fill(&rcv, &free);
-            for q in 0..q_count {
-                let src = at.partial_coefficients(q as f64 * l / q_count as f64);
+            let sources: Vec<[C; 4]> =
+                (0..q_count).map(|q| at.partial_coefficients(q as f64 * l / q_count as f64)).collect();
+            // The point receptances at the load positions, which the stationary kernel on this
+            // grid takes instead of building the same Floquet tables again.
+            sums.points.push(table.holds_point_table().then(|| {
+                let g0 = at.free_beam(0.0);
+                (sources.iter().map(|c| table.point_green(g0, c)).collect(), table.samples())
+            }));
+            for (q, src) in sources.iter().enumerate() {
                 let probe_slot = probe.iter().position(|&p| p == q);
                 let start = q * stride;
                 // The receiver bays the lags reach: up to (start + lags − 1) div S, and for a probe
@@ -933,7 +1038,7 @@ fn accumulate_blocks(
                 let lo =
                     if probe_slot.is_some() { (start as i64 - neg as i64).div_euclid(steps as i64).min(0) } else { 0 };
                 debug_assert!(hi < max_offset as i64 && -lo < max_offset as i64);
-                let w = table.folded_source(&src, lo, hi);
+                let w = table.folded_source(src, lo, hi);
                 let mut g0 = free[0];
                 for p in 0..4 {
                     g0 += rcv[start % steps][p] * w[(0 - lo) as usize][p];

@@ -182,6 +182,49 @@ fn tables_are_bit_identical_for_any_number_of_threads_and_with_a_shared_tail() {
     assert_eq!(esd1(1), esd1(3));
 }
 
+/// The stationary kernel on the moving kernel's own grid takes the point receptances that the
+/// moving kernel's build found at its load positions (the same Floquet tables at Δn = 0, the same
+/// sums: docs/theory.md §2.10): it is the stationary kernel built alone, bit for bit, on one
+/// thread and on three, and from a moving kernel put together from parts. On another time step
+/// (oversampled), or at another speed's grid, there is nothing to take and it builds its own.
+#[test]
+fn the_stationary_kernel_beside_the_moving_one_is_the_one_built_alone() {
+    use rollnoise::parallel::with_threads;
+    use rollnoise::track::moving::{KernelPart, KernelUnits};
+    for pads in [1e9, 1e8] {
+        let mut p = Params::default();
+        p.support.pad_stiffness_n_m = pads;
+        let key = short_key(&p);
+        let moving = build(&key);
+        let mut skey = key.clone();
+        skey.speed_m_s = 0.0;
+        assert!(moving.point_receptances_for(&skey).is_some_and(|r| r.iter().all(Option::is_some)));
+        let alone = build(&skey);
+        for threads in [1, 3] {
+            let beside = with_threads(threads, || {
+                MovingIrfTable::build_stationary_beside(&skey, &moving, &mut |_| true).unwrap()
+            });
+            assert_eq!(beside.weights, alone.weights, "pads {pads}, {threads} threads");
+            assert_eq!(beside.noncausal_energy_fraction, alone.noncausal_energy_fraction);
+            assert_eq!(beside.max_floquet_samples, alone.max_floquet_samples);
+        }
+        let n = KernelUnits::of(&key).count();
+        let parts = [0..3, 3..n].map(|r| {
+            KernelPart::from_flat(&MovingIrfTable::build_part(&key, r, &mut |_| true).unwrap().to_flat()).unwrap()
+        });
+        let assembled = MovingIrfTable::from_parts(&key, parts.to_vec()).unwrap();
+        let beside = MovingIrfTable::build_stationary_beside(&skey, &assembled, &mut |_| true).unwrap();
+        assert_eq!(beside.weights, alone.weights, "pads {pads}, from parts");
+        let mut finer = skey.clone();
+        finer.time_step_s /= 2.0;
+        finer.steps_per_bay *= 2;
+        assert!(moving.point_receptances_for(&finer).is_none(), "another time step");
+        let beside = MovingIrfTable::build_stationary_beside(&finer, &moving, &mut |_| true).unwrap();
+        assert_eq!(beside.weights, build(&finer).weights);
+        assert!(alone.point_receptances_for(&skey).is_none(), "a stationary table keeps none");
+    }
+}
+
 /// The page builds the moving kernel in parts on several Workers: parts of any split of its units
 /// of work (frequency blocks, then blocks of the lag-0 tail), each through its flat
 /// (Float64Array) form, put together in any order, give the table `build` gives, bit for bit; a
@@ -252,6 +295,13 @@ fn a_kernel_built_in_parts_is_the_kernel_built_whole() {
     use rollnoise::workspace::Workspace;
     let mut q = Params::default();
     q.simulation.duration_s = 0.1;
+    // On the moving kernel's own grid the stationary kernel takes its point receptances: nothing to
+    // build in parts. With 96 steps a bay (Δt = 75 µs) it is oversampled twice, and built in parts.
+    let mut same_grid = Workspace::new();
+    let needed = same_grid.moving_key_to_build(&q).unwrap();
+    same_grid.offer_moving_table(build(&needed));
+    assert_eq!(same_grid.stationary_key_to_build(&q), None, "on the moving kernel's grid");
+    q.simulation.steps_per_bay = Some(96);
     let mut own = Workspace::new();
     let (want, _) = rollnoise::pipeline::simulate(&q, &mut own, &mut |_, _| true).unwrap();
     let mut offered = Workspace::new();
@@ -323,6 +373,13 @@ fn a_stationary_kernel_built_in_parts_is_the_kernel_built_whole() {
     // table its run builds, and the run with both kernels offered is the run of an empty workspace.
     let mut q = Params::default();
     q.simulation.duration_s = 0.1;
+    // On the moving kernel's own grid the stationary kernel takes its point receptances: nothing to
+    // build in parts. With 96 steps a bay (Δt = 75 µs) it is oversampled twice, and built in parts.
+    let mut same_grid = Workspace::new();
+    let needed = same_grid.moving_key_to_build(&q).unwrap();
+    same_grid.offer_moving_table(build(&needed));
+    assert_eq!(same_grid.stationary_key_to_build(&q), None, "on the moving kernel's grid");
+    q.simulation.steps_per_bay = Some(96);
     let mut own = Workspace::new();
     let (want, _) = rollnoise::pipeline::simulate(&q, &mut own, &mut |_, _| true).unwrap();
     let mut offered = Workspace::new();
