@@ -72,11 +72,13 @@ function dropHelper(helper) {
  * If this Worker has helpers and the run needs a new moving kernel, build it in parts: its units of
  * work (frequency blocks, then blocks of its lag-0 tail) shared out over the helpers and this
  * Worker as they go (shareUnits; src/track/moving.rs KernelUnits, build_part, from_parts: the table
- * put together is bit-identical to one built here whole). Then the stationary kernel, in parts over
- * its frequencies split evenly, and the track's ESD1 table, its frequencies interleaved. A helper that has not answered when this Worker's work and a grace
- * period are over is not waited for (its part is computed here) and not asked again. Returns null if
- * the kernel was not built in parts, else {workers (that built it), key, parts, helper (one that
- * answered), stationary ({key, parts} or null)}.
+ * put together is bit-identical to one built here whole). Then its stationary kernel where it is
+ * oversampled (on the kernel's own grid the wasm takes it from the kernel's point receptances), in
+ * parts over its frequencies split evenly, and the track's ESD1 table, its frequencies interleaved.
+ * A helper that has not answered when this Worker's work and a grace period are over is not waited
+ * for (its part is computed here) and not asked again. Returns null if the kernel was not built in
+ * parts, else {workers (that built it), key, parts, helper (one that answered), stationary ({key,
+ * parts} or null)}.
  */
 async function buildKernelInParts(params, report) {
   if (!helpers.length) return null;
@@ -90,8 +92,9 @@ async function buildKernelInParts(params, report) {
   const grace = moving.grace;
   workspace.offerMovingKernel(request.key, moving.parts);
   const kernel = { workers: moving.workers, key: request.key, parts: moving.parts, helper: moving.answered, stationary: null };
-  // Then its stationary kernel, split over its frequencies among the helpers still here
-  // (src/track/moving.rs build_stationary_part; bit-identical to one built whole), and the
+  // Then its stationary kernel if it is oversampled (stationaryRequest is null on the kernel's own
+  // grid), split over its frequencies among the helpers still here (src/track/moving.rs
+  // build_stationary_part; bit-identical to one built whole), and the
   // track's ESD1 table, its frequencies interleaved (src/track/energy.rs Esd1Table::build_part;
   // each frequency's numbers are computed alone, so the table is the one built whole). A helper
   // is asked for both at once, so that it goes on from one to the other.
