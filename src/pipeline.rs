@@ -376,7 +376,11 @@ pub fn simulate_with_history(
     }
     let t0 = crate::wall_clock_s();
     let mut timings = SimulationTimings::default();
-    let (table, _) = workspace.kernel_tables(params, progress)?;
+    workspace.kernel_tables(params, progress)?;
+    // The loop's expansion of the moving kernel is part of the tables' time (made at first use).
+    let Some((table, _)) = workspace.rail_kernel(params) else {
+        return Err(Error::Setup("the workspace lost its kernel tables".into()));
+    };
     timings.track_tables = crate::wall_clock_s() - t0;
     check_kernel_decayed(params, table)?;
     [timings.moving_kernel, timings.stationary_kernel] = workspace.kernel_seconds();

@@ -89,8 +89,10 @@ pub struct Workspace {
     stationary: Option<MovingIrfTable>,
     /// The key the cached kernel tables were requested with.
     requested: Option<(MovingIrfKey, bool)>,
-    /// The moving table expanded for the loop (it checks that it is of that table).
-    rail_kernel: Option<RailKernel>,
+    /// The moving table expanded for the loop (it checks that it is of that table), made when a run
+    /// first asks for it ([`Workspace::rail_kernel`]): a track report, on a helper Worker of the
+    /// page, never does.
+    rail_kernel: std::sync::OnceLock<RailKernel>,
     esd1: Option<Esd1Table>,
     /// The smooth-rail run and the parameters it was run for, roughness left out ([`smooth_key`]).
     smooth: Option<(Params, History)>,
@@ -175,7 +177,7 @@ impl Workspace {
             self.moving = None;
             self.stationary = None;
             self.requested = None;
-            self.rail_kernel = None;
+            self.rail_kernel = std::sync::OnceLock::new();
             let mut g = params.grid();
             let auto = g.irf_length_auto;
             let mut table = match self.offered.take() {
@@ -206,7 +208,6 @@ impl Workspace {
             };
             self.builds.kernel_tables += 1;
             self.kernel_seconds = [t1 - t0, crate::wall_clock_s() - t1];
-            self.rail_kernel = Some(RailKernel::new(&table));
             self.moving = Some(table);
             self.stationary = Some(stationary);
             self.requested = Some(wanted);
@@ -346,13 +347,14 @@ impl Workspace {
         Ok(model.scale_roughness_profile(profile))
     }
 
-    /// The cached moving kernel table of `params` and its [`RailKernel`], if they are here
-    /// ([`Workspace::kernel_tables`]).
+    /// The cached moving kernel table of `params` and its [`RailKernel`] (expanded at the first
+    /// call for the table), if the table is here ([`Workspace::kernel_tables`]).
     pub fn rail_kernel(&self, params: &Params) -> Option<(&MovingIrfTable, &RailKernel)> {
         if self.requested.as_ref() != Some(&tables_key(params)) {
             return None;
         }
-        Some((self.moving.as_ref()?, self.rail_kernel.as_ref()?))
+        let table = self.moving.as_ref()?;
+        Some((table, self.rail_kernel.get_or_init(|| RailKernel::new(table))))
     }
 
     /// The cached smooth-rail run of `params`, if it is here ([`Workspace::smooth_run`]).
