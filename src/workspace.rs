@@ -229,10 +229,10 @@ impl Workspace {
     /// The key of the stationary kernel that a run of `params` (valid) would build next here, if its
     /// moving kernel is the one offered ([`Workspace::offer_moving_table`]), needs no longer IRF and
     /// does not hold the stationary kernel's point receptances (it does on its own grid:
-    /// [`MovingIrfTable::point_receptances_for`], and the rest is one FFT per position), or `None`. The page builds it in parts on several Workers
-    /// ([`MovingIrfTable::build_stationary_part`]) and offers it
-    /// ([`Workspace::offer_stationary_table`]), which takes the moving kernel's lag-0 tail where it
-    /// fits, as a build here would.
+    /// [`MovingIrfTable::point_receptances_for`], and the rest is one FFT per position), or `None`.
+    /// The page builds it in parts on several Workers ([`MovingIrfTable::build_stationary_part`])
+    /// and offers it ([`Workspace::offer_stationary_table`]), which takes the moving kernel's lag-0
+    /// tail where it fits, as a build here would.
     pub fn stationary_key_to_build(&self, params: &Params) -> Option<MovingIrfKey> {
         let (wanted, auto) = tables_key(params);
         let table = self.offered.as_ref().filter(|t| t.key == wanted)?;

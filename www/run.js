@@ -114,10 +114,11 @@ const PROGRESS_MS = 100;
 
 /**
  * A run's progress messages ({part, stage, fraction}) shown at most every PROGRESS_MS, the latest of
- * them (the first at once; `view(m)` gives the stage text and the bar's fraction): a run sends one every few milliseconds, and each shown is a repaint of
- * the page (its status line is in the document's one layer), which takes the cores the Workers
- * compute on (shown at every animation frame, a pad change painted about 60 times, 3 ms each, and
- * the raster and compositing after). `stop()` at the run's end drops one not yet shown.
+ * them, the first at once; `view(m)` gives the stage text and the bar's fraction. A run sends one
+ * every few milliseconds, and each shown is a repaint of the page (its status line is in the
+ * document's one layer), which takes the cores the Workers compute on (shown at every animation
+ * frame, a pad change painted about 60 times, 3 ms each, and the raster and compositing after).
+ * `stop()` at the run's end drops one not yet shown.
  */
 function showProgress(view = (m) => [progressText(m), m.fraction]) {
   let latest = null;

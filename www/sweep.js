@@ -1,6 +1,7 @@
 // The sweep: one numeric parameter from lo to hi in n steps (linear or log), simulated in parallel
-// in several Workers (runner.js Pool, started when the sweep's form is shown), and L_WA of each model plotted against the parameter (a chart
-// in the shape of the wasm LineChart, src/charts/line.rs, drawn by wasm drawLineChart).
+// in several Workers (runner.js Pool, started when the sweep's form is shown), and L_WA of each
+// model plotted against the parameter (a chart in the shape of the wasm LineChart,
+// src/charts/line.rs, drawn by wasm drawLineChart).
 
 import { sweepRange, validate } from "./wasm.js";
 import { el } from "./dom.js";
