@@ -18,7 +18,7 @@ use crate::pipeline::simulate_with_history;
 use crate::roughness::{ImportOptions, LengthUnit};
 use crate::track::energy::{Esd1Part, Esd1Table};
 use crate::track::log_grid;
-use crate::track::moving::{KernelPart, KernelUnits, MovingIrfTable, StationaryPart};
+use crate::track::moving::{KernelPart, KernelUnits, MovingIrfKey, MovingIrfTable, StationaryPart};
 use crate::track::report::track_report;
 use crate::workspace::ESD1_MAX_FREQUENCY_HZ;
 use plotters::prelude::*;
@@ -386,15 +386,40 @@ fn float64s(func: &str, name: &str, v: JsValue, what: &str) -> Result<Vec<f64>, 
         .map_err(|_| JsError::new(&format!("{func}: {name} must be {what}")))
 }
 
-/// A moving-kernel key (`Workspace.kernelRequest`'s `key`) from JS.
-fn key_from_js(func: &str, v: &JsValue) -> Result<crate::track::moving::MovingIrfKey, JsError> {
+/// The `key` argument of `func`, a key that `request` (a `Workspace` method) gave: a `what` key.
+fn request_key<T: serde::de::DeserializeOwned>(
+    func: &str,
+    v: &JsValue,
+    what: &str,
+    request: &str,
+) -> Result<T, JsError> {
     serde_json::from_value(json_of(func, "key", v)?)
-        .map_err(|e| JsError::new(&format!("{func}: key is not a kernel key from kernelRequest: {e}")))
+        .map_err(|e| JsError::new(&format!("{func}: key is not a {what} key from {request}: {e}")))
 }
 
+/// A moving-kernel key (`Workspace.kernelRequest`'s `key`) from JS.
+fn key_from_js(func: &str, v: &JsValue) -> Result<MovingIrfKey, JsError> {
+    request_key(func, v, "kernel", "kernelRequest")
+}
+
+/// A track key (`Workspace.esd1Request`'s `key`) from JS.
 fn track_from_js(func: &str, v: &JsValue) -> Result<crate::track::Track, JsError> {
-    serde_json::from_value(json_of(func, "key", v)?)
-        .map_err(|e| JsError::new(&format!("{func}: key is not a track key from esd1Request: {e}")))
+    request_key(func, v, "track", "esd1Request")
+}
+
+/// What a request for a table to build in parts answers (`stationaryRequest`, `esd1Request`):
+/// `{key, frequencies}` with the table's number of frequencies, or null for none to build.
+fn parts_request<K: serde::Serialize>(
+    key: Option<K>,
+    frequencies: impl FnOnce(&K) -> usize,
+) -> Result<JsValue, JsValue> {
+    Ok(match key {
+        None => JsValue::NULL,
+        Some(key) => {
+            let frequencies = frequencies(&key);
+            to_js(&serde_json::json!({ "key": key, "frequencies": frequencies }))?
+        }
+    })
 }
 
 /// Argument `name` of `func` as a whole number `0 … max`.
@@ -642,14 +667,7 @@ pub mod js {
         #[wasm_bindgen(js_name = stationaryRequest)]
         pub fn stationary_request(&self, params: JsValue) -> Result<JsValue, JsValue> {
             let p = params_from_js("stationaryRequest", &params)?;
-            let ws = self.cache()?;
-            Ok(match ws.stationary_key_to_build(&p) {
-                None => JsValue::NULL,
-                Some(key) => {
-                    let frequencies = key.transform_points();
-                    to_js(&serde_json::json!({ "key": key, "frequencies": frequencies }))?
-                }
-            })
+            parts_request(self.cache()?.stationary_key_to_build(&p), MovingIrfKey::transform_points)
         }
 
         /// Put together the stationary kernel of `key` (from `stationaryRequest`) from `parts`, an
@@ -669,13 +687,8 @@ pub mod js {
         #[wasm_bindgen(js_name = esd1Request)]
         pub fn esd1_request(&self, params: JsValue) -> Result<JsValue, JsValue> {
             let p = params_from_js("esd1Request", &params)?;
-            let ws = self.cache()?;
-            Ok(match ws.esd1_track_to_build(&p) {
-                None => JsValue::NULL,
-                Some(track) => {
-                    let frequencies = Esd1Table::frequencies(&track, ESD1_MAX_FREQUENCY_HZ).len();
-                    to_js(&serde_json::json!({ "key": track, "frequencies": frequencies }))?
-                }
+            parts_request(self.cache()?.esd1_track_to_build(&p), |track| {
+                Esd1Table::frequencies(track, ESD1_MAX_FREQUENCY_HZ).len()
             })
         }
 
