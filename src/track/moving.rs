@@ -142,6 +142,14 @@ impl MovingIrfKey {
         1.0 / (self.time_step_s * self.transform_points() as f64)
     }
 
+    /// The tabulated load positions `ξ_q = q L / positions_per_bay` (m), q = 0, 1, …: one expression
+    /// for every table of the key, so that the point receptances of one build are those another
+    /// would compute ([`MovingIrfTable::point_receptances_for`]).
+    pub fn load_positions(&self) -> impl Iterator<Item = f64> {
+        let (l, q_count) = (self.track.spacing_m(), self.positions_per_bay);
+        (0..q_count).map(move |q| q as f64 * l / q_count as f64)
+    }
+
     /// Number of frequencies of the inverse transform (f = 0 … 1/Δt inclusive).
     pub fn frequency_count(&self) -> usize {
         self.transform_points() + 1
@@ -844,9 +852,7 @@ fn stationary_greens(
     known: Option<&[PointReceptances]>,
     progress: &mut dyn FnMut(f64) -> bool,
 ) -> Result<Vec<(Vec<C>, usize)>, Error> {
-    let l = key.track.spacing_m();
     let df = key.effective_frequency_step_hz();
-    let q_count = key.positions_per_bay;
     let mut out = Vec::with_capacity(range.len());
     for i in range.clone() {
         if (i - range.start).is_multiple_of(64) && !progress((i - range.start) as f64 / range.len() as f64) {
@@ -857,7 +863,7 @@ fn stationary_greens(
             continue;
         }
         let table = key.track.at((i as f64 * df).max(0.02 * df)).floquet(0);
-        let g = table.point_greens((0..q_count).map(|q| q as f64 * l / q_count as f64));
+        let g = table.point_greens(key.load_positions());
         out.push((g, table.samples()));
     }
     Ok(out)
@@ -1021,8 +1027,7 @@ fn accumulate_blocks(
             free_beam_along(&at, dx, &mut free);
             add_free_beam(&mut free_acc, &free, weight, &ph_re, &ph_im);
             negative.fill(&rcv, &free);
-            let sources: Vec<[C; 4]> =
-                (0..q_count).map(|q| at.partial_coefficients(q as f64 * l / q_count as f64)).collect();
+            let sources: Vec<[C; 4]> = key.load_positions().map(|x| at.partial_coefficients(x)).collect();
             // The point receptances at the load positions, which the stationary kernel on this
             // grid takes instead of building the same Floquet tables again.
             sums.points.push(table.holds_point_table().then(|| {
@@ -1377,7 +1382,6 @@ impl Lag0Tail {
         let df_main = key.effective_frequency_step_hz();
         let dt = key.time_step_s;
         let fs = 1.0 / dt;
-        let l = key.track.spacing_m();
         let q_count = key.positions_per_bay;
         let last = Self::points(key);
         let h = 7.0 * fs / last as f64;
@@ -1390,7 +1394,7 @@ impl Lag0Tail {
             }
             let k_plus = hold_kernel_causal(f, dt);
             let table = key.track.at(f).floquet(0);
-            let greens = table.point_greens((0..q_count).map(|q| q as f64 * l / q_count as f64));
+            let greens = table.point_greens(key.load_positions());
             for (o, g) in out.iter_mut().zip(greens) {
                 *o += wgt * 2.0 * (g * k_plus).re;
             }
