@@ -18,6 +18,11 @@ export CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUNNER=wasm-bindgen-test-runner
 # one test's computation took longer than 20 s once. This bounds a hang, it does not time the tests.
 export WASM_BINDGEN_TEST_TIMEOUT="${WASM_BINDGEN_TEST_TIMEOUT:-300}"
 
+# The release profile's fat LTO in one codegen unit (Cargo.toml) is for the page's bundle and the
+# CLI; linking each of the many test targets so would take minutes. The tests check results, which
+# LTO does not change (the same arithmetic, inlined differently).
+export CARGO_PROFILE_RELEASE_LTO=false CARGO_PROFILE_RELEASE_CODEGEN_UNITS=16
+
 echo "test-wasm: cargo test --release --no-run (every test target for wasm32, $WASM_PATH path)"
 if ! wasm_cargo test --release --no-run; then
   echo "test-wasm: a test target does not compile for wasm32 (wasm-pack test builds them all);" \
