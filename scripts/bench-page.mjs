@@ -152,10 +152,25 @@ await page.fill("#sweep-n", "8");
 const sweeps = [];
 const cliSweeps = hasCli ? [cliSweep()] : [];
 for (let i = 0; i < SWEEPS; i++) {
-  const tSweep = await page.evaluate(() => performance.now());
-  await page.click("#sweep-run");
-  await page.waitForFunction(() => /Sweep done/.test(document.getElementById("sweep-status").textContent), null, { timeout: 300_000 });
-  sweeps.push((await page.evaluate(() => performance.now())) - tSweep);
+  // Click → the frame after "Sweep done" is shown, timed in the page. Not by polling at every
+  // animation frame (waitForFunction's default), which would have the browser render 60 frames a
+  // second on the cores the sweep's Workers compute on: about 3 % of the sweep's time here.
+  sweeps.push(
+    await page.evaluate(
+      () =>
+        new Promise((resolve) => {
+          const status = document.getElementById("sweep-status");
+          const t0 = performance.now();
+          const seen = new MutationObserver(() => {
+            if (!/Sweep done/.test(status.textContent)) return;
+            seen.disconnect();
+            requestAnimationFrame(() => resolve(performance.now() - t0));
+          });
+          seen.observe(status, { childList: true, characterData: true, subtree: true });
+          document.getElementById("sweep-run").click();
+        }),
+    ),
+  );
   if (hasCli) cliSweeps.push(cliSweep());
 }
 const sweepRatios = hasCli ? sweeps.map((ms, i) => ms / ((cliSweeps[i] + cliSweeps[i + 1]) / 2)) : [];

@@ -6,7 +6,7 @@
 //       module: the WebAssembly.Module that the page compiled once (www/pkg/rollnoise_bg.wasm).
 //               Sent first, so that a new Worker (after Cancel, or in a sweep) instantiates it without
 //               fetching or compiling the wasm again. Without it the worker fetches the file itself.
-//   {type: "run", id, params, parts, grid, listening}
+//   {type: "run", id, params, parts, grid, listening, progress_ms}
 //       id:     a number chosen by the page, increasing; every reply carries it back.
 //       params: a complete parameter object in SI units, keys as in src/params.rs
 //               (e.g. params.support.pad_stiffness_n_m in N/m). The worker validates it again.
@@ -19,6 +19,11 @@
 //       grid:   {fmin_hz, fmax_hz, points} of the track report (TRACK_GRID).
 //       listening: false to skip the simulation's signals to play (a sweep's runs); else true: they
 //               follow "done" in a "listening" message.
+//       progress_ms: null, or the least time between two "progress" messages of the run, for runs
+//               whose progress the page shows only in sum (a sweep's): each message is a task on
+//               the page's main thread, which shares the cores with the Workers. With null a new
+//               stage is posted at once and progress within a stage at most every
+//               PROGRESS_POST_MS (progressDue).
 //
 // worker → main, for one run, in this order (except that "track" comes from the helper Worker, at
 // any time before "done", when a helper computed it):
@@ -117,7 +122,18 @@ export const PART_WEIGHTS = Object.freeze({ track: 0.5, wheel: 0.02, simulation:
 export const TRACK_GRID = Object.freeze({ fmin_hz: 20, fmax_hz: 5000, points: 400 });
 
 export const init = (module) => ({ type: "init", module });
-export const run = (id, params, parts, grid = TRACK_GRID, listening = true) => ({ type: "run", id, params, parts, grid, listening });
+/** How often a run's progress is posted at most (ms), within a stage: the page shows it ten times a second. */
+export const PROGRESS_POST_MS = 40;
+
+/**
+ * Whether a Worker posts a progress message for `stage` at time `now` (ms), the last one posted
+ * being `last` = {stage, at}: with `everyMs` (a run's `progress_ms`) if that long has passed since
+ * the last one, whatever the stage; else if the stage is new or PROGRESS_POST_MS have passed.
+ */
+export const progressDue = (last, stage, now, everyMs = null) =>
+  everyMs !== null ? now - last.at >= everyMs : stage !== last.stage || now - last.at >= PROGRESS_POST_MS;
+
+export const run = (id, params, parts, grid = TRACK_GRID, listening = true, progressMs = null) => ({ type: "run", id, params, parts, grid, listening, progress_ms: progressMs });
 export const progress = (id, part, stage, fraction) => ({ type: "progress", id, part, stage, fraction });
 export const part = (id, name, report, ms, done = null) => ({ type: "part", id, part: name, report, ms, done });
 export const listening = (id, signals) => ({ type: "listening", id, listening: signals });

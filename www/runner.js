@@ -72,15 +72,16 @@ export class ComputeWorker {
   /**
    * Run `parts` for `params`; resolves with {timings, id}, rejects with a RunError. The
    * simulation's signals to play come after the run, to `onListening({id, listening})`;
-   * `listening: false` skips them.
+   * `listening: false` skips them. `progressMs`: the least time between two progress messages
+   * (protocol.js `progress_ms`), or null.
    */
-  run(params, parts, handlers = {}, { listening = true } = {}) {
+  run(params, parts, handlers = {}, { listening = true, progressMs = null } = {}) {
     if (this.dead) return Promise.reject(new RunError("crashed", "the compute worker has stopped"));
     if (this.job) return Promise.reject(new RunError("failed", "the compute worker is busy"));
     const id = nextId++;
     return new Promise((resolve, reject) => {
       this.job = { id, resolve, reject, handlers };
-      this.worker.postMessage(msg.run(id, params, parts, msg.TRACK_GRID, listening));
+      this.worker.postMessage(msg.run(id, params, parts, msg.TRACK_GRID, listening, progressMs));
     });
   }
 
@@ -255,6 +256,9 @@ export class Runner {
  * finds Workers whose wasm memory has already grown. `cancel()` of a run terminates them all (wasm
  * cannot be interrupted); the next `warm()` or run starts fresh ones.
  */
+/** The least time between two progress messages of a Pool's run (ms): a sweep shows its progress in sum, four times a second. */
+export const POOL_PROGRESS_MS = 250;
+
 export class Pool {
   constructor(module, size) {
     this.module = module;
@@ -292,8 +296,9 @@ export class Pool {
             },
             onPart: (_part, r, ms) => onResult?.(i, r, ms),
           };
-          // A sweep plots levels: no signals to play.
-          await pool[slot].run(jobs[i], ["simulation"], handlers, { listening: false });
+          // A sweep plots levels: no signals to play; and it shows the progress of all its runs
+          // in sum, a few times a second (www/sweep.js).
+          await pool[slot].run(jobs[i], ["simulation"], handlers, { listening: false, progressMs: POOL_PROGRESS_MS });
         } catch (e) {
           if (cancelled) return;
           onError?.(i, e);

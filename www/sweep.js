@@ -17,6 +17,9 @@ const MODELS = [
   ["lwa_smooth_db", "(d) smooth rail", 3],
 ];
 
+/** How often a running sweep shows its progress and its new results (ms). */
+const SWEEP_SHOW_MS = 250;
+
 export const WORKERS = Math.max(1, Math.min(4, globalThis.navigator?.hardwareConcurrency || 2));
 
 /**
@@ -57,7 +60,8 @@ export function sweepChart(f, values, results, log) {
  * sweep with such a value is not started.
  */
 export function buildSweep(box, { module, readBase, onChange, checkCost = null }) {
-  const state = { running: null, key: null, values: [], results: [], error: null, chart: null, ms: 0 };
+  // stale: results arrived that the chart and the table do not show yet.
+  const state = { running: null, key: null, values: [], results: [], error: null, chart: null, ms: 0, stale: false };
   const pool = new Pool(module, WORKERS);
   const loUnit = el("span", { className: "unit" });
   const hiUnit = el("span", { className: "unit" });
@@ -125,6 +129,7 @@ export function buildSweep(box, { module, readBase, onChange, checkCost = null }
   }
 
   function rebuild() {
+    state.stale = false;
     const f = fieldByKey(state.key);
     Object.assign(state, sweepChart(f, state.values, state.results, state.log));
     tableBox.replaceChildren(el("table", {},
@@ -173,6 +178,7 @@ export function buildSweep(box, { module, readBase, onChange, checkCost = null }
     run.disabled = false;
     cancel.disabled = true;
     clearInterval(state.timer);
+    if (state.stale) rebuild();
     status.textContent = text;
     box.dataset.sweep = "idle";
   }
@@ -209,25 +215,29 @@ export function buildSweep(box, { module, readBase, onChange, checkCost = null }
     status.textContent = text(0);
     progress.value = 0;
     let last = 0;
-    // The bar and the text follow the runs five times a second, not at every progress message
-    // (hundreds a second): each change is a repaint, and the page's rendering takes the cores
-    // the sweep's Workers compute on.
+    // The bar, the text, the chart and the table follow the runs four times a second, not at
+    // every progress message or result: each change is a repaint, and the page's rendering takes
+    // the cores the sweep's Workers compute on (the Workers finish their values nearly together,
+    // so results come in pairs). Measured in a trace of a sweep of 8 values on 2 Workers: the
+    // main thread busy with rendering about 200 ms of 1.5 s when each result was drawn at once.
+    state.stale = false;
     state.timer = setInterval(() => {
       status.textContent = text(last);
       progress.value = last;
-    }, 200);
+      if (state.stale) rebuild();
+    }, SWEEP_SHOW_MS);
     state.running = pool.run(plan.jobs, {
       onProgress: (f) => {
         last = f;
       },
       onResult: (i, report, ms) => {
         state.results[i] = { report, ms };
-        rebuild();
+        state.stale = true;
       },
       onError: (i, e) => {
         state.results[i] = { error: e.message, ms: 0 };
         error.textContent = `${plan.key} = ${plan.values[i]}: ${e.message}`;
-        rebuild();
+        state.stale = true;
       },
     });
     state.running.promise.then(() => {

@@ -237,26 +237,23 @@ function trackOnHelper(kernel, id, params, grid) {
   return askHelper(kernel.helper, ask, transfer);
 }
 
-/** How often a run's progress is posted at most (ms), within a stage: the page shows it ten times a second. */
-const PROGRESS_POST_MS = 40;
-
 /**
- * A run's progress poster: `(part, stage, fraction)` posts a progress message if the stage is new or
- * PROGRESS_POST_MS have passed since the last one (the wasm reports every few milliseconds, and each
- * message is a task on the page's main thread).
+ * A run's progress poster: `(part, stage, fraction)` posts a progress message when protocol.js
+ * `progressDue` says so (the wasm reports every few milliseconds, and each message is a task on the
+ * page's main thread).
  */
-function progressPoster(id) {
+function progressPoster(id, everyMs = null) {
   let last = { stage: null, at: -Infinity };
   return (part, stage, fraction) => {
     const now = performance.now();
-    if (stage === last.stage && now - last.at < PROGRESS_POST_MS) return;
+    if (!msg.progressDue(last, stage, now, everyMs)) return;
     last = { stage, at: now };
     postMessage(msg.progress(id, part, stage, fraction));
   };
 }
 
-async function handleRun({ id, params, parts, grid, listening: withListening }) {
-  const progress = progressPoster(id);
+async function handleRun({ id, params, parts, grid, listening: withListening, progress_ms: progressMs = null }) {
+  const progress = progressPoster(id, typeof progressMs === "number" && progressMs > 0 ? progressMs : null);
   progress(null, "loading wasm", 0);
   await (ready ?? load(WASM_URL));
   const timings = { wasm_load_ms: loadMs };

@@ -51,10 +51,22 @@ test("main → worker messages", () => {
   assert.deepEqual(msg.init(module), { type: "init", module });
   assert.equal(msg.init(module).module, module, "the module itself, not a copy");
   const params = { speed_m_s: 30 };
-  assert.deepEqual(msg.run(7, params, ["simulation"]), { type: "run", id: 7, params, parts: ["simulation"], grid: msg.TRACK_GRID, listening: true });
+  assert.deepEqual(msg.run(7, params, ["simulation"]), { type: "run", id: 7, params, parts: ["simulation"], grid: msg.TRACK_GRID, listening: true, progress_ms: null });
+  assert.equal(msg.run(9, params, ["simulation"], msg.TRACK_GRID, false, 250).progress_ms, 250, "a sweep's run: progress four times a second");
   assert.equal(msg.run(9, params, ["simulation"], msg.TRACK_GRID, false).listening, false, "a sweep's run: no signals to play");
   const grid = { fmin_hz: 10, fmax_hz: 100, points: 3 };
   assert.equal(msg.run(8, params, ["track"], grid).grid, grid);
+});
+
+test("progress is posted at a new stage or every PROGRESS_POST_MS; with progress_ms only that often", () => {
+  const last = { stage: "ESD1", at: 1000 };
+  assert.equal(msg.progressDue(last, "ESD1", 1000 + msg.PROGRESS_POST_MS - 1), false);
+  assert.equal(msg.progressDue(last, "ESD1", 1000 + msg.PROGRESS_POST_MS), true);
+  assert.equal(msg.progressDue(last, "spectra", 1001), true, "a new stage at once");
+  assert.equal(msg.progressDue(last, "spectra", 1001, 250), false, "with progress_ms not even a new stage");
+  assert.equal(msg.progressDue(last, "ESD1", 1249, 250), false);
+  assert.equal(msg.progressDue(last, "spectra", 1250, 250), true);
+  assert.equal(msg.progressDue({ stage: null, at: -Infinity }, "loading wasm", 0, 250), true, "the first at once");
 });
 
 test("worker → main messages", () => {

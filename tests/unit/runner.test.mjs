@@ -29,7 +29,7 @@ class FakeWorker {
   }
 }
 globalThis.Worker = FakeWorker;
-const { ComputeWorker, Pool, RunError } = await import("../../www/runner.js");
+const { ComputeWorker, Pool, RunError, POOL_PROGRESS_MS } = await import("../../www/runner.js");
 
 /** A run of `parts` started on a fresh ComputeWorker: {w (its FakeWorker), id, result, parts}. */
 function start(parts) {
@@ -131,6 +131,10 @@ test("a pool keeps its Workers between runs, gives each the next job, and a canc
   assert.deepEqual(results.sort((a, b) => a[0] - b[0]), [[0, 1], [1, 2], [2, 3], [3, 4], [4, 5]]);
   assert.equal(started.length, 2, "the same two Workers ran all five jobs");
   assert.ok(started.every((w) => w.posted.filter((m) => m.type === "run").every((m) => m.listening === false)), "no signals to play");
+  assert.ok(
+    started.every((w) => w.posted.filter((m) => m.type === "run").every((m) => m.progress_ms === POOL_PROGRESS_MS && POOL_PROGRESS_MS >= 100)),
+    "progress a few times a second, not at every stage",
+  );
   const second = pool.run(jobs, {});
   second.cancel();
   await second.promise;
