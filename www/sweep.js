@@ -205,8 +205,7 @@ export function buildSweep(box, { module, readBase, onChange, checkCost = null }
         return;
       }
     }
-    Object.assign(state, { key: plan.key, values: plan.values, log: plan.log, results: plan.values.map(() => null) });
-    rebuild();
+    Object.assign(state, { key: plan.key, values: plan.values, log: plan.log, results: plan.values.map(() => null), stale: false });
     const t0 = performance.now();
     run.disabled = true;
     cancel.disabled = false;
@@ -220,7 +219,6 @@ export function buildSweep(box, { module, readBase, onChange, checkCost = null }
     // the cores the sweep's Workers compute on (the Workers finish their values nearly together,
     // so results come in pairs). Measured in a trace of a sweep of 8 values on 2 Workers: the
     // main thread busy with rendering about 200 ms of 1.5 s when each result was drawn at once.
-    state.stale = false;
     state.timer = setInterval(() => {
       status.textContent = text(last);
       progress.value = last;
@@ -240,6 +238,8 @@ export function buildSweep(box, { module, readBase, onChange, checkCost = null }
         state.stale = true;
       },
     });
+    // The empty chart and table after the runs are given out: the Workers need not wait for them.
+    rebuild();
     state.running.promise.then(() => {
       if (!state.running) return;
       state.ms = performance.now() - t0;
