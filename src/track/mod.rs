@@ -351,8 +351,8 @@ pub struct FloquetTable {
     n: usize,
     /// The largest bay offset `|Δn|` the table is built for ([`TrackAtFrequency::floquet`]).
     max_offset: usize,
-    /// `m[4p + q][Δn mod N]`.
-    m: Vec<Vec<C>>,
+    /// `M_pq(Δn)` at `m[(4p + q) N + (Δn mod N)]`: one array, each pair's N transforms contiguous.
+    m: Vec<C>,
     /// False if the least-attenuated wave needed more than `N_MAX` samples (degenerate Floquet
     /// poles and almost no attenuation): results then miss the stated tolerance.
     accurate: bool,
@@ -381,7 +381,7 @@ impl FloquetTable {
         debug_assert!(samples == n || (samples < n && floquet_poles.is_some()));
         let ifft = crate::numerics::fft_inverse(samples);
         let ks = at.ks;
-        let mut m = vec![vec![C::from(0.0); n]; 16];
+        let mut m = vec![C::from(0.0); 16 * n];
         let mut remainder = vec![C::from(0.0); if samples < n { samples } else { 0 }];
         let zs = roots_of_unity(samples);
         let inv_d: Vec<C> = zs.iter().map(|&z| 1.0 / at.dispersion(z)).collect();
@@ -393,32 +393,37 @@ impl FloquetTable {
             floquet_poles.map_or(vec![], |ps| ps.iter().map(|&z| at.dispersion_derivative(z)).collect());
         // Whether each Floquet pole is inside the unit circle, once for the 16 pairs.
         let inside: Vec<bool> = floquet_poles.map_or(vec![], |ps| ps.iter().map(|z| z.norm() < 1.0).collect());
-        for p in 0..4 {
-            for q in 0..4 {
+        for (p, phi_p) in phis.iter().enumerate() {
+            for (q, psi_q) in psis.iter().enumerate() {
                 // Poles subtracted from the integrand and transformed analytically, (z_p, residue):
                 // the uncancelled free-beam pole of (j+, j−) at z = a_j, residue a_j/(K_s c_j), and of
                 // (j−, j+) at z = 1/a_j, residue −1/(a_j K_s c_j) (module docs); and, in the regular
                 // case, the four Floquet poles of 1/D, residue Φ_p Ψ_q / D'.
-                // (z_p, residue, |z_p| < 1)
-                let mut poles: Vec<(C, C, bool)> = Vec::with_capacity(5);
+                // (z_p, residue, |z_p| < 1), at most five.
+                let mut pole_list = [(C::from(0.0), C::from(0.0), false); 5];
+                let mut count = 0;
                 if p / 2 == q / 2 && p != q {
                     let j = p / 2;
                     let a = at.a[j];
                     let (zp, r) =
                         if p % 2 == 0 { (a, a / (ks * at.c[j])) } else { (1.0 / a, -1.0 / (a * ks * at.c[j])) };
-                    poles.push((zp, r, zp.norm() < 1.0));
+                    pole_list[count] = (zp, r, zp.norm() < 1.0);
+                    count += 1;
                 }
                 if let Some(ps) = floquet_poles {
                     for ((zp, dp), inside) in ps.iter().zip(&d_prime).zip(&inside) {
-                        poles.push((*zp, phi(p, *zp) * psi(q, *zp) / dp, *inside));
+                        pole_list[count] = (*zp, phi(p, *zp) * psi(q, *zp) / dp, *inside);
+                        count += 1;
                     }
                 }
-                let buf = &mut m[4 * p + q];
+                let poles = &pole_list[..count];
+                let pq = 4 * p + q;
+                let buf = &mut m[pq * n..(pq + 1) * n];
                 let samples_buf = if samples < n { &mut remainder[..] } else { &mut buf[..] };
                 let scale = 1.0 / samples as f64;
                 for kk in 0..samples {
-                    let mut v = phis[p][kk] * psis[q][kk] * inv_d[kk];
-                    for &(zp, r, _) in &poles {
+                    let mut v = phi_p[kk] * psi_q[kk] * inv_d[kk];
+                    for &(zp, r, _) in poles {
                         v -= r / (zs[kk] - zp);
                     }
                     samples_buf[kk] = v * scale;
@@ -428,7 +433,7 @@ impl FloquetTable {
                     // The constant remainder (its transform at Δn = 0); the rest is round-off.
                     buf[0] = remainder[0];
                 }
-                for &(zp, r, inside) in &poles {
+                for &(zp, r, inside) in poles {
                     // Inverse bay transform of r/(z − zp): r zp^{Δn−1} for Δn ≥ 1 if |zp| < 1;
                     // −r zp^{Δn−1} for Δn ≤ 0 if |zp| > 1.
                     // At the offsets up to `max_offset` only (within the table's N/2).
@@ -478,30 +483,36 @@ impl FloquetTable {
     fn transform(&self, pq: usize, dn: i64) -> C {
         debug_assert!(self.holds(dn), "bay offset {dn} beyond the table's {}", self.max_offset);
         let idx = dn.rem_euclid(self.n as i64) as usize;
-        self.m[pq][idx]
+        self.m[pq * self.n + idx]
     }
 
-    /// Source-folded transforms `W_q(Δn) = Σ_p src_p M_pq(Δn)` for `Δn = lo … hi`, where `src` are the
-    /// partial-wave coefficients of the source's local position. Then
+    /// Source-folded transforms `W_q(Δn) = Σ_p src_p M_pq(Δn)` for `Δn = lo … hi` into `out` (cleared
+    /// first), where `src` are the partial-wave coefficients of the source's local position. Then
     /// `G(x|x0) = G∞(x−x0) − K_s Σ_q rcv_q(s) W_q(Δn)`.
-    pub(crate) fn folded_source(&self, src: &[C; 4], lo: i64, hi: i64) -> Vec<[C; 4]> {
+    ///
+    /// Not inlined: the moving kernel's build calls it for each position at each frequency, and a
+    /// WebAssembly engine optimises a function for its later calls, not within one long call
+    /// (docs/theory.md §2.10).
+    #[inline(never)]
+    pub(crate) fn folded_source(&self, src: &[C; 4], lo: i64, hi: i64, out: &mut Vec<[C; 4]>) {
         debug_assert!(
             self.holds(lo) && self.holds(hi),
             "bay offsets {lo} … {hi} beyond the table's {}",
             self.max_offset
         );
-        (lo..=hi)
-            .map(|dn| {
-                let idx = dn.rem_euclid(self.n as i64) as usize; // as in `transform`, once per Δn
-                let mut w = [C::from(0.0); 4];
-                for (q, wq) in w.iter_mut().enumerate() {
-                    for (p, sp) in src.iter().enumerate() {
-                        *wq += sp * self.m[4 * p + q][idx];
-                    }
+        out.clear();
+        for dn in lo..=hi {
+            let idx = dn.rem_euclid(self.n as i64) as usize; // as in `transform`, once per Δn
+                                                             // The 16 transforms at this offset, each read once.
+            let m: [C; 16] = std::array::from_fn(|pq| self.m[pq * self.n + idx]);
+            let mut w = [C::from(0.0); 4];
+            for (q, wq) in w.iter_mut().enumerate() {
+                for (p, sp) in src.iter().enumerate() {
+                    *wq += sp * m[4 * p + q];
                 }
-                w
-            })
-            .collect()
+            }
+            out.push(w);
+        }
     }
 
     /// Split a position x (m) into bay index and local position `x = n L + s`, 0 ≤ s < L.
@@ -549,7 +560,7 @@ impl FloquetTable {
         for (p, sp) in c.iter().enumerate() {
             let mut inner = C::from(0.0);
             for (q, r) in c.iter().enumerate() {
-                inner += r * self.m[4 * p + q][0];
+                inner += r * self.m[(4 * p + q) * self.n];
             }
             sum += sp * inner;
         }

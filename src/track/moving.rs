@@ -1011,6 +1011,9 @@ fn accumulate_blocks(
     for block in blocks {
         let mut sums = empty();
         let mut free_acc = vec![0.0f64; lags];
+        // Each position's source-folded transforms W(Δn) (FloquetTable::folded_source), one buffer
+        // for all.
+        let mut w: Vec<[C; 4]> = Vec::new();
         for i in block.clone() {
             if (i - begin).is_multiple_of(16) && !progress((i - begin) as f64 / (end - begin) as f64) {
                 return Err(Error::Cancelled);
@@ -1043,7 +1046,7 @@ fn accumulate_blocks(
                 let lo =
                     if probe_slot.is_some() { (start as i64 - neg as i64).div_euclid(steps as i64).min(0) } else { 0 };
                 debug_assert!(hi < max_offset as i64 && -lo < max_offset as i64);
-                let w = table.folded_source(src, lo, hi);
+                table.folded_source(src, lo, hi, &mut w);
                 let mut g0 = free[0];
                 for p in 0..4 {
                     g0 += rcv[start % steps][p] * w[(0 - lo) as usize][p];
