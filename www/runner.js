@@ -249,6 +249,9 @@ export class Runner {
   }
 }
 
+/** The least time between two progress messages of a Pool's run (ms): a sweep shows its progress in sum, four times a second. */
+export const POOL_PROGRESS_MS = 250;
+
 /**
  * Workers for many runs at once (a sweep), simulation only (without its signals to play), kept
  * between them: `warm()` starts them ahead (when the sweep's form is shown), so that a sweep's first
@@ -256,9 +259,6 @@ export class Runner {
  * finds Workers whose wasm memory has already grown. `cancel()` of a run terminates them all (wasm
  * cannot be interrupted); the next `warm()` or run starts fresh ones.
  */
-/** The least time between two progress messages of a Pool's run (ms): a sweep shows its progress in sum, four times a second. */
-export const POOL_PROGRESS_MS = 250;
-
 export class Pool {
   constructor(module, size) {
     this.module = module;

@@ -217,8 +217,9 @@ export function buildSweep(box, { module, readBase, onChange, checkCost = null }
     // The bar, the text, the chart and the table follow the runs four times a second, not at
     // every progress message or result: each change is a repaint, and the page's rendering takes
     // the cores the sweep's Workers compute on (the Workers finish their values nearly together,
-    // so results come in pairs). Measured in a trace of a sweep of 8 values on 2 Workers: the
-    // main thread busy with rendering about 200 ms of 1.5 s when each result was drawn at once.
+    // so results come in pairs). Traced, a sweep of 8 values on 2 Workers kept the main thread
+    // busy about 270 ms of its 1.5 s and painted 30 times when each result was drawn at once;
+    // 12–14 paints now.
     state.timer = setInterval(() => {
       status.textContent = text(last);
       progress.value = last;

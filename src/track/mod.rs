@@ -502,8 +502,8 @@ impl FloquetTable {
         );
         out.clear();
         for dn in lo..=hi {
-            let idx = dn.rem_euclid(self.n as i64) as usize; // as in `transform`, once per Δn
-                                                             // The 16 transforms at this offset, each read once.
+            // The 16 transforms at this offset (its index as in `transform`), each read once.
+            let idx = dn.rem_euclid(self.n as i64) as usize;
             let m: [C; 16] = std::array::from_fn(|pq| self.m[pq * self.n + idx]);
             let mut w = [C::from(0.0); 4];
             for (q, wq) in w.iter_mut().enumerate() {
