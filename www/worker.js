@@ -108,18 +108,13 @@ async function buildKernelInParts(params, report) {
     const easked = erequest ? sworking.map((h, i) => askHelper(h, (rid) => msg.esd1Part(rid, erequest.key, i + 1, k))) : [];
     if (srequest) {
       report("causal stationary receptance (in parts)", 0.9);
-      const sparts = [stationaryKernelPart(srequest.key, sranges[0][0], sranges[0][1])];
-      const stationary = await collectParts(sasked, sworking, grace, (i) => stationaryKernelPart(srequest.key, sranges[i + 1][0], sranges[i + 1][1]));
-      sparts.push(...stationary.parts);
+      const sparts = await allShares(sasked, sworking, grace, (i) => stationaryKernelPart(srequest.key, sranges[i][0], sranges[i][1]));
       workspace.offerStationaryKernel(srequest.key, sparts);
       kernel.stationary = { key: srequest.key, parts: sparts };
     }
     if (erequest) {
       report("ESD1 (in parts)", 0.95);
-      const eparts = [esd1Part(erequest.key, 0, k)];
-      const esd1 = await collectParts(easked, sworking, grace, (i) => esd1Part(erequest.key, i + 1, k));
-      eparts.push(...esd1.parts);
-      workspace.offerEsd1(erequest.key, eparts);
+      workspace.offerEsd1(erequest.key, await allShares(easked, sworking, grace, (i) => esd1Part(erequest.key, i, k)));
     }
   }
   // The helper for the track report: one that answered and is still asked.
@@ -207,22 +202,21 @@ async function shareUnits(key, n, working, onProgress) {
 }
 
 /**
- * The parts that the helpers `working` were asked for (`asked`, one reply each), waiting at most
- * `grace` ms for each: a helper that failed builds nothing, one that is late is not asked again;
- * either way `buildHere(i)` builds its part here. Returns {parts, answered (the first helper that
- * answered)}.
+ * All shares of a table split over this Worker and the helpers `working`: share 0 built here
+ * (`build(0)`) first, then share i + 1 from the helper `working[i]` that was asked for it
+ * (`asked[i]`, one reply each), waiting at most `grace` ms for each: a helper that failed builds
+ * nothing, one that is late is not asked again; either way `build(i + 1)` builds its share here.
+ * Returns the parts in share order.
  */
-async function collectParts(asked, working, grace, buildHere) {
-  const parts = [];
-  let answered = null;
+async function allShares(asked, working, grace, build) {
+  const parts = [build(0)];
   for (const [i, reply] of asked.entries()) {
     const got = await within(reply, grace);
     if (got === "late") dropHelper(working[i]);
     const part = got?.part;
-    if (part instanceof Float64Array) answered ??= working[i];
-    parts.push(part instanceof Float64Array ? part : buildHere(i));
+    parts.push(part instanceof Float64Array ? part : build(i + 1));
   }
-  return { parts, answered };
+  return parts;
 }
 
 /**
